@@ -1,0 +1,13 @@
+// The idv subcommands: each registers its options on the CLI11 app and runs when chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace idv::cli {
+
+/// `idv phantom thorax|breast-dce --out DIR ...`
+void addPhantomCommand(CLI::App& app);
+/// `idv demo [--out DIR] [--seed N]`
+void addDemoCommand(CLI::App& app);
+
+}  // namespace idv::cli

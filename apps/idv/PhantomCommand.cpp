@@ -1,0 +1,121 @@
+#include <chrono>
+#include <iostream>
+#include <regex>
+
+#include "Commands.h"
+#include "PhantomOptions.h"
+#include "Summary.h"
+#include "idv/core/Errors.h"
+#include "idv/phantoms/PhantomWriter.h"
+
+namespace idv::cli {
+
+Size3 parseSize(const std::string& text) {
+  static const std::regex re(R"((\d+)x(\d+)x(\d+))");
+  std::smatch m;
+  if (!std::regex_match(text, m, re)) {
+    throw InputError("--size '" + text + "': expected NXxNYxNZ, e.g. 512x512x160");
+  }
+  const Size3 s{std::stoll(m[1]), std::stoll(m[2]), std::stoll(m[3])};
+  if (s.x < 16 || s.y < 16 || s.z < 4 || s.x > 4096 || s.y > 4096 || s.z > 4096) {
+    throw InputError("--size '" + text + "': each side must be 16..4096 (z: 4..4096)");
+  }
+  return s;
+}
+
+Vec3 parseSpacing(const std::string& text) {
+  static const std::regex re(R"(([0-9.]+),([0-9.]+),([0-9.]+))");
+  std::smatch m;
+  if (!std::regex_match(text, m, re)) {
+    throw InputError("--spacing '" + text + "': expected SX,SY,SZ in mm, e.g. 0.7,0.7,2.0");
+  }
+  const Vec3 s{std::stod(m[1]), std::stod(m[2]), std::stod(m[3])};
+  for (double v : s) {
+    if (!(v > 0.05 && v < 50.0)) {
+      throw InputError("--spacing '" + text + "': each value must lie in (0.05, 50) mm");
+    }
+  }
+  return s;
+}
+
+Vec3 spacingForSameFov(Size3 size, Size3 d, Vec3 ds) {
+  return {ds[0] * static_cast<double>(d.x) / static_cast<double>(size.x),
+          ds[1] * static_cast<double>(d.y) / static_cast<double>(size.y),
+          ds[2] * static_cast<double>(d.z) / static_cast<double>(size.z)};
+}
+
+namespace {
+
+struct PhantomArgs {
+  std::string kind;
+  std::string out;
+  std::uint64_t seed = 1;
+  std::string effects = "none";
+  std::string size;
+  std::string spacing;
+  int phases = 6;
+};
+
+/// --size keeps the default field of view; --spacing overrides the spacing.
+void applyGridOptions(const PhantomArgs& a, Size3& size, Vec3& spacing) {
+  if (!a.size.empty()) {
+    const Size3 s = parseSize(a.size);
+    spacing = spacingForSameFov(s, size, spacing);
+    size = s;
+  }
+  if (!a.spacing.empty()) {
+    spacing = parseSpacing(a.spacing);
+  }
+}
+
+void runPhantom(const PhantomArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const phantoms::EffectSpec effects = phantoms::EffectSpec::parse(a.effects);
+  if (a.kind == "thorax") {
+    phantoms::ThoraxSpec spec;
+    spec.seed = a.seed;
+    spec.effects = effects;
+    applyGridOptions(a, spec.size, spec.spacing_mm);
+    const phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
+    const phantoms::WrittenPhantom w = phantoms::writeThorax(p, a.out);
+    printThoraxSummary(std::cout, p, w, elapsed());
+  } else {
+    phantoms::BreastDceSpec spec;
+    spec.seed = a.seed;
+    spec.effects = effects;
+    spec.phases = a.phases;
+    applyGridOptions(a, spec.size, spec.spacing_mm);
+    const phantoms::BreastPhantom p = phantoms::makeBreastDce(spec);
+    const phantoms::WrittenPhantom w = phantoms::writeBreastDce(p, a.out);
+    printBreastSummary(std::cout, p, w, elapsed());
+  }
+}
+
+}  // namespace
+
+void addPhantomCommand(CLI::App& app) {
+  auto args = std::make_shared<PhantomArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "phantom", "Generate a synthetic thorax CT or breast DCE-MRI with ground truth as DICOM");
+  cmd->add_option("kind", args->kind, "thorax | breast-dce")
+      ->required()
+      ->check(CLI::IsMember({"thorax", "breast-dce"}));
+  cmd->add_option("--out", args->out, "Output folder (must not exist or be empty)")->required();
+  cmd->add_option("--seed", args->seed, "Random seed (same seed, same phantom)")
+      ->capture_default_str();
+  cmd->add_option("--effects", args->effects,
+                  "Comma list of effects to simulate: noise, pve, slice-thickness, motion, bias "
+                  "(motion and bias: breast-dce only)")
+      ->capture_default_str();
+  cmd->add_option("--size", args->size,
+                  "Grid NXxNYxNZ; the field of view is kept unless --spacing is given "
+                  "(defaults: thorax 512x512x160, breast-dce 256x256x64)");
+  cmd->add_option("--spacing", args->spacing, "Voxel spacing SX,SY,SZ in mm");
+  cmd->add_option("--phases", args->phases, "DCE phases (breast-dce)")->capture_default_str();
+  cmd->callback([args] { runPhantom(*args); });
+}
+
+}  // namespace idv::cli

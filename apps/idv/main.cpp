@@ -1,0 +1,23 @@
+// idv: importance-driven diagnostic workstation, command-line tool.
+#include <exception>
+#include <iostream>
+
+#include "Commands.h"
+#include "idv/core/Errors.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"idv: importance-driven volume visualization for lung CT and breast DCE-MRI"};
+  app.set_version_flag("--version", std::string("idv ") + IDV_VERSION);
+  app.require_subcommand(1);
+  idv::cli::addPhantomCommand(app);
+  idv::cli::addDemoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "idv: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

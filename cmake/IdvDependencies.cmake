@@ -1,0 +1,17 @@
+# Third-party packages (Debian 12). scripts/install-deps.sh installs all of them.
+
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(DCMTK REQUIRED CONFIG)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel)
+find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon)
+
+# ITK as an interface target without ITK_USE_FILE's global include directories.
+add_library(idv_itk INTERFACE)
+target_include_directories(idv_itk SYSTEM INTERFACE ${ITK_INCLUDE_DIRS})
+target_link_libraries(idv_itk INTERFACE ${ITK_LIBRARIES})
+
+if(IDV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()

@@ -1,0 +1,16 @@
+# core: the volume model (Geometry, Volume<T>, LabelVolume, Volume4D, Finding). No Qt, no DCMTK.
+idv_add_module(core
+  SOURCES src/Geometry.cpp src/LabelVolume.cpp src/Finding.cpp src/StagedPath.cpp
+  PUBLIC_DEPS TBB::tbb)
+
+# Zero-copy adapters, kept as separate targets so modules that need neither toolkit do not
+# pay for their headers.
+add_library(idv_core_itk INTERFACE)
+add_library(idv::core_itk ALIAS idv_core_itk)
+target_include_directories(idv_core_itk INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/itk/include)
+target_link_libraries(idv_core_itk INTERFACE idv_core idv_itk)
+
+add_library(idv_core_vtk INTERFACE)
+add_library(idv::core_vtk ALIAS idv_core_vtk)
+target_include_directories(idv_core_vtk INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/vtk/include)
+target_link_libraries(idv_core_vtk INTERFACE idv_core VTK::CommonCore VTK::CommonDataModel)

@@ -1,0 +1,29 @@
+// Writes a LabelVolume as a binary DICOM Segmentation (dcmseg) that references its source
+// series: one segment per label, one frame per segment and slice that holds it, each frame
+// placed by PlanePositionSequence (LPS mm) and linked to its source slice.
+#pragma once
+
+#include <filesystem>
+
+#include "idv/core/LabelVolume.h"
+#include "idv/dicom/SeriesMetadata.h"
+
+namespace idv::dicom {
+
+struct SegmentCoding {
+  std::string category_code = "49755003";  ///< SCT Morphologically abnormal structure
+  std::string category_meaning = "Morphologically Abnormal Structure";
+  std::string type_code = "108369006";  ///< SCT Neoplasm
+  std::string type_meaning = "Neoplasm";
+  std::string algorithm_name = "idv";
+  /// DCM code from CID 7162 (segmentation algorithm families).
+  std::string algorithm_family_code = "123106";
+  std::string algorithm_family_meaning = "Multi-Scale/Resolution Filtering";
+};
+
+/// `labels` must share the grid of the source series. Written atomically (temp + rename).
+void writeSegmentation(const LabelVolume& labels, const WrittenSeries& source,
+                       const SeriesMetadata& sourceMeta, const std::filesystem::path& file,
+                       const SegmentCoding& coding = {});
+
+}  // namespace idv::dicom

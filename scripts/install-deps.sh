@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages idv needs, only when missing.
+# Idempotent: runs `apt-get update` only when something must be installed,
+# and prints what it installs.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  cmake ninja-build ccache g++ clang clang-format clang-tidy pkg-config
+  # Qt 6 (Charts' CMake config needs the OpenGL and xkbcommon dev packages)
+  qt6-base-dev qt6-charts-dev libqt6opengl6-dev libxkbcommon-dev libgl-dev
+  # imaging toolkits
+  libvtk9-dev libinsighttoolkit5-dev libgdcm-tools libdcmtk-dev
+  # test, benchmark, threading, json
+  libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev nlohmann-json3-dev libcli11-dev
+  # headless display for VTK render windows and Qt tests
+  xvfb xauth
+  # DICOM validators used by the tests
+  dcmtk dicom3tools
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,22 @@
+# GoogleTest suites. Labels: unit, phantom, gui, realdata, slow (ctest -L <label>).
+include(GoogleTest)
+
+# idv_add_gtest(<name> LABELS ... SOURCES ... DEPS ...)
+function(idv_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "LABELS;SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(${name} PRIVATE
+    IDV_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    IDV_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+    IDV_CLI="$<TARGET_FILE:idv>")
+  idv_target_defaults(${name})
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(phantom)
+add_subdirectory(cli)

@@ -1,0 +1,37 @@
+// The default thorax phantom at full size (512 x 512 x 160), as `idv phantom thorax` makes it:
+// dcmdump and dciodvfy accept every file.
+#include <gtest/gtest.h>
+
+#include "TestSupport.h"
+#include "idv/dicom/SliceStackReader.h"
+
+namespace idv {
+namespace {
+
+TEST(DefaultThoraxPhantom, EveryFilePassesDcmdumpAndDciodvfy) {
+  if (!test::haveProgram("dciodvfy") || !test::haveProgram("dcmdump")) {
+    GTEST_SKIP() << "dciodvfy/dcmdump not installed (scripts/install-deps.sh installs them)";
+  }
+  test::TempDir dir("default-thorax");
+  std::string out;
+  ASSERT_EQ(test::run(std::string(IDV_CLI) + " phantom thorax --out " + (dir / "d").string(), &out),
+            0)
+      << out;
+  auto files = dicom::filesIn(dir / "d" / "CT");
+  ASSERT_EQ(files.size(), 160u);
+  files.push_back(dir / "d" / "SEG" / "nodules.dcm");
+  // One validator run over all files; any "Error" line fails.
+  std::string list;
+  for (const auto& f : files) {
+    list += " '" + f.string() + "'";
+  }
+  std::string report;
+  test::run(
+      "for f in" + list + "; do dciodvfy \"$f\" 2>&1 | grep '^Error' | sed \"s|^|$f: |\"; done",
+      &report);
+  EXPECT_TRUE(report.empty()) << report.substr(0, 2000);
+  EXPECT_EQ(test::run("dcmdump -q" + list + " > /dev/null"), 0);
+}
+
+}  // namespace
+}  // namespace idv
