@@ -3,10 +3,14 @@ idv_add_module(dicom
   SOURCES
     src/Codecs.cpp
     src/DcmtkSupport.cpp
+    src/ImageHeader.cpp
+    src/PixelDecoder.cpp
+    src/Scanner.cpp
+    src/SeriesLoader.cpp
+    src/SliceSorting.cpp
     src/SegWriter.cpp
     src/SeriesMetadata.cpp
     src/SeriesWriter.cpp
-    src/SliceStackReader.cpp
   PUBLIC_DEPS idv_core
-  PRIVATE_DEPS DCMTK::dcmdata DCMTK::dcmimgle DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::dcmseg
+  PRIVATE_DEPS TBB::tbb DCMTK::dcmdata DCMTK::dcmimgle DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::dcmseg
                DCMTK::dcmfg DCMTK::dcmiod DCMTK::dcmrt)

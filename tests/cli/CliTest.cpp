@@ -4,7 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "TestSupport.h"
-#include "idv/dicom/SliceStackReader.h"
+#include "idv/dicom/Scanner.h"
+#include "idv/dicom/SeriesLoader.h"
 
 namespace idv {
 namespace {

@@ -10,8 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "TestSupport.h"
+#include "idv/dicom/Scanner.h"
+#include "idv/dicom/SeriesLoader.h"
 #include "idv/dicom/SeriesWriter.h"
-#include "idv/dicom/SliceStackReader.h"
 #include "idv/phantoms/PhantomWriter.h"
 
 namespace idv {
@@ -25,6 +26,19 @@ phantoms::ThoraxSpec smallThorax() {
   s.spacing_mm = {2.8, 2.8, 8.0};
   s.seed = 5;
   return s;
+}
+
+/// Voxels of phase 0 of a loaded series as doubles, whatever the stored type.
+std::vector<double> voxelsOf(const dicom::LoadedSeries& l) {
+  std::vector<double> out;
+  if (l.isFloat()) {
+    for (float v : l.float_phases.at(0).voxels())
+      out.push_back(v);
+  } else {
+    for (std::int16_t v : l.int16_phases.at(0).voxels())
+      out.push_back(v);
+  }
+  return out;
 }
 
 /// dciodvfy's lines that report errors (warnings are allowed but printed).
@@ -96,14 +110,14 @@ TEST_F(ThoraxDicom, EveryFilePassesTheValidators) {
 TEST_F(ThoraxDicom, ReadingBackGivesIdenticalVoxelsAndGeometry) {
   auto files = dicom::filesIn(dir_->path() / "ph" / "CT");
   std::shuffle(files.begin(), files.end(), std::mt19937(1));  // order comes from positions
-  const auto loaded = dicom::readSliceStack<std::int16_t>(files);
+  const auto loaded = dicom::loadFiles(files);
   EXPECT_TRUE(loaded.warnings.empty());
   EXPECT_EQ(loaded.modality, "CT");
   EXPECT_EQ(loaded.series_uid, written_->series.front().series_uid);
-  EXPECT_TRUE(loaded.volume.geometry().sameGrid(phantom_->hu.geometry(), 1e-4))
-      << loaded.volume.geometry().describe() << " vs " << phantom_->hu.geometry().describe();
-  EXPECT_TRUE(std::equal(loaded.volume.voxels().begin(), loaded.volume.voxels().end(),
-                         phantom_->hu.voxels().begin()));
+  EXPECT_TRUE(loaded.geometry.sameGrid(phantom_->hu.geometry(), 1e-4))
+      << loaded.geometry.describe() << " vs " << phantom_->hu.geometry().describe();
+  const auto values = voxelsOf(loaded);
+  EXPECT_TRUE(std::equal(values.begin(), values.end(), phantom_->hu.voxels().begin()));
 }
 
 TEST_F(ThoraxDicom, SegFramesSitOnTheirSourceSlicesAndMatchTheMask) {
@@ -193,10 +207,11 @@ TEST(BreastDicom, PhasesAreSeriesWithTemporalPositionsAndReadBackIdentically) {
   for (int n = 0; n < 3; ++n) {
     const auto files = dicom::filesIn(dir / "br" / "MR" / ("phase-" + std::to_string(n + 1)));
     ASSERT_EQ(files.size(), 16u);
-    const auto loaded = dicom::readSliceStack<std::uint16_t>(files);
+    const auto loaded = dicom::loadFiles(files);
     EXPECT_EQ(loaded.modality, "MR");
-    EXPECT_TRUE(loaded.volume.geometry().sameGrid(p.dce.geometry(), 1e-4));
-    EXPECT_TRUE(std::equal(loaded.volume.voxels().begin(), loaded.volume.voxels().end(),
+    EXPECT_TRUE(loaded.geometry.sameGrid(p.dce.geometry(), 1e-4));
+    const auto values = voxelsOf(loaded);
+    EXPECT_TRUE(std::equal(values.begin(), values.end(),
                            p.dce.phase(static_cast<std::size_t>(n)).volume.voxels().begin()));
     DcmFileFormat ff;
     ASSERT_TRUE(ff.loadFile(files.front().c_str()).good());
@@ -225,11 +240,10 @@ TEST(SeriesWriter, ObliqueAnisotropicGeometrySurvivesTheRoundTrip) {
   }
   dicom::SeriesMetadata meta;
   const auto written = dicom::writeCtSeries(v, meta, dir / "ct");
-  const auto loaded = dicom::readSliceStack<std::int16_t>(dicom::filesIn(dir / "ct"));
-  EXPECT_TRUE(loaded.volume.geometry().sameGrid(v.geometry(), 1e-4))
-      << loaded.volume.geometry().describe();
-  EXPECT_TRUE(
-      std::equal(loaded.volume.voxels().begin(), loaded.volume.voxels().end(), v.voxels().begin()));
+  const auto loaded = dicom::loadFiles(dicom::filesIn(dir / "ct"));
+  EXPECT_TRUE(loaded.geometry.sameGrid(v.geometry(), 1e-4)) << loaded.geometry.describe();
+  const auto values = voxelsOf(loaded);
+  EXPECT_TRUE(std::equal(values.begin(), values.end(), v.voxels().begin()));
   expectValidDicom(dicom::filesIn(dir / "ct"));
 }
 
@@ -240,14 +254,17 @@ TEST(SeriesWriter, HuBeyondTheStorableRangeIsClampedAndAMissingSliceIsReported) 
   v.at(1, 0, 0) = 32000;
   dicom::writeCtSeries(v, {}, dir / "ct");
   auto files = dicom::filesIn(dir / "ct");
-  const auto loaded = dicom::readSliceStack<std::int16_t>(files);
-  EXPECT_EQ(loaded.volume.at(0, 0, 0), -1024);
-  EXPECT_EQ(loaded.volume.at(1, 0, 0), 3071);
-  files.erase(files.begin() + 2);  // a gap at slice 3
-  const auto gappy = dicom::readSliceStack<std::int16_t>(files);
+  const auto loaded = dicom::loadFiles(files);
+  EXPECT_EQ(loaded.int16_phases.at(0).at(0, 0, 0), -1024);
+  EXPECT_EQ(loaded.int16_phases.at(0).at(1, 0, 0), 3071);
+  files.erase(files.begin() + 2);  // the slice at z = 4 mm goes missing
+  const auto gappy = dicom::loadFiles(files);
   ASSERT_EQ(gappy.warnings.size(), 1u);
-  EXPECT_NE(gappy.warnings.front().find("irregular slice spacing: 4 mm"), std::string::npos)
+  EXPECT_NE(gappy.warnings.front().find("1 missing slice(s) between 2 and 6 mm"), std::string::npos)
       << gappy.warnings.front();
+  // The grid keeps its 2 mm spacing and the gap is interpolated from its neighbours.
+  EXPECT_EQ(gappy.geometry.size().z, 5);
+  EXPECT_DOUBLE_EQ(gappy.geometry.spacing()[2], 2.0);
 }
 
 }  // namespace

@@ -1,0 +1,333 @@
+#include "idv/dicom/Scanner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include <dcmtk/dcmdata/dcdicdir.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "DcmtkSupport.h"
+#include "idv/core/Errors.h"
+
+namespace idv::dicom {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool isImageSop(const ImageHeader& h) {
+  return h.has_pixel_data && h.rows > 0 && h.columns > 0 && h.modality != "SEG" &&
+         h.modality != "RTSTRUCT" && h.modality != "SR";
+}
+
+/// Layout key: Rows, Columns, PixelSpacing, orientation (rounded) and NumberOfFrames.
+std::string layoutKey(const ImageHeader& h) {
+  char buf[256];
+  const FrameInfo& f = h.frame_headers.front().geometry;
+  auto r = [](double v) { return std::llround(v * 1e4); };
+  std::snprintf(buf, sizeof buf, "%u|%u|%lld|%lld|%lld,%lld,%lld,%lld,%lld,%lld|%u", h.rows,
+                h.columns, r(f.row_spacing), r(f.col_spacing), r(f.row[0]), r(f.row[1]),
+                r(f.row[2]), r(f.col[0]), r(f.col[1]), r(f.col[2]), h.frames);
+  return buf;
+}
+
+std::vector<fs::path> filesFromDicomdir(const fs::path& dicomdir,
+                                        std::vector<std::string>& warnings) {
+  DcmDicomDir dir(dicomdir.c_str());
+  if (dir.error().bad()) {
+    throw InputError(dicomdir.string() + ": not a readable DICOMDIR: " + dir.error().text());
+  }
+  std::vector<fs::path> files;
+  const fs::path base = dicomdir.parent_path();
+  std::vector<DcmDirectoryRecord*> stack{&dir.getRootRecord()};
+  while (!stack.empty()) {
+    DcmDirectoryRecord* rec = stack.back();
+    stack.pop_back();
+    OFString id;
+    if (rec->findAndGetOFStringArray(DCM_ReferencedFileID, id).good() && !id.empty()) {
+      fs::path p = base;
+      std::string part;
+      for (char c : std::string(id.c_str())) {
+        if (c == '\\') {
+          p /= part;
+          part.clear();
+        } else {
+          part.push_back(c);
+        }
+      }
+      p /= part;
+      // Media file IDs are upper case; exports to case-sensitive disks sometimes are not.
+      if (!fs::exists(p)) {
+        fs::path alt = base;
+        bool found = true;
+        for (const auto& comp : fs::relative(p, base)) {
+          fs::path next;
+          for (const auto& e : fs::directory_iterator(alt)) {
+            std::string a = e.path().filename().string();
+            std::string b = comp.string();
+            std::transform(a.begin(), a.end(), a.begin(), ::toupper);
+            std::transform(b.begin(), b.end(), b.begin(), ::toupper);
+            if (a == b) {
+              next = e.path();
+              break;
+            }
+          }
+          if (next.empty()) {
+            found = false;
+            break;
+          }
+          alt = next;
+        }
+        if (!found) {
+          warnings.push_back(dicomdir.string() + ": record names missing file " + p.string());
+          continue;
+        }
+        p = alt;
+      }
+      files.push_back(p);
+    }
+    for (unsigned long i = rec->card(); i > 0; --i) {
+      stack.push_back(rec->getSub(i - 1));
+    }
+  }
+  return files;
+}
+
+void groupStacks(SeriesInfo& s) {
+  std::map<std::string, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < s.images.size(); ++i) {
+    groups[layoutKey(s.images[i])].push_back(i);
+  }
+  for (auto& [key, members] : groups) {
+    s.stacks.push_back(members);
+  }
+  std::stable_sort(s.stacks.begin(), s.stacks.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  // Single images orthogonal to the main stack are scouts: list them apart.
+  if (s.stacks.size() > 1 && s.stacks.front().size() >= 3) {
+    const FrameInfo& main = s.images[s.stacks.front().front()].frame_headers.front().geometry;
+    const Vec3 n = normalized(cross(main.row, main.col));
+    std::vector<std::size_t> scouts;
+    for (std::size_t g = 1; g < s.stacks.size(); ++g) {
+      if (s.stacks[g].size() != 1) {
+        continue;
+      }
+      const FrameInfo& f = s.images[s.stacks[g].front()].frame_headers.front().geometry;
+      if (std::abs(dot(normalized(cross(f.row, f.col)), n)) < 0.1) {
+        scouts.push_back(s.stacks[g].front());
+      }
+    }
+    if (!scouts.empty()) {
+      std::vector<ImageHeader> kept;
+      for (std::size_t i = 0; i < s.images.size(); ++i) {
+        if (std::find(scouts.begin(), scouts.end(), i) != scouts.end()) {
+          s.localizers.push_back(s.images[i]);
+        } else {
+          kept.push_back(s.images[i]);
+        }
+      }
+      s.images = std::move(kept);
+      s.stacks.clear();
+      groupStacks(s);
+      return;
+    }
+  }
+  if (s.stacks.size() > 1) {
+    s.warnings.push_back("series holds " + std::to_string(s.stacks.size()) +
+                         " image layouts (size, spacing or orientation); they are kept apart");
+  }
+}
+
+}  // namespace
+
+std::size_t SeriesInfo::frameCount() const {
+  std::size_t n = 0;
+  for (const auto& h : images) {
+    n += h.frames;
+  }
+  return n;
+}
+
+std::vector<const SeriesInfo*> ScanResult::allSeries() const {
+  std::vector<const SeriesInfo*> out;
+  for (const auto& p : patients) {
+    for (const auto& st : p.studies) {
+      for (const auto& se : st.series) {
+        out.push_back(&se);
+      }
+    }
+  }
+  return out;
+}
+
+const SeriesInfo* ScanResult::findSeries(const std::string& uid) const {
+  for (const SeriesInfo* s : allSeries()) {
+    if (s->series_uid == uid) {
+      return s;
+    }
+  }
+  return nullptr;
+}
+
+const SeriesInfo* ScanResult::largestImageSeries() const {
+  const SeriesInfo* best = nullptr;
+  for (const SeriesInfo* s : allSeries()) {
+    if (s->images.empty()) {
+      continue;
+    }
+    if (best == nullptr || s->frameCount() > best->frameCount() ||
+        (s->frameCount() == best->frameCount() && s->series_number < best->series_number)) {
+      best = s;
+    }
+  }
+  return best;
+}
+
+ScanResult scan(const fs::path& path, const ScanOptions& options, ProgressDelegate* progress) {
+  detail::requireDictionary();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    throw InputError(path.string() + ": no such file or folder");
+  }
+  ScanResult result;
+  result.root = path;
+  std::vector<fs::path> files;
+  fs::path dicomdir;
+  if (fs::is_regular_file(path) && path.filename() == "DICOMDIR") {
+    dicomdir = path;
+  } else if (fs::is_directory(path) && fs::is_regular_file(path / "DICOMDIR")) {
+    dicomdir = path / "DICOMDIR";
+  }
+  if (!dicomdir.empty()) {
+    result.from_dicomdir = true;
+    files = filesFromDicomdir(dicomdir, result.warnings);
+  } else if (fs::is_directory(path)) {
+    for (auto it = fs::recursive_directory_iterator(
+             path, fs::directory_options::skip_permission_denied, ec);
+         it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (ec) {
+        result.warnings.push_back(path.string() + ": " + ec.message());
+        break;
+      }
+      if (it->is_regular_file(ec)) {
+        files.push_back(it->path());
+      }
+    }
+    std::sort(files.begin(), files.end());
+  } else {
+    files.push_back(path);
+  }
+  ScanResult listed = scanFiles(files, options, progress);
+  listed.root = path;
+  listed.from_dicomdir = result.from_dicomdir;
+  listed.warnings.insert(listed.warnings.begin(), result.warnings.begin(), result.warnings.end());
+  return listed;
+}
+
+std::vector<fs::path> filesIn(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) {
+      files.push_back(e.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+ScanResult scanFiles(const std::vector<fs::path>& files, const ScanOptions& options,
+                     ProgressDelegate* progress) {
+  detail::requireDictionary();
+  ScanResult result;
+  result.root = files.empty() ? fs::path() : files.front().parent_path();
+  result.files_seen = files.size();
+
+  ProgressScope scope(progress, "Scanning DICOM headers");
+  std::vector<std::optional<ImageHeader>> headers(files.size());
+  std::vector<std::string> errors(files.size());
+  std::atomic<std::size_t> done{0};
+  tbb::task_arena arena(std::max(1, options.threads));
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
+      try {
+        headers[i] = readImageHeader(files[i]);
+      } catch (const InputError& e) {
+        errors[i] = e.what();
+      }
+      const std::size_t n = ++done;
+      if (n % 32 == 0 || n == files.size()) {
+        scope.update(static_cast<double>(n) / static_cast<double>(files.size()));
+      }
+    });
+  });
+
+  std::map<std::string, PatientInfo> patients;
+  std::map<std::string, std::map<std::string, StudyInfo>> studies;
+  std::map<std::string, SeriesInfo> series;
+  std::map<std::string, std::pair<std::string, std::string>> seriesParents;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!errors[i].empty()) {
+      ++result.unreadable;
+      result.warnings.push_back("skipped " + errors[i]);
+      continue;
+    }
+    if (!headers[i]) {
+      ++result.non_dicom_skipped;
+      continue;
+    }
+    ++result.dicom_files;
+    ImageHeader& h = *headers[i];
+    if (h.is_dicomdir) {
+      continue;
+    }
+    const std::string pid = h.patient_id + "|" + h.patient_name;
+    PatientInfo& p = patients[pid];
+    p.patient_id = h.patient_id;
+    p.patient_name = h.patient_name;
+    StudyInfo& st = studies[pid][h.study_uid];
+    st.study_uid = h.study_uid;
+    st.date = h.study_date;
+    st.description = h.study_description;
+    SeriesInfo& se = series[h.series_uid];
+    seriesParents[h.series_uid] = {pid, h.study_uid};
+    if (se.series_uid.empty()) {
+      se.series_uid = h.series_uid;
+      se.modality = h.modality;
+      se.description = h.series_description;
+      se.date = h.study_date;
+      se.series_number = h.series_number;
+      se.study_uid = h.study_uid;
+      se.patient_id = h.patient_id;
+      se.patient_name = h.patient_name;
+      se.frame_of_reference_uid = h.frame_of_reference_uid;
+    }
+    if (!isImageSop(h)) {
+      se.others.push_back(std::move(h));
+    } else if (h.isLocalizer()) {
+      se.localizers.push_back(std::move(h));
+    } else {
+      se.images.push_back(std::move(h));
+    }
+  }
+  for (auto& [uid, se] : series) {
+    groupStacks(se);
+    const auto& [pid, suid] = seriesParents[uid];
+    studies[pid][suid].series.push_back(std::move(se));
+  }
+  for (auto& [pid, p] : patients) {
+    for (auto& [suid, st] : studies[pid]) {
+      std::sort(st.series.begin(), st.series.end(), [](const SeriesInfo& a, const SeriesInfo& b) {
+        return a.series_number < b.series_number;
+      });
+      p.studies.push_back(std::move(st));
+    }
+    result.patients.push_back(std::move(p));
+  }
+  return result;
+}
+
+}  // namespace idv::dicom
