@@ -5,10 +5,11 @@ idv_add_module(core
 
 # Zero-copy adapters, kept as separate targets so modules that need neither toolkit do not
 # pay for their headers.
-add_library(idv_core_itk INTERFACE)
+add_library(idv_core_itk itk/src/ItkImageIo.cpp)
 add_library(idv::core_itk ALIAS idv_core_itk)
-target_include_directories(idv_core_itk INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/itk/include)
-target_link_libraries(idv_core_itk INTERFACE idv_core idv_itk)
+target_include_directories(idv_core_itk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/itk/include)
+target_link_libraries(idv_core_itk PUBLIC idv_core idv_itk)
+idv_target_defaults(idv_core_itk)
 
 add_library(idv_core_vtk INTERFACE)
 add_library(idv::core_vtk ALIAS idv_core_vtk)

@@ -9,5 +9,9 @@ namespace idv::cli {
 void addPhantomCommand(CLI::App& app);
 /// `idv demo [--out DIR] [--seed N]`
 void addDemoCommand(CLI::App& app);
+/// `idv info PATH [--json] [--keep-phi]`
+void addInfoCommand(CLI::App& app);
+/// `idv convert PATH [--series UID] --out FILE [--mask]`
+void addConvertCommand(CLI::App& app);
 
 }  // namespace idv::cli

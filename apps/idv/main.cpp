@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   idv::cli::addPhantomCommand(app);
   idv::cli::addDemoCommand(app);
+  idv::cli::addInfoCommand(app);
+  idv::cli::addConvertCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

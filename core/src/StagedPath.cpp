@@ -21,8 +21,10 @@ StagedPath::StagedPath(fs::path target) : target_(std::move(target)) {
   if (parent.empty()) {
     parent = ".";
   }
-  temp_ = parent / ("." + target_.filename().string() + ".part-" + std::to_string(::getpid()) +
-                    "-" + std::to_string(g_counter++));
+  // Hidden, unique, and ending in the target's own name so tools that pick a format by
+  // extension (ITK's writers: .nii.gz, .nrrd) treat the temporary like the target.
+  temp_ = parent / (".idv-part-" + std::to_string(::getpid()) + "-" + std::to_string(g_counter++) +
+                    "-" + target_.filename().string());
 }
 
 StagedPath::~StagedPath() {

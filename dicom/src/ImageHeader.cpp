@@ -94,6 +94,11 @@ void applyGroups(DcmItem* group, FrameHeader& f) {
     f.slope = ds(*pvt, DCM_RescaleSlope, f.slope);
     f.intercept = ds(*pvt, DCM_RescaleIntercept, f.intercept);
   }
+  for (const DcmTagKey& typeSeq : {DCM_MRImageFrameTypeSequence, DCM_CTImageFrameTypeSequence}) {
+    if (DcmItem* ft = fgItem(group, typeSeq)) {
+      f.frame_type = str(*ft, DCM_FrameType, true);
+    }
+  }
   if (DcmItem* fc = fgItem(group, DCM_FrameContentSequence)) {
     const int t = is(*fc, DCM_TemporalPositionIndex, -1);
     if (t >= 0) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include <dcmtk/dcmdata/dcdicdir.h>
 #include <tbb/parallel_for.h>
@@ -103,22 +104,37 @@ void groupStacks(SeriesInfo& s) {
     groups[layoutKey(s.images[i])].push_back(i);
   }
   for (auto& [key, members] : groups) {
-    s.stacks.push_back(members);
+    // Enhanced objects may hold frames of several types: one stack per type.
+    std::set<std::string> types;
+    for (std::size_t i : members) {
+      for (const FrameHeader& f : s.images[i].frame_headers) {
+        types.insert(f.frame_type);
+      }
+    }
+    if (types.size() <= 1) {
+      s.stacks.push_back({members, ""});
+    } else {
+      for (const std::string& t : types) {
+        s.stacks.push_back({members, t});
+      }
+    }
   }
-  std::stable_sort(s.stacks.begin(), s.stacks.end(),
-                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::stable_sort(s.stacks.begin(), s.stacks.end(), [](const StackSpec& a, const StackSpec& b) {
+    return a.images.size() > b.images.size();
+  });
   // Single images orthogonal to the main stack are scouts: list them apart.
-  if (s.stacks.size() > 1 && s.stacks.front().size() >= 3) {
-    const FrameInfo& main = s.images[s.stacks.front().front()].frame_headers.front().geometry;
+  if (s.stacks.size() > 1 && s.stacks.front().images.size() >= 3) {
+    const FrameInfo& main =
+        s.images[s.stacks.front().images.front()].frame_headers.front().geometry;
     const Vec3 n = normalized(cross(main.row, main.col));
     std::vector<std::size_t> scouts;
     for (std::size_t g = 1; g < s.stacks.size(); ++g) {
-      if (s.stacks[g].size() != 1) {
+      if (s.stacks[g].images.size() != 1) {
         continue;
       }
-      const FrameInfo& f = s.images[s.stacks[g].front()].frame_headers.front().geometry;
+      const FrameInfo& f = s.images[s.stacks[g].images.front()].frame_headers.front().geometry;
       if (std::abs(dot(normalized(cross(f.row, f.col)), n)) < 0.1) {
-        scouts.push_back(s.stacks[g].front());
+        scouts.push_back(s.stacks[g].images.front());
       }
     }
     if (!scouts.empty()) {
@@ -137,8 +153,9 @@ void groupStacks(SeriesInfo& s) {
     }
   }
   if (s.stacks.size() > 1) {
-    s.warnings.push_back("series holds " + std::to_string(s.stacks.size()) +
-                         " image layouts (size, spacing or orientation); they are kept apart");
+    s.warnings.push_back(
+        "series holds " + std::to_string(s.stacks.size()) +
+        " image layouts (size, spacing, orientation or frame type); they are kept apart");
   }
 }
 

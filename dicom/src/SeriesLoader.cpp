@@ -82,10 +82,10 @@ T store(float v) {
 
 class StackLoader {
  public:
-  StackLoader(const SeriesInfo& s, std::vector<std::size_t> imageIdx, const LoadOptions& o,
+  StackLoader(const SeriesInfo& s, const StackSpec& stack, const LoadOptions& o,
               ProgressDelegate* p)
-      : series_(s), options_(o), progress_(p) {
-    for (std::size_t i : imageIdx) {
+      : series_(s), options_(o), progress_(p), frameType_(stack.frame_type) {
+    for (std::size_t i : stack.images) {
       images_.push_back(&s.images[i]);
     }
   }
@@ -119,6 +119,9 @@ class StackLoader {
     std::vector<FrameRef> refs;
     for (std::size_t i = 0; i < images_.size(); ++i) {
       for (unsigned f = 0; f < images_[i]->frame_headers.size(); ++f) {
+        if (!frameType_.empty() && images_[i]->frame_headers[f].frame_type != frameType_) {
+          continue;
+        }
         if (!images_[i]->frame_headers[f].has_geometry) {
           throw InputError(images_[i]->file.string() + ": frame " + std::to_string(f + 1) +
                            " has no ImagePositionPatient / PlanePositionSequence");
@@ -293,6 +296,7 @@ class StackLoader {
   ProgressDelegate* progress_;
   std::vector<const ImageHeader*> images_;
   std::vector<std::string> warnings_;
+  std::string frameType_;
 };
 
 }  // namespace
@@ -317,6 +321,41 @@ WrittenSeries LoadedSeries::reference() const {
   w.sop_instance_uids = sop_instance_uids;
   w.files = source_files;
   return w;
+}
+
+SeriesLayout describeLayout(const SeriesInfo& series, std::size_t stack) {
+  if (stack >= series.stacks.size()) {
+    throw InputError("series " + series.series_uid + " has no image stack " +
+                     std::to_string(stack));
+  }
+  std::vector<FrameInfo> frames;
+  const StackSpec& spec = series.stacks[stack];
+  for (std::size_t i : spec.images) {
+    for (const FrameHeader& f : series.images[i].frame_headers) {
+      if (!spec.frame_type.empty() && f.frame_type != spec.frame_type) {
+        continue;
+      }
+      if (!f.has_geometry) {
+        throw InputError(series.images[i].file.string() + ": no ImagePositionPatient");
+      }
+      frames.push_back(f.geometry);
+    }
+  }
+  const PhaseSplit split = splitPhases(frames);
+  SeriesLayout layout;
+  if (!spec.frame_type.empty()) {
+    layout.warnings.push_back("frames of type " + spec.frame_type + " only");
+  }
+  layout.phase_times_s = split.times_s;
+  layout.phase_key = split.key;
+  for (std::size_t p = 0; p < split.phases.size(); ++p) {
+    SortedStack sorted = sortStack(frames, split.phases[p]);
+    if (p == 0) {
+      layout.geometry = sorted.geometry;
+      layout.warnings.insert(layout.warnings.end(), sorted.warnings.begin(), sorted.warnings.end());
+    }
+  }
+  return layout;
 }
 
 LoadedSeries loadSeries(const SeriesInfo& series, std::size_t stack, const LoadOptions& options,

@@ -19,6 +19,9 @@ struct FrameHeader {
   double slope = 1.0;
   double intercept = 0.0;
   bool has_geometry = false;
+  /// FrameType of enhanced objects (e.g. "ORIGINAL\\PRIMARY\\T1\\M"); frames of different
+  /// types (magnitude, field map) are different images and never stacked together.
+  std::string frame_type;
 };
 
 struct ImageHeader {

@@ -16,6 +16,12 @@
 
 namespace idv::dicom {
 
+/// Images of one layout; for enhanced objects holding several frame types, one stack per type.
+struct StackSpec {
+  std::vector<std::size_t> images;  ///< indices into SeriesInfo::images
+  std::string frame_type;           ///< empty: every frame of the images
+};
+
 struct SeriesInfo {
   std::string series_uid;
   std::string modality;
@@ -29,8 +35,8 @@ struct SeriesInfo {
   std::vector<ImageHeader> images;      ///< image files of the stacks
   std::vector<ImageHeader> localizers;  ///< listed apart, never stacked
   std::vector<ImageHeader> others;      ///< SEG, RTSTRUCT, SR, ...: not images to stack
-  /// Indices into `images`, one group per layout (largest first).
-  std::vector<std::vector<std::size_t>> stacks;
+  /// One stack per layout and frame type (largest first).
+  std::vector<StackSpec> stacks;
   std::vector<std::string> warnings;
 
   [[nodiscard]] std::size_t frameCount() const;

@@ -58,6 +58,16 @@ struct LoadedSeries {
   [[nodiscard]] WrittenSeries reference() const;
 };
 
+/// The grid and phases a stack will load to, from its headers alone (no pixel decoding).
+struct SeriesLayout {
+  Geometry geometry;
+  std::vector<double> phase_times_s;
+  std::string phase_key;
+  std::vector<std::string> warnings;
+};
+/// Throws InputError as loadSeries() would for an unusable layout.
+SeriesLayout describeLayout(const SeriesInfo& series, std::size_t stack = 0);
+
 /// Loads stack `stack` of a series (0 = the largest); all its phases when it holds several.
 LoadedSeries loadSeries(const SeriesInfo& series, std::size_t stack = 0,
                         const LoadOptions& options = {}, ProgressDelegate* progress = nullptr);
