@@ -100,9 +100,9 @@ void applyGroups(DcmItem* group, FrameHeader& f) {
     }
   }
   if (DcmItem* fc = fgItem(group, DCM_FrameContentSequence)) {
-    const int t = is(*fc, DCM_TemporalPositionIndex, -1);
-    if (t >= 0) {
-      f.geometry.temporal_position = t;
+    Uint32 t = 0;  // UL
+    if (fc->findAndGetUint32(DCM_TemporalPositionIndex, t).good()) {
+      f.geometry.temporal_position = static_cast<int>(t);
     }
     const std::string dt = str(*fc, DCM_FrameAcquisitionDateTime);
     if (dt.size() >= 14) {
@@ -236,6 +236,17 @@ std::optional<ImageHeader> readImageHeader(const fs::path& file) {
                      " is not positive");
   }
   h.frames = static_cast<std::uint32_t>(frames);
+  // Implausible sizes are refused here, before anything is allocated per frame.
+  const long double pixelBytes = static_cast<long double>(h.rows) * h.columns * h.frames *
+                                 std::max<std::uint16_t>(h.samples_per_pixel, 1) *
+                                 std::max<std::uint16_t>(h.bits_allocated, 8) / 8.0L;
+  if (h.frames > 1000000 || pixelBytes > 64.0L * 1024 * 1024 * 1024) {
+    throw InputError(
+        file.string() + ": " + std::to_string(h.rows) + " x " + std::to_string(h.columns) + " x " +
+        std::to_string(h.frames) + " frames is not a plausible image (" +
+        std::to_string(static_cast<unsigned long long>(pixelBytes / (1024.0L * 1024 * 1024))) +
+        " GiB of pixels)");
+  }
   // PixelPaddingValue is US or SS by PixelRepresentation; some writers store a signed value
   // as US (LIDC: 63536 for -2000). Read the raw 16 bits and interpret them.
   if (d.findAndGetUint16(DCM_PixelPaddingValue, u).good()) {

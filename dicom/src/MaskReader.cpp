@@ -136,11 +136,21 @@ LoadedMask readSegmentation(const fs::path& file, const Geometry& grid,
     throw InputError(file.string() + ": SegmentationType " + type + " with BitsAllocated " +
                      std::to_string(bits) + " is not supported");
   }
-  c = ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr);
-  if (c.bad() || !ds.canWriteXfer(EXS_LittleEndianExplicit)) {
-    DcmXfer x(ds.getOriginalXfer());
-    throw InputError(file.string() + ": cannot decode SEG pixel data in transfer syntax " +
-                     x.getXferName());
+  // Native syntaxes are decoded on read; encapsulated ones, and syntaxes DCMTK does not know
+  // (e.g. Deflated Image Frame Compression), need a codec.
+  const DcmXfer original(ds.getOriginalXfer());
+  OFString tsUid;
+  ff.getMetaInfo()->findAndGetOFString(DCM_TransferSyntaxUID, tsUid);
+  const bool known = tsUid.empty() || DcmXfer(tsUid.c_str()).getXfer() != EXS_Unknown;
+  if (!known || original.isEncapsulated()) {
+    c = known ? ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr)
+              : EC_CannotChangeRepresentation;
+    if (c.bad() || !ds.canWriteXfer(EXS_LittleEndianExplicit)) {
+      throw InputError(
+          file.string() + ": cannot decode SEG pixel data in transfer syntax " +
+          (known ? std::string(original.getXferName()) : std::string("unknown to DCMTK 3.6.7")) +
+          " (" + tsUid.c_str() + "): DCMTK 3.6.7 cannot decode it for this object");
+    }
   }
   const Uint8* px = nullptr;
   unsigned long bytes = 0;

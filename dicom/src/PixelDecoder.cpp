@@ -79,8 +79,11 @@ DecodedFrames decodeFrames(const ImageHeader& h, float paddingValue) {
   if (!ds.tagExists(DCM_PixelData)) {
     throw InputError(f + ": no PixelData");
   }
-  c = ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr);
-  if (c.bad() || !ds.canWriteXfer(EXS_LittleEndianExplicit)) {
+  // Native syntaxes (implicit/explicit, big endian, deflate) are decoded on read; only
+  // encapsulated ones need a codec.
+  if (DcmXfer(ds.getOriginalXfer()).isEncapsulated() &&
+      (ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr).bad() ||
+       !ds.canWriteXfer(EXS_LittleEndianExplicit))) {
     throw InputError(f + ": cannot decode pixel data in transfer syntax " + h.transfer_syntax_name +
                      " (" + h.transfer_syntax_uid + "): DCMTK 3.6.7 has no decoder for it");
   }

@@ -91,7 +91,7 @@ std::vector<fs::path> filesFromDicomdir(const fs::path& dicomdir,
       }
       files.push_back(p);
     }
-    for (unsigned long i = rec->card(); i > 0; --i) {
+    for (unsigned long i = rec->cardSub(); i > 0; --i) {
       stack.push_back(rec->getSub(i - 1));
     }
   }

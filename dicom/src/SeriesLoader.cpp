@@ -25,8 +25,10 @@ struct FrameRef {
   unsigned frame;
 };
 
-/// Whether every value of the stack fits int16 exactly (integral rescale, stored range).
+/// Whether the stack is stored as int16: integral rescale and a stored range that maps into
+/// int16, or CT with integral rescale (HU are within int16; outliers are clamped and counted).
 bool fitsInt16(const std::vector<const ImageHeader*>& images) {
+  const bool ct = !images.empty() && images.front()->modality == "CT";
   for (const ImageHeader* h : images) {
     if (h->float_pixels || h->bits_stored > 16) {
       return false;
@@ -40,7 +42,7 @@ bool fitsInt16(const std::vector<const ImageHeader*>& images) {
       }
       const double a = lo * f.slope + f.intercept;
       const double b = hi * f.slope + f.intercept;
-      if (std::min(a, b) < -32768.0 || std::max(a, b) > 32767.0) {
+      if (!ct && (std::min(a, b) < -32768.0 || std::max(a, b) > 32767.0)) {
         return false;
       }
     }
@@ -72,11 +74,15 @@ float sampleBilinear(const float* frame, std::int64_t nx, std::int64_t ny, doubl
 }
 
 template <typename T>
-T store(float v) {
+T store(float v, std::atomic<std::size_t>& clamped) {
   if constexpr (std::is_same_v<T, float>) {
     return v;
   } else {
-    return static_cast<T>(std::clamp(std::lround(v), -32768L, 32767L));
+    const long r = std::lround(v);
+    if (r < -32768L || r > 32767L) {
+      ++clamped;
+    }
+    return static_cast<T>(std::clamp(r, -32768L, 32767L));
   }
 }
 
@@ -195,10 +201,15 @@ class StackLoader {
       out.source_files.push_back(h->file.string());
     }
     const float padding = series_.modality == "CT" ? -1024.0f : 0.0f;
+    clamped_ = 0;
     if (asInt16) {
       fill<std::int16_t>(stacks, refs, padding, out.int16_phases);
     } else {
       fill<float>(stacks, refs, padding, out.float_phases);
+    }
+    if (clamped_ > 0) {
+      out.warnings.push_back(std::to_string(clamped_.load()) +
+                             " voxels beyond the int16 range were clamped");
     }
     return out;
   }
@@ -255,7 +266,7 @@ class StackLoader {
         const bool shifted = r.du_a != 0.0 || r.dv_a != 0.0 || r.du_b != 0.0 || r.dv_b != 0.0;
         if (!shifted && r.weight == 0.0) {
           for (std::size_t i = 0; i < perSlice; ++i) {
-            dst[i] = store<T>(a[i]);
+            dst[i] = store<T>(a[i], clamped_);
           }
         } else {
           for (std::int64_t j = 0; j < ny; ++j) {
@@ -268,8 +279,10 @@ class StackLoader {
               const float vb = shifted
                                    ? sampleBilinear(b, nx, ny, ui - r.du_b, vj - r.dv_b, padding)
                                    : b[i + nx * j];
-              dst[static_cast<std::size_t>(i + nx * j)] = store<T>(static_cast<float>(
-                  (1.0 - r.weight) * static_cast<double>(va) + r.weight * static_cast<double>(vb)));
+              dst[static_cast<std::size_t>(i + nx * j)] =
+                  store<T>(static_cast<float>((1.0 - r.weight) * static_cast<double>(va) +
+                                              r.weight * static_cast<double>(vb)),
+                           clamped_);
             }
           }
         }
@@ -297,6 +310,7 @@ class StackLoader {
   std::vector<const ImageHeader*> images_;
   std::vector<std::string> warnings_;
   std::string frameType_;
+  std::atomic<std::size_t> clamped_{0};
 };
 
 }  // namespace
@@ -439,7 +453,10 @@ LoadedSeries loadPhaseSeries(const std::vector<const SeriesInfo*>& phasesIn,
                        std::to_string(phase.phaseCount()) +
                        " phases itself; cannot combine it as one phase");
     }
-    const double t = std::isfinite(items[n].time) ? items[n].time : static_cast<double>(n);
+    // Times from AcquisitionTime when every phase has one, else the phase index.
+    const bool timed = std::all_of(items.begin(), items.end(),
+                                   [](const Item& it) { return std::isfinite(it.time); });
+    const double t = timed ? items[n].time : static_cast<double>(n);
     if (n == 0) {
       out = std::move(phase);
       t0 = t;
@@ -477,8 +494,14 @@ LoadedSeries loadFromScan(const ScanResult& scanned, const fs::path& path, const
                           const LoadOptions& options, ProgressDelegate* progress) {
   const SeriesInfo* s = uid.empty() ? scanned.largestImageSeries() : scanned.findSeries(uid);
   if (s == nullptr) {
-    throw InputError(path.string() +
-                     (uid.empty() ? ": no image series found" : ": no series " + uid));
+    std::string what;
+    for (const SeriesInfo* other : scanned.allSeries()) {
+      what += (what.empty() ? "" : ", ") + other->modality;
+    }
+    throw InputError(
+        path.string() + (uid.empty() ? ": no image series found" : ": no series " + uid) + " (" +
+        std::to_string(scanned.dicom_files) + " DICOM objects" + (what.empty() ? "" : ": " + what) +
+        ")" + (scanned.warnings.empty() ? "" : "; " + scanned.warnings.front()));
   }
   LoadedSeries out = loadSeries(*s, 0, options, progress);
   out.warnings.insert(out.warnings.begin(), scanned.warnings.begin(), scanned.warnings.end());

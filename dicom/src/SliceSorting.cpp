@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -55,6 +56,25 @@ const Key kKeys[] = {
     {"AcquisitionTime", [](const FrameInfo& f) { return f.acquisition_time_s; }},
 };
 
+/// Spacing and orientation checks every stacking rule relies on.
+void validateFrames(const std::vector<FrameInfo>& frames, const std::vector<std::size_t>& subset) {
+  for (std::size_t i : subset) {
+    const FrameInfo& f = frames[i];
+    if (!(f.row_spacing > 0.0) || !(f.col_spacing > 0.0) || !std::isfinite(f.row_spacing) ||
+        !std::isfinite(f.col_spacing)) {
+      throw InputError(f.file + ": PixelSpacing is missing, zero, negative or not finite (" +
+                       mm(f.row_spacing) + "\\" + mm(f.col_spacing) + ")");
+    }
+    const bool finite = std::isfinite(dot(f.row, f.row)) && std::isfinite(dot(f.col, f.col)) &&
+                        std::isfinite(dot(f.position, f.position));
+    if (!finite || std::abs(norm(f.row) - 1.0) > 1e-3 || std::abs(norm(f.col) - 1.0) > 1e-3 ||
+        std::abs(dot(f.row, f.col)) > 1e-3) {
+      throw InputError(f.file + ": ImageOrientationPatient is not two orthonormal unit vectors" +
+                       (finite ? std::string() : std::string(" (or a value is not finite)")));
+    }
+  }
+}
+
 }  // namespace
 
 PhaseSplit splitPhases(const std::vector<FrameInfo>& frames) {
@@ -66,6 +86,7 @@ PhaseSplit splitPhases(const std::vector<FrameInfo>& frames) {
   if (frames.empty()) {
     return split;
   }
+  validateFrames(frames, all);
   const Vec3 n = normalOf(frames.front());
   if (!hasDuplicates(positionSignature(frames, all, n))) {
     split.phases.push_back(all);
@@ -95,19 +116,34 @@ PhaseSplit splitPhases(const std::vector<FrameInfo>& frames) {
       continue;
     }
     split.key = key.name;
-    // Phase times: acquisition time when every frame has one, else trigger time, else index.
-    std::vector<std::pair<double, std::vector<std::size_t>>> phases;
-    for (const auto& [v, members] : groups) {
-      double t = frames[members.front()].acquisition_time_s;
+    // Phase times: the trigger time when it split the phases; otherwise the acquisition time
+    // when every phase has a distinct one, else the trigger time, else the phase index.
+    auto earliest = [&](const std::vector<std::size_t>& members, auto get) {
+      double t = std::numeric_limits<double>::infinity();
       for (std::size_t i : members) {
-        t = std::min(t, frames[i].acquisition_time_s);
+        const double v = get(frames[i]);
+        t = v >= 0.0 ? std::min(t, v) : t;
       }
-      if (!(t >= 0.0)) {
-        t = frames[members.front()].trigger_time_ms >= 0.0
-                ? frames[members.front()].trigger_time_ms / 1000.0
-                : static_cast<double>(phases.size());
-      }
+      return t;
+    };
+    std::vector<double> acq;
+    std::vector<double> trig;
+    for (const auto& [v, members] : groups) {
+      acq.push_back(earliest(members, [](const FrameInfo& f) { return f.acquisition_time_s; }));
+      trig.push_back(
+          earliest(members, [](const FrameInfo& f) { return f.trigger_time_ms / 1000.0; }));
+    }
+    auto usable = [](std::vector<double> t) {
+      std::sort(t.begin(), t.end());
+      return std::isfinite(t.back()) && std::adjacent_find(t.begin(), t.end()) == t.end();
+    };
+    const bool byTrigger = std::string(key.name) == "TriggerTime" || (!usable(acq) && usable(trig));
+    std::vector<std::pair<double, std::vector<std::size_t>>> phases;
+    std::size_t g = 0;
+    for (const auto& [v, members] : groups) {
+      const double t = byTrigger ? trig[g] : usable(acq) ? acq[g] : static_cast<double>(g);
       phases.emplace_back(t, members);
+      ++g;
     }
     std::stable_sort(phases.begin(), phases.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -151,6 +187,7 @@ SortedStack sortStack(const std::vector<FrameInfo>& frames,
                        " (size, spacing or orientation); not stacked together");
     }
   }
+  validateFrames(frames, subset);
   SortedStack out;
   out.order = subset;
   std::stable_sort(out.order.begin(), out.order.end(), [&](std::size_t a, std::size_t b) {

@@ -40,8 +40,8 @@ struct FrameInfo {
   Vec3 position{};
   Vec3 row{1, 0, 0};
   Vec3 col{0, 1, 0};
-  double row_spacing = 1.0;  ///< between rows (along col)
-  double col_spacing = 1.0;  ///< between columns (along row)
+  double row_spacing = 0.0;  ///< between rows (along col); 0 = not given
+  double col_spacing = 0.0;  ///< between columns (along row); 0 = not given
   int rows = 0;
   int columns = 0;
   int temporal_position = -1;
@@ -80,8 +80,9 @@ struct PhaseSplit {
 /// Rule 2. Throws InputError naming the files when positions repeat and no key splits them.
 PhaseSplit splitPhases(const std::vector<FrameInfo>& frames);
 
-/// Rules 3-5 for the frames `subset` of `frames` (all of one phase). Throws InputError for
-/// duplicate positions, fewer than one frame or mismatched layouts.
+/// Rules 3-5 for the frames `subset` of `frames` (all of one phase). Throws InputError naming
+/// the file for duplicate positions, mismatched layouts, missing/zero/NaN spacing, or
+/// orientation vectors that are not orthonormal.
 SortedStack sortStack(const std::vector<FrameInfo>& frames, const std::vector<std::size_t>& subset);
 
 }  // namespace idv::dicom
