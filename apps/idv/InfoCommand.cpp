@@ -15,8 +15,9 @@ struct InfoArgs {
 };
 
 void runInfo(const InfoArgs& a) {
+  // JSON is for programs: no progress lines mixed into it.
   TerminalProgress progress;
-  const dicom::ScanResult scan = dicom::scan(a.path, {}, &progress);
+  const dicom::ScanResult scan = dicom::scan(a.path, {}, a.json ? nullptr : &progress);
   if (a.json) {
     std::cout << dicom::scanToJson(scan, a.keep_phi).dump(2) << "\n";
   } else {

@@ -182,6 +182,10 @@ void writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
   }
   seg->getCommonInstanceReference().addReferences(references);
 
+  std::error_code ec;
+  if (file.has_parent_path()) {
+    fs::create_directories(file.parent_path(), ec);
+  }
   StagedPath staged(file);
   check(seg->saveFile(staged.temp().c_str(), EXS_LittleEndianExplicit),
         file.string() + ": cannot write segmentation");

@@ -1,6 +1,6 @@
 idv_add_gtest(cli_tests LABELS unit
   SOURCES CliTest.cpp ../support/TestSupport.cpp
-  DEPS idv_dicom)
+  DEPS idv_dicom nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests idv)
 idv_add_gtest(cli_default_phantom_tests LABELS "phantom;slow"
   SOURCES DefaultPhantomTest.cpp ../support/TestSupport.cpp

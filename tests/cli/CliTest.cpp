@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "TestSupport.h"
 #include "idv/dicom/Scanner.h"
 #include "idv/dicom/SeriesLoader.h"
@@ -47,6 +49,69 @@ TEST(Cli, PhantomWritesASeriesAndPrintsItsNodules) {
       << out;
   EXPECT_NE(out.find("4 phases"), std::string::npos) << out;
   EXPECT_NE(out.find("effects: motion, noise"), std::string::npos) << out;
+}
+
+TEST(Cli, InfoPrintsTheSeriesTreeAsJsonWithoutPhiUnlessAsked) {
+  test::TempDir dir("cli-info");
+  std::string out;
+  ASSERT_EQ(test::run(cli() + " phantom breast-dce --size 32x32x8 --phases 3 --out " +
+                          (dir / "b").string(),
+                      &out),
+            0)
+      << out;
+  ASSERT_EQ(test::run(cli() + " info " + (dir / "b").string() + " --json 2>/dev/null", &out), 0)
+      << out;
+  const auto j = nlohmann::json::parse(out);
+  ASSERT_EQ(j["series"].size(), 4u);  // 3 phases + SEG
+  const auto& s = j["series"][0];
+  for (const char* key :
+       {"series_uid", "modality", "size", "spacing", "origin", "direction", "warnings"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["modality"], "MR");
+  EXPECT_EQ(s["size"], (nlohmann::json{32, 32, 8}));
+  EXPECT_EQ(j["dce_phase_series"].size(), 1u);
+  EXPECT_EQ(j["dce_phase_series"][0].size(), 3u);
+  EXPECT_EQ(out.find("PHANTOM^BREAST"), std::string::npos);  // no patient name by default
+  ASSERT_EQ(test::run(cli() + " info " + (dir / "b").string() + " --keep-phi 2>/dev/null", &out),
+            0);
+  EXPECT_NE(out.find("PHANTOM^BREAST"), std::string::npos) << out;
+}
+
+TEST(Cli, ConvertWritesHuOrTheMaskAndNothingOnFailure) {
+  test::TempDir dir("cli-convert");
+  std::string out;
+  ASSERT_EQ(
+      test::run(cli() + " phantom thorax --size 64x64x16 --out " + (dir / "t").string(), &out), 0)
+      << out;
+  ASSERT_EQ(test::run(cli() + " convert " + (dir / "t").string() + " --out " +
+                          (dir / "ct.nii.gz").string(),
+                      &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("(HU)"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir / "ct.nii.gz"));
+  ASSERT_EQ(test::run(cli() + " convert " + (dir / "t").string() + " --mask --out " +
+                          (dir / "mask.nrrd").string(),
+                      &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("14 labels"), std::string::npos) << out;
+  // Failures leave no output file behind.
+  EXPECT_NE(test::run(cli() + " convert " + (dir / "t").string() + " --series 9.9.9 --out " +
+                          (dir / "x.nrrd").string(),
+                      &out),
+            0);
+  EXPECT_NE(out.find("no series 9.9.9"), std::string::npos) << out;
+  EXPECT_NE(
+      test::run(cli() + " convert " + (dir / "t").string() + " --out " + (dir / "x.png").string(),
+                &out),
+      0);
+  EXPECT_NE(out.find("unknown output format"), std::string::npos) << out;
+  for (const auto& e : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(e.path().filename().string().find("x."), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".idv-part"), std::string::npos) << e.path();
+  }
 }
 
 TEST(Cli, RefusesToOverwriteAFolderThatHoldsSomething) {

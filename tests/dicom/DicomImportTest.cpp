@@ -180,6 +180,47 @@ TEST(DicomImport, EveryLosslessTransferSyntaxLoadsToIdenticalVoxels) {
   }
 }
 
+TEST(DicomImport, LossyJpegBaselineAndExtendedLoadCloseToTheOriginal) {
+  for (const auto xfer : {EXS_JPEGProcess2_4, EXS_JPEGProcess1}) {
+    test::TempDir dir("jpeg");
+    dicom::SeriesMetadata meta;
+    auto s = test::writeRampSeries(dir / "ct", {32, 32, 3}, {1, 1, 2}, identity3(), meta);
+    if (xfer == EXS_JPEGProcess1) {
+      // Baseline is 8 bits: store the image as 8-bit unsigned first.
+      for (const auto& f : filesIn(dir / "ct")) {
+        test::editFile(f, [](DcmDataset& d) {
+          const Uint16* px = nullptr;
+          d.findAndGetUint16Array(DCM_PixelData, px);
+          std::vector<Uint8> bytes(1024);
+          for (std::size_t i = 0; i < bytes.size(); ++i)
+            bytes[i] = static_cast<Uint8>(px[i] / 16);
+          d.putAndInsertUint16(DCM_BitsAllocated, 8);
+          d.putAndInsertUint16(DCM_BitsStored, 8);
+          d.putAndInsertUint16(DCM_HighBit, 7);
+          d.putAndInsertUint8Array(DCM_PixelData, bytes.data(), 1024);
+          d.putAndInsertString(DCM_RescaleSlope, "16");
+        });
+      }
+    }
+    for (const auto& f : filesIn(dir / "ct")) {
+      test::reencode(f, xfer);
+    }
+    const auto loaded = dicom::loadPath(dir / "ct");
+    double worst = 0.0;
+    double sum = 0.0;
+    const FloatVolume v = loaded.floatCopy();
+    for (std::size_t i = 0; i < v.voxelCount(); ++i) {
+      const double d =
+          std::abs(static_cast<double>(v.data()[i]) - static_cast<double>(s.volume.data()[i]));
+      worst = std::max(worst, d);
+      sum += d;
+    }
+    // Lossy, but close: the ramp's steps are 11-101 HU, quantisation adds up to 16 HU (8 bit).
+    EXPECT_LT(sum / static_cast<double>(v.voxelCount()), 40.0) << DcmXfer(xfer).getXferName();
+    EXPECT_GT(worst, 0.0) << "lossy coding changed nothing?";
+  }
+}
+
 TEST(DicomImport, DicomdirIndexedExportReadsTheFilesItNames) {
   test::TempDir dir("dicomdir");
   const auto s = test::writeRampSeries(dir / "tmp");

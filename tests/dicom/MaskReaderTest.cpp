@@ -57,6 +57,27 @@ TEST(MaskReader, SegReadsBackOntoItsSeriesWithNamesAndColours) {
   EXPECT_EQ(mask.referenced_series_uids, std::vector<std::string>{f.series.written.series_uid});
 }
 
+TEST(MaskReader, ALabelVolumeExportsAsSegReferencingTheLoadedSeries) {
+  test::TempDir dir("seg-export");
+  const auto s = test::writeRampSeries(dir / "ct", {24, 16, 6}, {0.8, 0.8, 2.0});
+  const auto loaded = dicom::loadPath(dir / "ct");
+  LabelVolume nodules(loaded.geometry);
+  nodules.setLabel({1, "nodule 1", {230, 40, 40}});
+  nodules.voxels().at(5, 5, 2) = 1;
+  nodules.voxels().at(6, 5, 2) = 1;
+  nodules.voxels().at(5, 5, 3) = 1;
+  dicom::writeSegmentation(nodules, loaded.reference(), {}, dir / "export" / "nodules.dcm");
+  const auto back =
+      dicom::readSegmentation(dir / "export" / "nodules.dcm", loaded.geometry, loaded.series_uid);
+  EXPECT_TRUE(sameLabels(back.labels, nodules));
+  if (test::haveProgram("dciodvfy")) {
+    std::string out;
+    test::run("dciodvfy " + (dir / "export" / "nodules.dcm").string(), &out);
+    EXPECT_EQ(out.find("\nError"), std::string::npos) << out;
+    EXPECT_NE(out.rfind("Error", 0), 0u) << out;
+  }
+}
+
 TEST(MaskReader, SegFramesStoredOutOfOrderArePlacedByTheirPositions) {
   test::TempDir dir("seg-order");
   const SegFixture f = writeSeg(dir.path());

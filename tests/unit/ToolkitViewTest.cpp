@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "TestSupport.h"
+#include "idv/core/Errors.h"
+#include "idv/core/ItkImageIo.h"
 #include "idv/core/ItkView.h"
 #include "idv/core/VtkView.h"
 
@@ -97,6 +100,30 @@ TEST(ToolkitViews, ItkAndVtkSeeTheSameVoxelAtTheSamePhysicalPoint) {
       }
     }
   }
+}
+
+TEST(VolumeFiles, LabelVolumesRoundTripThroughNrrdNiftiAndMetaImageWithLpsGeometry) {
+  test::TempDir dir("io");
+  LabelVolume labels(
+      Geometry({7, 5, 4}, {0.7, 0.9, 2.0}, {-12.5, 30.0, -200.0}, obliqueDirection()));
+  labels.voxels().at(1, 2, 3) = 4;
+  labels.voxels().at(6, 4, 0) = 65535;
+  for (const char* name : {"m.nrrd", "m.nii.gz", "m.mha"}) {
+    writeVolumeFile(labels.voxels(), dir / name);
+    const LabelVolume back = readLabelFile(dir / name);
+    EXPECT_TRUE(back.geometry().sameGrid(labels.geometry(), 1e-4))
+        << name << ": " << back.geometry().describe();
+    EXPECT_TRUE(std::equal(back.voxels().voxels().begin(), back.voxels().voxels().end(),
+                           labels.voxels().voxels().begin()))
+        << name;
+    EXPECT_EQ(back.labels().size(), 2u) << name;
+  }
+  CtVolume hu = makeRamp();
+  writeVolumeFile(hu, dir / "ct.nrrd");
+  const FloatVolume f = readVolumeFile(dir / "ct.nrrd");
+  EXPECT_EQ(f.at(2, 3, 1), hu.at(2, 3, 1));
+  EXPECT_THROW(writeVolumeFile(hu, dir / "ct.png"), InputError);
+  EXPECT_THROW(readLabelFile(dir / "missing.nrrd"), InputError);
 }
 
 }  // namespace

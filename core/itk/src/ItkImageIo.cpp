@@ -55,6 +55,10 @@ void writeVolumeFile(const Volume<T>& v, const fs::path& file) {
     throw InputError(file.string() +
                      ": unknown volume format (use .nrrd, .nii, .nii.gz, .mha or .mhd)");
   }
+  std::error_code ec;
+  if (file.has_parent_path()) {
+    fs::create_directories(file.parent_path(), ec);
+  }
   StagedPath staged(file);
   // ITK wants a non-const buffer for the view; it only reads it.
   auto image = asItkImage(const_cast<Volume<T>&>(v));
