@@ -1,12 +1,15 @@
 # apps: the idv command-line tool (and, later, the workstation host).
 add_executable(idv
   idv/main.cpp
-  idv/PhantomCommand.cpp
+  idv/ConvertCommand.cpp
   idv/DemoCommand.cpp
   idv/InfoCommand.cpp
-  idv/ConvertCommand.cpp
-  idv/TerminalProgress.cpp
-  idv/Summary.cpp)
-target_link_libraries(idv PRIVATE idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
-target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}")
+  idv/PhantomCommand.cpp
+  idv/RenderCommand.cpp
+  idv/SceneResolver.cpp
+  idv/Summary.cpp
+  idv/TerminalProgress.cpp)
+target_link_libraries(idv PRIVATE idv_importance idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}"
+  IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv)

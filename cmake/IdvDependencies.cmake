@@ -4,7 +4,7 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(DCMTK REQUIRED CONFIG)
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM)
 
 # ITK as an interface target without ITK_USE_FILE's global include directories.

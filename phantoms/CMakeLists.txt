@@ -1,6 +1,7 @@
 # phantoms: synthetic thorax CT and breast DCE-MRI with ground truth, written as DICOM.
 idv_add_module(phantoms
   SOURCES
+    src/AnalyticScenes.cpp
     src/BreastPhantom.cpp
     src/Effects.cpp
     src/Kinetics.cpp

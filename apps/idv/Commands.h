@@ -13,5 +13,7 @@ void addDemoCommand(CLI::App& app);
 void addInfoCommand(CLI::App& app);
 /// `idv convert PATH [--series UID] --out FILE [--mask]`
 void addConvertCommand(CLI::App& app);
+/// `idv render SCENE --out image.png [--stats stats.json] [--orbit N]`
+void addRenderCommand(CLI::App& app);
 
 }  // namespace idv::cli

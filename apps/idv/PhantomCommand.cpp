@@ -1,6 +1,6 @@
 #include <chrono>
+#include <cmath>
 #include <iostream>
-#include <regex>
 
 #include "Commands.h"
 #include "PhantomOptions.h"
@@ -10,13 +10,44 @@
 
 namespace idv::cli {
 
+namespace {
+
+/// Splits "a<sep>b<sep>c" into three numbers; false unless the whole text is exactly that.
+bool splitThree(const std::string& text, char sep, double out[3]) {
+  std::size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = i < 2 ? text.find(sep, pos) : text.size();
+    if (end == std::string::npos || end == pos) {
+      return false;
+    }
+    const std::string part = text.substr(pos, end - pos);
+    if (part.find_first_not_of("0123456789.") != std::string::npos) {
+      return false;
+    }
+    try {
+      std::size_t used = 0;
+      out[i] = std::stod(part, &used);
+      if (used != part.size()) {
+        return false;
+      }
+    } catch (...) {
+      return false;
+    }
+    pos = end + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
 Size3 parseSize(const std::string& text) {
-  static const std::regex re(R"((\d+)x(\d+)x(\d+))");
-  std::smatch m;
-  if (!std::regex_match(text, m, re)) {
+  double v[3];
+  if (!splitThree(text, 'x', v) || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) ||
+      v[2] != std::floor(v[2])) {
     throw InputError("--size '" + text + "': expected NXxNYxNZ, e.g. 512x512x160");
   }
-  const Size3 s{std::stoll(m[1]), std::stoll(m[2]), std::stoll(m[3])};
+  const Size3 s{static_cast<std::int64_t>(v[0]), static_cast<std::int64_t>(v[1]),
+                static_cast<std::int64_t>(v[2])};
   if (s.x < 16 || s.y < 16 || s.z < 4 || s.x > 4096 || s.y > 4096 || s.z > 4096) {
     throw InputError("--size '" + text + "': each side must be 16..4096 (z: 4..4096)");
   }
@@ -24,14 +55,13 @@ Size3 parseSize(const std::string& text) {
 }
 
 Vec3 parseSpacing(const std::string& text) {
-  static const std::regex re(R"(([0-9.]+),([0-9.]+),([0-9.]+))");
-  std::smatch m;
-  if (!std::regex_match(text, m, re)) {
+  double v[3];
+  if (!splitThree(text, ',', v)) {
     throw InputError("--spacing '" + text + "': expected SX,SY,SZ in mm, e.g. 0.7,0.7,2.0");
   }
-  const Vec3 s{std::stod(m[1]), std::stod(m[2]), std::stod(m[3])};
-  for (double v : s) {
-    if (!(v > 0.05 && v < 50.0)) {
+  const Vec3 s{v[0], v[1], v[2]};
+  for (double x : s) {
+    if (!(x > 0.05 && x < 50.0)) {
       throw InputError("--spacing '" + text + "': each value must lie in (0.05, 50) mm");
     }
   }

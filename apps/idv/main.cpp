@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   idv::cli::addDemoCommand(app);
   idv::cli::addInfoCommand(app);
   idv::cli::addConvertCommand(app);
+  idv::cli::addRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

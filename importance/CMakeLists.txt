@@ -1,0 +1,14 @@
+# importance: the importance-driven renderer (scene, plan, ray caster, importance compositing).
+# No Qt; VTK only for PNG files.
+idv_add_module(importance
+  SOURCES
+    src/Camera.cpp
+    src/CutoutBuffer.cpp
+    src/PngIo.cpp
+    src/RenderPlan.cpp
+    src/Renderer.cpp
+    src/Scene.cpp
+    src/SceneJson.cpp
+    src/TransferFunction.cpp
+  PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS TBB::tbb VTK::IOImage VTK::CommonDataModel)

@@ -1,0 +1,34 @@
+// A rendered image: premultiplied RGBA floats, row 0 at the top, plus PNG output through VTK
+// (composited over a background colour, 8 bits per channel).
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <vector>
+
+#include "idv/importance/Compositing.h"
+
+namespace idv::importance {
+
+struct RgbaImage {
+  int width = 0;
+  int height = 0;
+  std::vector<Rgba> pixels;  ///< width * height, x fastest
+
+  RgbaImage() = default;
+  RgbaImage(int w, int h)
+      : width(w), height(h), pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h)) {}
+  Rgba& at(int x, int y) { return pixels[static_cast<std::size_t>(x + width * y)]; }
+  [[nodiscard]] const Rgba& at(int x, int y) const {
+    return pixels[static_cast<std::size_t>(x + width * y)];
+  }
+};
+
+/// Writes `image` over `background` as an 8-bit RGB PNG (atomically); throws InputError.
+void writePng(const RgbaImage& image, const std::filesystem::path& file,
+              std::array<double, 3> background = {0, 0, 0});
+
+/// Reads an 8-bit PNG written by writePng as opaque RGBA (for golden-image tests).
+RgbaImage readPng(const std::filesystem::path& file);
+
+}  // namespace idv::importance

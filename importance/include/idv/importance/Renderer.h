@@ -1,0 +1,56 @@
+// The importance-driven ray caster. Built from a Scene, it makes the scene's RenderPlan and
+// runs only its passes; per-scene data (object map, transfer-function tables, brick grid) are
+// prepared once and reused while only the camera changes. Rays are cast in 16 x 16 tiles over
+// oneTBB, front to back with opacity correction and early termination at 0.99, skipping empty
+// bricks of 8^3 voxels. Values: the volume's units; positions: LPS mm.
+#pragma once
+
+#include <atomic>
+#include <memory>
+
+#include "idv/importance/Image.h"
+#include "idv/importance/RenderPlan.h"
+#include "idv/importance/Scene.h"
+
+namespace idv::importance {
+
+struct RenderOptions {
+  int downsample = 1;  ///< > 1: a coarse preview (progressive refinement)
+  int threads = 2;
+  const std::atomic<bool>* cancel = nullptr;  ///< set to abandon the frame (throws Cancelled)
+  bool skip_empty_space = true;               ///< brick skipping (benchmarks turn it off)
+  bool jitter = true;                         ///< per-pixel first-sample offset (anti-ringing)
+};
+
+/// Per-pixel side results some tests and the visibility pass read.
+struct RenderBuffers {
+  std::vector<float> sparseness;  ///< pixels x objects: S_o of the importance pass (AImC)
+  int objects = 0;
+  std::vector<float> cut_depth;  ///< e_i per pixel (cut-out pass)
+};
+
+class Renderer {
+ public:
+  /// Validates the scene (InputError) and builds its plan.
+  explicit Renderer(Scene scene);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  [[nodiscard]] const RenderPlan& plan() const { return plan_; }
+  [[nodiscard]] const Scene& scene() const { return scene_; }
+
+  /// Renders with `camera` (the scene's camera when null).
+  RgbaImage render(const Camera* camera = nullptr, RenderStats* stats = nullptr,
+                   const RenderOptions& options = {}, RenderBuffers* buffers = nullptr);
+
+ private:
+  struct Prepared;
+  void prepare(RenderStats* stats);
+
+  Scene scene_;
+  RenderPlan plan_;
+  std::unique_ptr<Prepared> prepared_;
+};
+
+}  // namespace idv::importance

@@ -1,0 +1,64 @@
+// A 1D transfer function: piecewise-linear colour (0..1) and opacity over the volume's values
+// (HU for CT), with opacity given for a reference sampling distance (mm). Baked into a lookup
+// table of opacity-corrected, premultiplied samples for one step length before casting.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "idv/importance/Compositing.h"
+
+namespace idv::importance {
+
+struct TfPoint {
+  double value = 0.0;  ///< HU / scanner units
+  double r = 1.0;
+  double g = 1.0;
+  double b = 1.0;
+  double opacity = 0.0;  ///< for reference_mm
+};
+
+class TransferFunction {
+ public:
+  TransferFunction() = default;
+  /// Points are sorted by value; throws InputError for NaN values or opacities outside [0, 1].
+  TransferFunction(std::vector<TfPoint> points, double reference_mm = 1.0);
+
+  /// Constant colour and opacity everywhere.
+  static TransferFunction constant(double r, double g, double b, double opacity,
+                                   double reference_mm = 1.0);
+
+  [[nodiscard]] const std::vector<TfPoint>& points() const { return points_; }
+  [[nodiscard]] double referenceMm() const { return reference_mm_; }
+  /// Colour and (uncorrected) opacity at a value; clamped outside the points.
+  [[nodiscard]] TfPoint evaluate(double value) const;
+  [[nodiscard]] bool transparentEverywhere() const;
+
+ private:
+  std::vector<TfPoint> points_;
+  double reference_mm_ = 1.0;
+};
+
+/// The baked table: `size` entries over [lo, hi], premultiplied and corrected for step_mm, plus
+/// a range-maximum structure over opacity for empty-space skipping.
+class TfTable {
+ public:
+  TfTable() = default;
+  TfTable(const TransferFunction& tf, double lo, double hi, float step_mm, int size = 4096);
+
+  [[nodiscard]] const Rgba& at(float value) const {
+    float x = (value - lo_) * scale_;
+    x = std::clamp(x, 0.0f, static_cast<float>(entries_.size() - 1));
+    return entries_[static_cast<std::size_t>(x + 0.5f)];
+  }
+  /// Largest corrected opacity for values in [a, b].
+  [[nodiscard]] float maxOpacity(float a, float b) const;
+
+ private:
+  float lo_ = 0.0f;
+  float scale_ = 1.0f;
+  std::vector<Rgba> entries_;
+  std::vector<std::vector<float>> sparse_;  // sparse table of opacity maxima
+};
+
+}  // namespace idv::importance

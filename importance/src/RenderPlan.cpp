@@ -1,0 +1,53 @@
+#include "idv/importance/RenderPlan.h"
+
+#include <algorithm>
+
+namespace idv::importance {
+
+bool RenderPlan::has(const std::string& pass) const {
+  return std::find(passes.begin(), passes.end(), pass) != passes.end();
+}
+
+RenderPlan RenderPlan::build(const Scene& scene) {
+  RenderPlan plan;
+  plan.focus = scene.focusObjects();
+  const bool importanceMode = scene.compositing != Compositing::None && !plan.focus.empty();
+  const bool usesStyleLevels =
+      importanceMode &&
+      std::any_of(scene.objects.begin(), scene.objects.end(),
+                  [](const SceneObject& o) { return o.sparseness == Sparseness::Style; });
+  for (const SceneObject& o : scene.objects) {
+    const bool styleNeedsGradient =
+        o.style == Style::Contour || (usesStyleLevels && o.sparse_style == Style::Contour);
+    plan.gradients = plan.gradients || o.shaded || styleNeedsGradient;
+  }
+  const Style first = scene.objects.front().style;
+  plan.two_level = usesStyleLevels ||
+                   std::any_of(scene.objects.begin(), scene.objects.end(),
+                               [&](const SceneObject& o) { return o.style != first; }) ||
+                   first != Style::DVR;
+  plan.footprint_all_objects = importanceMode && (scene.compositing == Compositing::AImCImage ||
+                                                  scene.compositing == Compositing::AImCObject);
+  plan.cut_depth = importanceMode && (scene.compositing == Compositing::MImPCylindrical ||
+                                      scene.compositing == Compositing::MImPConical ||
+                                      scene.compositing == Compositing::AImCObject);
+  const bool halo = scene.effects.halo && !plan.focus.empty();
+  plan.passes.emplace_back("prepare");
+  if (importanceMode || halo) {
+    plan.passes.emplace_back("footprint");
+  }
+  if (plan.cut_depth || halo) {
+    plan.passes.emplace_back("cutout");
+  }
+  if (importanceMode && (scene.compositing == Compositing::AImCImage ||
+                         scene.compositing == Compositing::AImCObject)) {
+    plan.passes.emplace_back("importance");
+  }
+  plan.passes.emplace_back("main_cast");
+  if (halo) {
+    plan.passes.emplace_back("halo");
+  }
+  return plan;
+}
+
+}  // namespace idv::importance

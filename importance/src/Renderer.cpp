@@ -1,0 +1,812 @@
+#include "idv/importance/Renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "idv/core/Errors.h"
+#include "idv/importance/CutoutBuffer.h"
+
+namespace idv::importance {
+
+namespace {
+
+constexpr int kBrick = 8;
+constexpr int kTile = 16;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct VolumeView {
+  const std::int16_t* i16 = nullptr;
+  const float* f32 = nullptr;
+  std::int64_t nx = 0, ny = 0, nz = 0;
+  float lo = 0.0f, hi = 0.0f;
+
+  [[nodiscard]] float voxel(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    i = std::clamp<std::int64_t>(i, 0, nx - 1);
+    j = std::clamp<std::int64_t>(j, 0, ny - 1);
+    k = std::clamp<std::int64_t>(k, 0, nz - 1);
+    const std::size_t o = static_cast<std::size_t>(i + nx * (j + ny * k));
+    return i16 != nullptr ? static_cast<float>(i16[o]) : f32[o];
+  }
+  /// Trilinear interpolation at a continuous index, on the native voxel type.
+  [[nodiscard]] float sample(float x, float y, float z) const {
+    const float fx = std::floor(x);
+    const float fy = std::floor(y);
+    const float fz = std::floor(z);
+    const auto i = static_cast<std::int64_t>(fx);
+    const auto j = static_cast<std::int64_t>(fy);
+    const auto k = static_cast<std::int64_t>(fz);
+    const float u = x - fx;
+    const float v = y - fy;
+    const float w = z - fz;
+    if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz) {
+      const std::size_t o = static_cast<std::size_t>(i + nx * (j + ny * k));
+      const std::size_t sy = static_cast<std::size_t>(nx);
+      const std::size_t sz = static_cast<std::size_t>(nx * ny);
+      auto at = [&](std::size_t q) { return i16 != nullptr ? static_cast<float>(i16[q]) : f32[q]; };
+      const float c00 = at(o) + u * (at(o + 1) - at(o));
+      const float c10 = at(o + sy) + u * (at(o + sy + 1) - at(o + sy));
+      const float c01 = at(o + sz) + u * (at(o + sz + 1) - at(o + sz));
+      const float c11 = at(o + sz + sy) + u * (at(o + sz + sy + 1) - at(o + sz + sy));
+      const float c0 = c00 + v * (c10 - c00);
+      const float c1 = c01 + v * (c11 - c01);
+      return c0 + w * (c1 - c0);
+    }
+    const float c00 = voxel(i, j, k) + u * (voxel(i + 1, j, k) - voxel(i, j, k));
+    const float c10 = voxel(i, j + 1, k) + u * (voxel(i + 1, j + 1, k) - voxel(i, j + 1, k));
+    const float c01 = voxel(i, j, k + 1) + u * (voxel(i + 1, j, k + 1) - voxel(i, j, k + 1));
+    const float c11 =
+        voxel(i, j + 1, k + 1) + u * (voxel(i + 1, j + 1, k + 1) - voxel(i, j + 1, k + 1));
+    const float c0 = c00 + v * (c10 - c00);
+    const float c1 = c01 + v * (c11 - c01);
+    return c0 + w * (c1 - c0);
+  }
+};
+
+/// A fixed per-pixel offset in [0, 1) for the first sample (interleaved sampling): it turns
+/// the rings of a sampling lattice aligned across rays into fine, repeatable noise.
+float pixelJitter(int x, int y) {
+  std::uint32_t h =
+      static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u;
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return static_cast<float>(h & 0xffffu) / 65536.0f;
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Counters {
+  std::uint64_t samples = 0, rays = 0, early = 0, skipped = 0, gradients = 0, cut = 0, segments = 0;
+};
+
+/// The ray in index space: p(t) = o + t d (t in mm), clipped to the volume box.
+struct IndexRay {
+  float ox, oy, oz, dx, dy, dz;
+  float t0, t1;
+  bool hit;
+};
+
+IndexRay toIndexRay(const Geometry& g, const Ray& r) {
+  const Vec3 o = g.lpsToIndex(r.origin);
+  const Vec3 d = g.lpsToIndex(r.origin + r.direction) - o;
+  IndexRay ir{static_cast<float>(o[0]),
+              static_cast<float>(o[1]),
+              static_cast<float>(o[2]),
+              static_cast<float>(d[0]),
+              static_cast<float>(d[1]),
+              static_cast<float>(d[2]),
+              0.0f,
+              kInf,
+              true};
+  const double n[3] = {static_cast<double>(g.size().x), static_cast<double>(g.size().y),
+                       static_cast<double>(g.size().z)};
+  double t0 = -1e30;
+  double t1 = 1e30;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = -0.5;
+    const double hi = n[a] - 0.5;
+    if (std::abs(d[static_cast<std::size_t>(a)]) < 1e-12) {
+      if (o[static_cast<std::size_t>(a)] < lo || o[static_cast<std::size_t>(a)] > hi) {
+        ir.hit = false;
+        return ir;
+      }
+      continue;
+    }
+    double ta = (lo - o[static_cast<std::size_t>(a)]) / d[static_cast<std::size_t>(a)];
+    double tb = (hi - o[static_cast<std::size_t>(a)]) / d[static_cast<std::size_t>(a)];
+    if (ta > tb)
+      std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  t0 = std::max(t0, 0.0);
+  ir.hit = t1 > t0;
+  ir.t0 = static_cast<float>(t0);
+  ir.t1 = static_cast<float>(t1);
+  return ir;
+}
+
+}  // namespace
+
+struct Renderer::Prepared {
+  Volume<std::uint8_t> objects;  // 0 = none, else object index + 1
+  std::vector<VolumeView> views;
+  std::vector<TfTable> tables;
+  std::vector<float> importance;
+  std::vector<bool> focus;
+  std::int64_t bx = 0, by = 0, bz = 0;
+  std::vector<std::uint8_t> brickFlags;  // bit 0: empty, bit 1: holds a visible focus object
+  float step = 0.5f;
+  Mat3 gradientToLps = identity3();  // D * diag(1/s)
+  float gradientScale = 1.0f;        // normalises |grad| for Eq. 3.4
+
+  [[nodiscard]] std::uint8_t brickAt(float x, float y, float z) const {
+    const auto i =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((x + 0.5f) / kBrick), 0, bx - 1);
+    const auto j =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((y + 0.5f) / kBrick), 0, by - 1);
+    const auto k =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
+    return brickFlags[static_cast<std::size_t>(i + bx * (j + by * k))];
+  }
+  [[nodiscard]] int objectAt(float x, float y, float z) const {
+    const Size3& n = objects.size();
+    const auto i = std::clamp<std::int64_t>(std::lround(x), 0, n.x - 1);
+    const auto j = std::clamp<std::int64_t>(std::lround(y), 0, n.y - 1);
+    const auto k = std::clamp<std::int64_t>(std::lround(z), 0, n.z - 1);
+    return static_cast<int>(objects.at(i, j, k)) - 1;
+  }
+};
+
+Renderer::Renderer(Scene scene) : scene_(std::move(scene)) {
+  scene_.validate();
+  plan_ = RenderPlan::build(scene_);
+  if (plan_.footprint_all_objects && scene_.objects.size() > 64) {
+    throw InputError("scene: average importance compositing supports at most 64 objects");
+  }
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::prepare(RenderStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto p = std::make_unique<Prepared>();
+  const Geometry& g = scene_.geometry();
+  const Size3 n = g.size();
+  p->step = static_cast<float>(scene_.sample_distance_mm);
+  for (const VolumeRef& ref : scene_.volumes) {
+    VolumeView v;
+    std::visit(
+        [&](const auto& vol) {
+          using T = typename std::decay_t<decltype(*vol)>::value_type;
+          if constexpr (std::is_same_v<T, std::int16_t>) {
+            v.i16 = vol->data();
+          } else {
+            v.f32 = vol->data();
+          }
+          const auto [lo, hi] = std::minmax_element(vol->voxels().begin(), vol->voxels().end());
+          v.lo = static_cast<float>(*lo);
+          v.hi = static_cast<float>(*hi);
+        },
+        ref);
+    v.nx = n.x;
+    v.ny = n.y;
+    v.nz = n.z;
+    p->views.push_back(v);
+  }
+  const auto focus = scene_.focusObjects();
+  for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
+    const SceneObject& obj = scene_.objects[o];
+    const VolumeView& v = p->views[static_cast<std::size_t>(obj.volume)];
+    p->tables.emplace_back(obj.tf, v.lo, v.hi, p->step);
+    p->importance.push_back(static_cast<float>(obj.importance));
+    p->focus.push_back(std::find(focus.begin(), focus.end(), static_cast<int>(o)) != focus.end());
+  }
+  // Object map: every voxel belongs to the most important object whose source claims it.
+  p->objects = Volume<std::uint8_t>(g, 0);
+  std::vector<std::size_t> order(scene_.objects.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return scene_.objects[a].importance > scene_.objects[b].importance;
+  });
+  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
+    for (std::int64_t j = 0; j < n.y; ++j) {
+      for (std::int64_t i = 0; i < n.x; ++i) {
+        Vec3 lps{};
+        bool haveLps = false;
+        for (std::size_t o : order) {
+          const ObjectSource& s = scene_.objects[o].source;
+          bool claims = false;
+          switch (s.kind) {
+            case ObjectSource::Kind::Everything:
+              claims = true;
+              break;
+            case ObjectSource::Kind::Label:
+              claims = s.label == 0 ? scene_.labels->voxels().at(i, j, k) != 0
+                                    : scene_.labels->voxels().at(i, j, k) == s.label;
+              break;
+            case ObjectSource::Kind::IntensityRange: {
+              const float v =
+                  p->views[static_cast<std::size_t>(scene_.objects[o].volume)].voxel(i, j, k);
+              claims = static_cast<double>(v) >= s.lo && static_cast<double>(v) <= s.hi;
+              break;
+            }
+            default: {
+              if (!haveLps) {
+                lps = g.indexToLps(Index3{i, j, k});
+                haveLps = true;
+              }
+              if (s.kind == ObjectSource::Kind::Sphere) {
+                claims = norm(lps - s.a) <= s.radius_mm;
+              } else if (s.kind == ObjectSource::Kind::Box) {
+                claims = lps[0] >= std::min(s.a[0], s.b[0]) && lps[0] <= std::max(s.a[0], s.b[0]) &&
+                         lps[1] >= std::min(s.a[1], s.b[1]) && lps[1] <= std::max(s.a[1], s.b[1]) &&
+                         lps[2] >= std::min(s.a[2], s.b[2]) && lps[2] <= std::max(s.a[2], s.b[2]);
+              } else {
+                const Vec3 ab = s.b - s.a;
+                const double len2 = dot(ab, ab);
+                const double t = len2 > 0 ? dot(lps - s.a, ab) / len2 : 0.0;
+                claims = t >= 0.0 && t <= 1.0 && norm(lps - (s.a + t * ab)) <= s.radius_mm;
+              }
+            }
+          }
+          if (claims) {
+            p->objects.at(i, j, k) = static_cast<std::uint8_t>(o + 1);
+            break;
+          }
+        }
+      }
+    }
+  });
+  // Brick grid over voxels plus a one-voxel border (trilinear and nearest lookups reach it).
+  p->bx = (n.x + kBrick - 1) / kBrick;
+  p->by = (n.y + kBrick - 1) / kBrick;
+  p->bz = (n.z + kBrick - 1) / kBrick;
+  p->brickFlags.assign(static_cast<std::size_t>(p->bx * p->by * p->bz), 0);
+  const std::size_t nObj = scene_.objects.size();
+  tbb::parallel_for(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
+    std::vector<float> lo(p->views.size());
+    std::vector<float> hi(p->views.size());
+    std::vector<bool> present(nObj);
+    for (std::int64_t jb = 0; jb < p->by; ++jb) {
+      for (std::int64_t ib = 0; ib < p->bx; ++ib) {
+        std::fill(lo.begin(), lo.end(), kInf);
+        std::fill(hi.begin(), hi.end(), -kInf);
+        std::fill(present.begin(), present.end(), false);
+        for (std::int64_t k = std::max<std::int64_t>(0, kb * kBrick - 1);
+             k <= std::min(n.z - 1, kb * kBrick + kBrick); ++k) {
+          for (std::int64_t j = std::max<std::int64_t>(0, jb * kBrick - 1);
+               j <= std::min(n.y - 1, jb * kBrick + kBrick); ++j) {
+            for (std::int64_t i = std::max<std::int64_t>(0, ib * kBrick - 1);
+                 i <= std::min(n.x - 1, ib * kBrick + kBrick); ++i) {
+              const int o = static_cast<int>(p->objects.at(i, j, k)) - 1;
+              if (o >= 0)
+                present[static_cast<std::size_t>(o)] = true;
+              for (std::size_t v = 0; v < p->views.size(); ++v) {
+                const float x = p->views[v].voxel(i, j, k);
+                lo[v] = std::min(lo[v], x);
+                hi[v] = std::max(hi[v], x);
+              }
+            }
+          }
+        }
+        bool empty = true;
+        bool focusHere = false;
+        for (std::size_t o = 0; o < nObj; ++o) {
+          if (!present[o])
+            continue;
+          const auto v = static_cast<std::size_t>(scene_.objects[o].volume);
+          if (p->tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
+            empty = false;
+            focusHere = focusHere || p->focus[o];
+          }
+        }
+        p->brickFlags[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
+            static_cast<std::uint8_t>((empty ? 1 : 0) | (focusHere ? 2 : 0));
+      }
+    }
+  });
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      p->gradientToLps[static_cast<std::size_t>(3 * r + c)] =
+          g.direction()[static_cast<std::size_t>(3 * r + c)] /
+          g.spacing()[static_cast<std::size_t>(c)];
+    }
+  }
+  float range = 1.0f;
+  for (const auto& v : p->views)
+    range = std::max(range, v.hi - v.lo);
+  const double minSpacing = std::min({g.spacing()[0], g.spacing()[1], g.spacing()[2]});
+  p->gradientScale = static_cast<float>(minSpacing / (0.25 * static_cast<double>(range)));
+  prepared_ = std::move(p);
+  if (stats != nullptr) {
+    stats->plan.push_back({"prepare", msSince(t0)});
+  }
+}
+
+namespace {
+
+/// Footprint of the focus (depth of first and last visible hit) and, for AImC, the set of
+/// objects each ray meets with non-zero opacity.
+struct Footprint {
+  FootprintDepth depth;
+  std::vector<std::uint64_t> coverage;
+};
+
+template <typename Fn>
+void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn fn) {
+  const int tx = (w + kTile - 1) / kTile;
+  const int ty = (h + kTile - 1) / kTile;
+  tbb::task_arena arena(std::max(1, threads));
+  arena.execute([&] {
+    tbb::parallel_for(0, tx * ty, [&](int t) {
+      if (cancel != nullptr && cancel->load()) {
+        return;
+      }
+      const int x0 = (t % tx) * kTile;
+      const int y0 = (t / tx) * kTile;
+      fn(x0, y0, std::min(w, x0 + kTile), std::min(h, y0 + kTile));
+    });
+  });
+  if (cancel != nullptr && cancel->load()) {
+    throw Cancelled();
+  }
+}
+
+}  // namespace
+
+RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const RenderOptions& options,
+                           RenderBuffers* buffers) {
+  RenderStats local;
+  RenderStats& st = stats != nullptr ? *stats : local;
+  st = RenderStats{};
+  if (!prepared_) {
+    prepare(&st);
+  } else {
+    st.plan.push_back({"prepare", 0.0});  // cached: only the camera changed
+  }
+  const Prepared& P = *prepared_;
+  Camera camera = cameraIn != nullptr ? *cameraIn : scene_.camera;
+  camera.validate();
+  const int ds = std::max(1, options.downsample);
+  camera.width = std::max(1, camera.width / ds);
+  camera.height = std::max(1, camera.height / ds);
+  const int W = camera.width;
+  const int H = camera.height;
+  const Geometry& g = scene_.geometry();
+  const float step = P.step;
+  const std::size_t nObj = scene_.objects.size();
+  const bool skip = options.skip_empty_space;
+
+  // Brick skipping: advance t past the current brick when it is empty (or holds no focus).
+  auto brickExit = [](const IndexRay& r, float t) {
+    const float p[3] = {r.ox + t * r.dx, r.oy + t * r.dy, r.oz + t * r.dz};
+    const float d[3] = {r.dx, r.dy, r.dz};
+    float te = kInf;
+    for (int a = 0; a < 3; ++a) {
+      const float b = std::floor((p[a] + 0.5f) / kBrick);
+      if (d[a] > 1e-12f) {
+        te = std::min(te, ((b + 1) * kBrick - 0.5f - p[a]) / d[a]);
+      } else if (d[a] < -1e-12f) {
+        te = std::min(te, (b * kBrick - 0.5f - p[a]) / d[a]);
+      }
+    }
+    return t + std::max(te, 0.0f);
+  };
+
+  // ---- footprint -------------------------------------------------------------------------
+  Footprint fp;
+  if (plan_.has("footprint")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    fp.depth.width = W;
+    fp.depth.height = H;
+    fp.depth.last_hit.assign(n, kInf);
+    fp.depth.importance.assign(n, 0.0f);
+    if (plan_.footprint_all_objects || scene_.compositing == Compositing::AImCObject) {
+      fp.coverage.assign(n, 0);
+    }
+    const bool needCoverage = !fp.coverage.empty();
+    forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const IndexRay r = toIndexRay(g, camera.ray(x, y));
+          if (!r.hit)
+            continue;
+          float last = kInf;
+          float imp = 0.0f;
+          std::uint64_t cover = 0;
+          const float jitter = options.jitter ? pixelJitter(x, y) : 0.5f;
+          for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
+            const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
+            if (skip) {
+              const std::uint8_t f = P.brickAt(px, py, pz);
+              if ((f & 1) || (!needCoverage && !(f & 2))) {
+                const float te = brickExit(r, t);
+                t += std::floor((te - t) / step) * step;
+                continue;
+              }
+            }
+            const int o = P.objectAt(px, py, pz);
+            if (o < 0)
+              continue;
+            const auto uo = static_cast<std::size_t>(o);
+            const float v =
+                P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
+            if (P.tables[uo].at(v).a <= 0.0f)
+              continue;
+            if (needCoverage)
+              cover |= (std::uint64_t{1} << uo);
+            if (P.focus[uo]) {
+              last = t;
+              imp = std::max(imp, P.importance[uo]);
+            }
+          }
+          const std::size_t i = static_cast<std::size_t>(x + W * y);
+          fp.depth.last_hit[i] = last;
+          fp.depth.importance[i] = imp;
+          if (needCoverage)
+            fp.coverage[i] = cover;
+        }
+      }
+    });
+    st.plan.push_back({"footprint", msSince(t0)});
+  }
+
+  // ---- cut-out ---------------------------------------------------------------------------
+  CutoutBuffer cut;
+  if (plan_.has("cutout")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool conical = scene_.compositing != Compositing::MImPCylindrical;
+    cut = buildCutout(fp.depth, camera, conical, scene_.effects.cutout_slope);
+    st.plan.push_back({"cutout", msSince(t0)});
+    if (buffers != nullptr)
+      buffers->cut_depth = cut.depth;
+  }
+  const bool cutActive = plan_.cut_depth;
+
+  // ---- importance (levels of sparseness, Eq. 4.1) -----------------------------------------
+  std::vector<float> sparse;
+  if (plan_.has("importance")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    std::vector<float> weight(n * nObj, 0.0f);
+    const bool image = scene_.compositing == Compositing::AImCImage;
+    const double r = std::max(1.0, scene_.effects.footprint_dilation_px);
+    for (std::size_t o = 0; o < nObj; ++o) {
+      std::vector<bool> seed(n);
+      bool any = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        seed[i] = (fp.coverage[i] >> o) & 1u;
+        any = any || seed[i];
+      }
+      if (!any)
+        continue;
+      if (!image) {
+        for (std::size_t i = 0; i < n; ++i)
+          weight[i * nObj + o] = seed[i] ? 1.0f : 0.0f;
+        continue;
+      }
+      // Dilated footprint with a linear fall-off: weights fall smoothly from 1 to 0.
+      const auto nearest = nearestSeed(W, H, seed);
+      for (std::size_t i = 0; i < n; ++i) {
+        const int s = nearest[i];
+        if (s < 0)
+          continue;
+        const double dx = static_cast<double>(static_cast<int>(i) % W - s % W);
+        const double dy = static_cast<double>(static_cast<int>(i) / W - s / W);
+        weight[i * nObj + o] =
+            static_cast<float>(std::clamp(1.0 - std::sqrt(dx * dx + dy * dy) / r, 0.0, 1.0));
+      }
+    }
+    sparse.assign(n * nObj, 1.0f);
+    for (std::size_t i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (std::size_t o = 0; o < nObj; ++o)
+        sum += static_cast<double>(P.importance[o] * weight[i * nObj + o]);
+      if (sum <= 0.0)
+        continue;  // no importance on this ray: every object stays dense (S = 1)
+      for (std::size_t o = 0; o < nObj; ++o) {
+        const float w = weight[i * nObj + o];
+        sparse[i * nObj + o] =
+            w > 0.0f ? static_cast<float>(static_cast<double>(P.importance[o] * w) / sum) : 1.0f;
+      }
+    }
+    st.plan.push_back({"importance", msSince(t0)});
+    if (buffers != nullptr) {
+      buffers->sparseness = sparse;
+      buffers->objects = static_cast<int>(nObj);
+    }
+  }
+
+  // ---- main cast -------------------------------------------------------------------------
+  RgbaImage image(W, H);
+  const auto tMain = std::chrono::steady_clock::now();
+  Vec3 right;
+  Vec3 up;
+  camera.basis(right, up);
+  const Vec3 viewDir = camera.viewDirection();
+  std::atomic<std::uint64_t> aSamples{0}, aRays{0}, aEarly{0}, aSkipped{0}, aGrad{0}, aCut{0},
+      aSeg{0};
+  const bool twoLevel = plan_.two_level;
+  const Compositing mode = plan_.focus.empty() ? Compositing::None : scene_.compositing;
+  forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
+    Counters c;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::size_t pix = static_cast<std::size_t>(x + W * y);
+        const Ray ray = camera.ray(x, y);
+        const IndexRay r = toIndexRay(g, ray);
+        Rgba acc{};
+        ++c.rays;
+        if (!r.hit) {
+          image.pixels[pix] = acc;
+          continue;
+        }
+        const float cutDepth = cutActive ? cut.depth[pix] : -kInf;
+        const float cutImportance = cutActive ? cut.importance[pix] : 0.0f;
+        // Segment state for two-level rendering.
+        int segObj = -1;
+        Style segStyle = Style::DVR;
+        Rgba seg{};
+        float segMax = -kInf, segSumTau = 0.0f, segSumV = 0.0f, segPrev = -kInf, segLocal = -kInf;
+        int segN = 0;
+        bool segDone = false;
+        float segS = 1.0f;
+        auto closeSegment = [&]() {
+          if (segObj < 0)
+            return;
+          const SceneObject& so = scene_.objects[static_cast<std::size_t>(segObj)];
+          Rgba out = seg;
+          auto fromValue = [&](float v, float alpha) {
+            const TfPoint tp = so.tf.evaluate(v);
+            const float a = std::clamp(alpha, 0.0f, 1.0f) * segS;
+            return Rgba{static_cast<float>(tp.r) * a, static_cast<float>(tp.g) * a,
+                        static_cast<float>(tp.b) * a, a};
+          };
+          if (segStyle == Style::MIP && segN > 0) {
+            out = fromValue(segMax, static_cast<float>(so.tf.evaluate(segMax).opacity));
+          } else if (segStyle == Style::LocalMIP && segN > 0) {
+            const float v = segLocal > -kInf ? segLocal : segMax;
+            out = fromValue(v, static_cast<float>(so.tf.evaluate(v).opacity));
+          } else if (segStyle == Style::Summation && segN > 0) {
+            out = fromValue(segSumV / static_cast<float>(segN), 1.0f - std::exp(-segSumTau));
+          }
+          compositeBehind(acc, out);
+          ++c.segments;
+          segObj = -1;
+        };
+        // Samples at t0 + (k + u) step; each stands for [t - step/2, t + step/2] clipped to the
+        // volume, so the first and last carry their true lengths (opacity-corrected below).
+        const float jitter = options.jitter ? pixelJitter(x, y) : 0.5f;
+        float covered = r.t0;  // the samples' intervals tile [t0, t1] exactly
+        for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
+          const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
+          if (skip && (P.brickAt(px, py, pz) & 1)) {
+            if (twoLevel)
+              closeSegment();
+            const float te = brickExit(r, t);
+            t += std::floor((te - t) / step) * step;
+            covered = std::min(t + 0.5f * step, r.t1);  // empty space: nothing to composite
+            ++c.skipped;
+            continue;
+          }
+          ++c.samples;
+          // Each sample stands for the ray from the end of the previous one to half a step
+          // beyond it (clipped to the volume): first and last carry their true lengths.
+          const float intervalEnd = std::min(t + 0.5f * step, r.t1);
+          const float len = intervalEnd - covered;
+          covered = intervalEnd;
+          const int o = P.objectAt(px, py, pz);
+          if (o < 0) {
+            if (twoLevel)
+              closeSegment();
+            continue;
+          }
+          const auto uo = static_cast<std::size_t>(o);
+          const SceneObject& so = scene_.objects[uo];
+          // Level of sparseness of this sample.
+          float S = 1.0f;
+          const bool inFront = t < cutDepth && P.importance[uo] < cutImportance;
+          if (mode == Compositing::MImPCylindrical || mode == Compositing::MImPConical) {
+            if (inFront) {
+              ++c.cut;
+              if (twoLevel)
+                closeSegment();
+              continue;
+            }
+          } else if (mode == Compositing::AImCImage) {
+            S = sparse[pix * nObj + uo];
+          } else if (mode == Compositing::AImCObject) {
+            S = inFront ? sparse[pix * nObj + uo] : 1.0f;
+          }
+          Style style = so.style;
+          if (so.sparseness == Sparseness::Style && mode != Compositing::None) {
+            style = S < 0.5f ? so.sparse_style : so.style;
+            S = 1.0f;
+          }
+          if (so.sparseness == Sparseness::ScreenDoor && S < 1.0f) {
+            const int period =
+                S <= 1e-3f ? 0 : std::max(1, static_cast<int>(std::lround(1.0f / S)));
+            const long i = std::lround(px), j = std::lround(py), k = std::lround(pz);
+            const int on =
+                period == 0 ? 0 : (i % period == 0) + (j % period == 0) + (k % period == 0);
+            if (on < 2) {
+              continue;
+            }
+            S = 1.0f;
+          }
+          if (S <= 0.0f)
+            continue;
+          const VolumeView& vol = P.views[static_cast<std::size_t>(so.volume)];
+          const float v = vol.sample(px, py, pz);
+          Rgba s = P.tables[uo].at(v);
+          if (std::abs(len - step) > 1e-6f * step && s.a > 0.0f) {
+            const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
+            const float f = a2 / s.a;
+            s = {s.r * f, s.g * f, s.b * f, a2};
+          }
+          const bool needsGradient =
+              (so.shaded && (style == Style::DVR || style == Style::Contour) && s.a > 0.0f) ||
+              (style == Style::Contour && s.a > 0.0f);
+          Vec3 normal{0, 0, 0};
+          float gradMag = 0.0f;
+          if (needsGradient) {
+            ++c.gradients;
+            const float gx = vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz);
+            const float gy = vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz);
+            const float gz = vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1);
+            const Vec3 gl =
+                P.gradientToLps * Vec3{0.5 * static_cast<double>(gx), 0.5 * static_cast<double>(gy),
+                                       0.5 * static_cast<double>(gz)};
+            gradMag = static_cast<float>(norm(gl));
+            normal = gradMag > 1e-6f ? (1.0 / static_cast<double>(gradMag)) * gl : Vec3{0, 0, 0};
+            // Just behind a cut-out wall the wall's normal takes over from the gradient.
+            if (cutActive && so.shaded && P.importance[uo] < cutImportance &&
+                cut.distance_px[pix] > 0.0f && std::isfinite(cutDepth) && t >= cutDepth &&
+                static_cast<double>(t) <
+                    static_cast<double>(cutDepth) + scene_.effects.wall_layer_mm) {
+              const Vec3 u = cut.dir_x[pix] * right + (-cut.dir_y[pix]) * up;
+              const Vec3 wall = normalized((1.0 / scene_.effects.cutout_slope) * u + viewDir);
+              const double w = static_cast<double>(t - cutDepth) / scene_.effects.wall_layer_mm;
+              normal = normalized((1.0 - w) * wall + w * normal);
+            }
+          }
+          if (style == Style::Contour) {
+            const float gn = std::min(1.0f, gradMag * P.gradientScale);
+            const float m =
+                static_cast<float>(so.contour_kgc + so.contour_kgs * std::pow(gn, so.contour_kge));
+            const float a2 = std::clamp(s.a * m, 0.0f, 1.0f);
+            const float f = s.a > 0.0f ? a2 / s.a : 0.0f;
+            s = {s.r * f, s.g * f, s.b * f, a2};
+          }
+          if (so.shaded && (style == Style::DVR || style == Style::Contour) && s.a > 0.0f) {
+            const double nl = std::abs(dot(normal, viewDir));
+            if (scene_.effects.tone_shading) {
+              const float k = static_cast<float>(0.5 * (1.0 + nl));
+              const float br = s.r / s.a, bg = s.g / s.a, bb = s.b / s.a;
+              s.r = s.a * (k * (0.3f + 0.5f * br) + (1 - k) * (0.25f * br));
+              s.g = s.a * (k * (0.3f + 0.5f * bg) + (1 - k) * (0.25f * bg));
+              s.b = s.a * (k * (0.5f * bb) + (1 - k) * (0.55f + 0.25f * bb));
+            } else {
+              const float shade = static_cast<float>(0.3 + 0.7 * nl);
+              const float spec = static_cast<float>(0.2 * std::pow(nl, 20.0)) * s.a;
+              s.r = s.r * shade + spec;
+              s.g = s.g * shade + spec;
+              s.b = s.b * shade + spec;
+            }
+          }
+          if (S < 1.0f) {
+            if (so.sparseness == Sparseness::OpacitySaturation && s.a > 0.0f) {
+              const float gray = 0.3f * s.r + 0.59f * s.g + 0.11f * s.b;
+              s.r = gray + S * (s.r - gray);
+              s.g = gray + S * (s.g - gray);
+              s.b = gray + S * (s.b - gray);
+            }
+            s = {s.r * S, s.g * S, s.b * S, s.a * S};
+          }
+          if (!twoLevel) {
+            if (s.a <= 0.0f)
+              continue;
+            compositeBehind(acc, s);
+            if (acc.a >= kEarlyTerminationOpacity) {
+              ++c.early;
+              break;
+            }
+            continue;
+          }
+          // Two-level: a change of object or style closes the segment.
+          if (o != segObj || style != segStyle) {
+            closeSegment();
+            segObj = o;
+            segStyle = style;
+            seg = {};
+            segMax = -kInf;
+            segSumTau = segSumV = 0.0f;
+            segPrev = segLocal = -kInf;
+            segN = 0;
+            segDone = false;
+            segS = S;
+          }
+          ++segN;
+          switch (style) {
+            case Style::DVR:
+            case Style::Contour:
+              if (s.a > 0.0f)
+                compositeBehind(seg, s);
+              break;
+            case Style::MIP:
+              segMax = std::max(segMax, v);
+              break;
+            case Style::Summation:
+              segSumV += v;
+              segSumTau +=
+                  -std::log(std::max(1e-6f, 1.0f - std::min(s.a / std::max(S, 1e-6f), 0.999999f)));
+              break;
+            case Style::LocalMIP:
+              segMax = std::max(segMax, v);
+              if (!segDone && segPrev > -kInf && v < segPrev &&
+                  static_cast<double>(segPrev) >= so.local_mip_threshold) {
+                segLocal = segPrev;
+                segDone = true;
+              }
+              segPrev = v;
+              break;
+          }
+          if (acc.a + (1.0f - acc.a) * seg.a >= kEarlyTerminationOpacity) {
+            closeSegment();
+            ++c.early;
+            break;
+          }
+        }
+        if (twoLevel)
+          closeSegment();
+        image.pixels[pix] = acc;
+      }
+    }
+    aSamples += c.samples;
+    aRays += c.rays;
+    aEarly += c.early;
+    aSkipped += c.skipped;
+    aGrad += c.gradients;
+    aCut += c.cut;
+    aSeg += c.segments;
+  });
+  st.plan.push_back({"main_cast", msSince(tMain)});
+
+  // ---- halo ------------------------------------------------------------------------------
+  if (plan_.has("halo")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const float width = static_cast<float>(scene_.effects.halo_width_px / ds);
+    const auto& hc = scene_.effects.halo_rgb;
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+      const float d = cut.distance_px[i];
+      if (d > 0.0f && d <= width) {
+        const float w = 0.85f * (1.0f - d / width);
+        Rgba& p = image.pixels[i];
+        p = {p.r * (1 - w) + static_cast<float>(hc[0]) * w,
+             p.g * (1 - w) + static_cast<float>(hc[1]) * w,
+             p.b * (1 - w) + static_cast<float>(hc[2]) * w, p.a * (1 - w) + w};
+      }
+    }
+    st.plan.push_back({"halo", msSince(t0)});
+  }
+  st.samples = aSamples;
+  st.rays = aRays;
+  st.rays_terminated_early = aEarly;
+  st.bricks_skipped = aSkipped;
+  st.gradient_evaluations = aGrad;
+  st.samples_cut = aCut;
+  st.segments = aSeg;
+  return image;
+}
+
+}  // namespace idv::importance

@@ -1,0 +1,3 @@
+idv_add_gtest(importance_tests LABELS unit
+  SOURCES CompositingTest.cpp RendererTest.cpp ImportanceCompositingTest.cpp SceneJsonTest.cpp
+  DEPS idv_importance idv_phantoms)

@@ -1,0 +1,229 @@
+// Importance compositing (thesis Ch. 4): MImP cut-aways, the conical cut of Eq. 4.2, and
+// average importance compositing with the levels of sparseness of Eq. 4.1.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "RenderTestScenes.h"
+#include "idv/importance/Renderer.h"
+#include "idv/phantoms/AnalyticScenes.h"
+
+namespace idv::importance {
+namespace {
+
+using namespace test;
+
+/// A focus ball at the origin behind a context slab (in front of it only, along +y view).
+Scene focusBehindSlab(Compositing mode, bool withContext = true) {
+  Scene s;
+  s.volumes.emplace_back(
+      std::shared_ptr<const Volume<float>>(field(48, 48, 48, 1.0, [](const Vec3& p) {
+        const float ball = 1000.0f * sphereCoverage(p, 1.0, {0, 0, 0}, 8.0);
+        const float slab =
+            (p[1] > -20 && p[1] < -12) ? 300.0f : 0.0f;  // between the eye and the ball
+        return std::max(ball, slab);
+      })));
+  ObjectSource slab;
+  slab.kind = ObjectSource::Kind::IntensityRange;
+  slab.lo = 250;
+  slab.hi = 350;
+  s.objects.push_back(object(
+      "slab", slab, 0.2,
+      withContext
+          ? TransferFunction({{0, .7, .7, .7, 0}, {250, .7, .7, .7, .3}, {350, .7, .7, .7, .3}})
+          : TransferFunction::constant(0, 0, 0, 0)));
+  s.objects.push_back(object("ball", sphere({0, 0, 0}, 9.5), 1.0, step(500, 1, 0, 0, 0.3)));
+  s.compositing = mode;
+  s.camera = orthoFront(48, 24.0);
+  s.sample_distance_mm = 0.5;
+  return s;
+}
+
+TEST(MImP, InsideTheFootprintTheImageIsTheFocusAlone) {
+  for (Compositing mode : {Compositing::MImPCylindrical, Compositing::MImPConical}) {
+    Renderer cut(focusBehindSlab(mode));
+    Renderer alone(focusBehindSlab(Compositing::None, false));
+    Renderer dvr(focusBehindSlab(Compositing::None));
+    const RgbaImage a = cut.render();
+    const RgbaImage b = alone.render();
+    const RgbaImage c = dvr.render();
+    int inside = 0;
+    int differsFromDvr = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+      if (b.pixels[i].a > 0.05f) {  // the focus footprint
+        ++inside;
+        ASSERT_NEAR(a.pixels[i].r, b.pixels[i].r, 1e-5f);
+        ASSERT_NEAR(a.pixels[i].a, b.pixels[i].a, 1e-5f);
+        differsFromDvr +=
+            std::abs(c.pixels[i].g - b.pixels[i].g) > 0.05f ? 1 : 0;  // grey slab vs red ball
+      }
+    }
+    EXPECT_GT(inside, 150);
+    EXPECT_GT(differsFromDvr, 100);  // without the cut the slab hides the ball
+  }
+}
+
+TEST(MImP, ConicalCutFollowsEquation42AndItsRadiusGrowsWithTheSlope) {
+  std::vector<double> radiusAt10mm;
+  for (double slope : {0.5, 1.0, 2.0}) {
+    Scene s = focusBehindSlab(Compositing::MImPConical);
+    s.effects.cutout_slope = slope;
+    Renderer r(std::move(s));
+    RenderBuffers buf;
+    r.render(nullptr, nullptr, {}, &buf);
+    const Camera& cam = r.scene().camera;
+    const double px = cam.pixelSizeAt(0);
+    // e_max: the deepest last hit of the footprint (the ball's centre ray).
+    float emax = -1e30f;
+    for (float e : buf.cut_depth)
+      emax = std::isfinite(e) ? std::max(emax, e) : emax;
+    // Radius of the region whose cut reaches 10 mm in front of e_max.
+    int count = 0;
+    for (float e : buf.cut_depth)
+      count += (std::isfinite(e) && e >= emax - 10.0f) ? 1 : 0;
+    radiusAt10mm.push_back(std::sqrt(count / M_PI) * px);
+  }
+  // Eq. 4.2: e = e_max - d / s_c, so at 10 mm above e_max the cut is 10 s_c wider than the
+  // footprint there; doubling the slope doubles that widening (within a pixel or two).
+  EXPECT_NEAR((radiusAt10mm[2] - radiusAt10mm[1]) / (radiusAt10mm[1] - radiusAt10mm[0]), 2.0, 0.35);
+  EXPECT_GT(radiusAt10mm[1] - radiusAt10mm[0], 3.0);
+}
+
+TEST(MImP, TheFocusIsVisibleFrom26ViewpointsOfTheNestedSpheres) {
+  auto a = phantoms::makeNestedSpheres(64);
+  auto labels = std::make_shared<const LabelVolume>(std::move(a.labels));
+  auto values = std::make_shared<const CtVolume>(std::move(a.values));
+  auto scene = [&](Compositing mode) {
+    Scene s;
+    s.volumes.emplace_back(values);
+    s.labels = labels;
+    ObjectSource l;
+    l.kind = ObjectSource::Kind::Label;
+    const double opacities[] = {0.3, 0.3, 0.6};
+    for (std::uint16_t id : {1, 2, 3}) {
+      l.label = id;
+      s.objects.push_back(object("o" + std::to_string(id), l, id == 3 ? 1.0 : 0.1 * id,
+                                 id == 3 ? step(50, 1, 0, 0, opacities[id - 1])
+                                         : step(50, 0.6, 0.6, 1, opacities[id - 1])));
+    }
+    s.compositing = mode;
+    s.sample_distance_mm = 1.0;
+    return s;
+  };
+  Renderer cut(scene(Compositing::MImPConical));
+  Renderer plain(scene(Compositing::None));
+  int visible = 0;
+  int hiddenWithoutCut = 0;
+  int views = 0;
+  for (int x = -1; x <= 1; ++x) {
+    for (int y = -1; y <= 1; ++y) {
+      for (int z = -1; z <= 1; ++z) {
+        if (x == 0 && y == 0 && z == 0)
+          continue;
+        ++views;
+        const Vec3 from{static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)};
+        const Vec3 up = std::abs(normalized(from)[2]) > 0.9 ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
+        const Camera cam = Camera::framing(values->geometry(), from, up, 32, 32);
+        const Rgba c = cut.render(&cam).at(16, 16);
+        const Rgba p = plain.render(&cam).at(16, 16);
+        visible += (c.r > 0.5f && c.r > c.b + 0.3f) ? 1 : 0;
+        hiddenWithoutCut += (p.r > p.b + 0.3f) ? 0 : 1;
+      }
+    }
+  }
+  EXPECT_EQ(views, 26);
+  EXPECT_EQ(visible, 26);
+  EXPECT_EQ(hiddenWithoutCut, 26);  // the shells hide the cube in plain DVR
+}
+
+TEST(AImC, LevelsOfSparsenessPerPixelSumToOne) {
+  Scene s = focusBehindSlab(Compositing::AImCImage);
+  Renderer r(std::move(s));
+  RenderBuffers buf;
+  r.render(nullptr, nullptr, {}, &buf);
+  ASSERT_EQ(buf.objects, 2);
+  int both = 0;
+  for (std::size_t i = 0; i < buf.sparseness.size() / 2; ++i) {
+    const float slab = buf.sparseness[2 * i];
+    const float ball = buf.sparseness[2 * i + 1];
+    if (slab < 1.0f && ball < 1.0f) {  // both cover this pixel
+      ++both;
+      ASSERT_NEAR(slab + ball, 1.0f, 1e-5f);
+    }
+  }
+  EXPECT_GT(both, 150);
+  // Inside the ball's full footprint S_slab = I_slab / (I_slab + I_ball) = 0.2 / 1.2.
+  const std::size_t centre = static_cast<std::size_t>(24 + 48 * 24);
+  EXPECT_NEAR(buf.sparseness[2 * centre], 0.2f / 1.2f, 1e-5f);
+}
+
+TEST(AImC, ObjectSpaceLeavesContextBehindTheFocusIdenticalToDvr) {
+  // Context behind the ball only (the slab moved behind it).
+  auto behind = [](Compositing mode) {
+    Scene s = focusBehindSlab(mode);
+    s.volumes[0] = std::shared_ptr<const Volume<float>>(field(48, 48, 48, 1.0, [](const Vec3& p) {
+      const float ball = 1000.0f * sphereCoverage(p, 1.0, {0, 0, 0}, 8.0);
+      const float slab = (p[1] > 12 && p[1] < 20) ? 300.0f : 0.0f;
+      return std::max(ball, slab);
+    }));
+    return s;
+  };
+  Renderer object(behind(Compositing::AImCObject));
+  Renderer image(behind(Compositing::AImCImage));
+  Renderer dvr(behind(Compositing::None));
+  const RgbaImage o = object.render();
+  const RgbaImage im = image.render();
+  const RgbaImage d = dvr.render();
+  int suppressedByImageSpace = 0;
+  for (std::size_t i = 0; i < d.pixels.size(); ++i) {
+    ASSERT_NEAR(o.pixels[i].a, d.pixels[i].a, 1e-6f) << i;
+    ASSERT_NEAR(o.pixels[i].g, d.pixels[i].g, 1e-6f) << i;
+    suppressedByImageSpace += std::abs(im.pixels[i].a - d.pixels[i].a) > 1e-3f ? 1 : 0;
+  }
+  EXPECT_GT(suppressedByImageSpace, 50);  // image-space AImC also thins the context behind
+}
+
+TEST(AImC, ZeroImportanceSumsAreDefinedNotNan) {
+  // Context of importance 0 alone on a ray: sum I w = 0 there -> S = 1 (no suppression).
+  Scene s = focusBehindSlab(Compositing::AImCImage);
+  s.objects[0].importance = 0.0;
+  Renderer r(std::move(s));
+  RenderBuffers buf;
+  const RgbaImage img = r.render(nullptr, nullptr, {}, &buf);
+  for (float v : buf.sparseness) {
+    ASSERT_TRUE(std::isfinite(v));
+    ASSERT_GE(v, 0.0f);
+    ASSERT_LE(v, 1.0f);
+  }
+  EXPECT_EQ(buf.sparseness[0], 1.0f);  // corner pixel: slab only, importance 0
+  for (const Rgba& p : img.pixels)
+    ASSERT_TRUE(std::isfinite(p.a) && std::isfinite(p.r));
+  // Every importance zero: no focus, plain DVR.
+  Scene z = focusBehindSlab(Compositing::AImCImage);
+  z.objects[0].importance = z.objects[1].importance = 0.0;
+  Renderer zr(std::move(z));
+  EXPECT_EQ(zr.plan().passes, (std::vector<std::string>{"prepare", "main_cast"}));
+}
+
+TEST(Sparseness, SchemesThinTheContextInTheirOwnWay) {
+  double alphaAtCentre[3];
+  int k = 0;
+  for (Sparseness scheme :
+       {Sparseness::Opacity, Sparseness::OpacitySaturation, Sparseness::ScreenDoor}) {
+    Scene s = focusBehindSlab(Compositing::AImCImage);
+    s.objects[0].sparseness = scheme;
+    s.objects[1].tf = step(500, 0, 0, 0, 0.0005);  // nearly invisible, but it has a footprint
+    s.objects[1].importance = 1.0;
+    Renderer r(std::move(s));
+    const RgbaImage img = r.render();
+    alphaAtCentre[k++] = img.at(24, 24).a;
+    // Outside every footprint the context is dense: no ball there, S = 1.
+    EXPECT_GT(img.at(2, 2).a, 0.8f);
+  }
+  EXPECT_LT(alphaAtCentre[0], 0.5);
+  EXPECT_NEAR(alphaAtCentre[0], alphaAtCentre[1], 1e-5);  // same opacity, other colour
+  EXPECT_LT(alphaAtCentre[2], 0.8);
+}
+
+}  // namespace
+}  // namespace idv::importance
