@@ -144,8 +144,9 @@ struct Renderer::Prepared {
   std::int64_t bx = 0, by = 0, bz = 0;
   std::vector<std::uint8_t> brickFlags;  // bit 0: empty, bit 1: holds a visible focus object
   float step = 0.5f;
-  Mat3 gradientToLps = identity3();  // D * diag(1/s)
-  float gradientScale = 1.0f;        // normalises |grad| for Eq. 3.4
+  std::vector<Volume<std::uint8_t>> thinningRank;  // per object (empty unless it thins)
+  Mat3 gradientToLps = identity3();                // D * diag(1/s)
+  float gradientScale = 1.0f;                      // normalises |grad| for Eq. 3.4
 
   [[nodiscard]] std::uint8_t brickAt(float x, float y, float z) const {
     const auto i =
@@ -321,6 +322,45 @@ void Renderer::prepare(RenderStats* stats) {
           g.spacing()[static_cast<std::size_t>(c)];
     }
   }
+  // Volume thinning (Sec. 4.3): rank each voxel of a thinning object by gradient magnitude,
+  // ties broken by curvature (|Laplacian|); a level S keeps the top fraction S.
+  p->thinningRank.resize(nObj);
+  for (std::size_t o = 0; o < nObj; ++o) {
+    if (scene_.objects[o].sparseness != Sparseness::Thinning)
+      continue;
+    const VolumeView& v = p->views[static_cast<std::size_t>(scene_.objects[o].volume)];
+    Volume<float> key(g, -1.0f);
+    std::vector<float> keys;
+    for (std::int64_t k = 0; k < n.z; ++k) {
+      for (std::int64_t j = 0; j < n.y; ++j) {
+        for (std::int64_t i = 0; i < n.x; ++i) {
+          if (static_cast<std::size_t>(p->objects.at(i, j, k)) != o + 1)
+            continue;
+          const float gx = v.voxel(i + 1, j, k) - v.voxel(i - 1, j, k);
+          const float gy = v.voxel(i, j + 1, k) - v.voxel(i, j - 1, k);
+          const float gz = v.voxel(i, j, k + 1) - v.voxel(i, j, k - 1);
+          const float lap = v.voxel(i + 1, j, k) + v.voxel(i - 1, j, k) + v.voxel(i, j + 1, k) +
+                            v.voxel(i, j - 1, k) + v.voxel(i, j, k + 1) + v.voxel(i, j, k - 1) -
+                            6.0f * v.voxel(i, j, k);
+          const float kv = std::sqrt(gx * gx + gy * gy + gz * gz) + 1e-3f * std::abs(lap);
+          key.at(i, j, k) = kv;
+          keys.push_back(kv);
+        }
+      }
+    }
+    std::sort(keys.begin(), keys.end());
+    Volume<std::uint8_t> rank(g, 0);
+    for (std::size_t q = 0; q < key.voxelCount(); ++q) {
+      const float kv = key.data()[q];
+      if (kv < 0.0f || keys.empty())
+        continue;
+      const auto pos =
+          static_cast<double>(std::upper_bound(keys.begin(), keys.end(), kv) - keys.begin());
+      rank.data()[q] = static_cast<std::uint8_t>(
+          std::clamp(std::lround(255.0 * pos / static_cast<double>(keys.size())), 1L, 255L));
+    }
+    p->thinningRank[o] = std::move(rank);
+  }
   float range = 1.0f;
   for (const auto& v : p->views)
     range = std::max(range, v.hi - v.lo);
@@ -404,7 +444,66 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
 
   // ---- footprint -------------------------------------------------------------------------
   Footprint fp;
-  if (plan_.has("footprint")) {
+  const bool brickFootprint =
+      plan_.has("footprint") && scene_.effects.fast_cutout && !plan_.footprint_all_objects;
+  if (brickFootprint) {
+    // Fast approximate footprint (Sec. 4.4): the focus bricks' boxes, projected; their
+    // farthest corner gives the last hit.
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    fp.depth.width = W;
+    fp.depth.height = H;
+    fp.depth.last_hit.assign(n, kInf);
+    fp.depth.importance.assign(n, 0.0f);
+    Vec3 right0;
+    Vec3 up0;
+    camera.basis(right0, up0);
+    const Vec3 view0 = camera.viewDirection();
+    const double h = camera.parallel
+                         ? camera.parallel_scale_mm
+                         : std::tan(0.5 * camera.view_angle_deg * 3.14159265358979323846 / 180.0);
+    const double aspect = static_cast<double>(W) / H;
+    float focusImportance = 0.0f;
+    for (std::size_t o = 0; o < nObj; ++o) {
+      if (P.focus[o])
+        focusImportance = std::max(focusImportance, P.importance[o]);
+    }
+    for (std::int64_t kb = 0; kb < P.bz; ++kb) {
+      for (std::int64_t jb = 0; jb < P.by; ++jb) {
+        for (std::int64_t ib = 0; ib < P.bx; ++ib) {
+          if (!(P.brickFlags[static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb))] & 2))
+            continue;
+          double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30, dmax = -1e30;
+          for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 ijk{static_cast<double>(ib * kBrick) - 0.5 + ((corner & 1) ? kBrick : 0),
+                           static_cast<double>(jb * kBrick) - 0.5 + ((corner & 2) ? kBrick : 0),
+                           static_cast<double>(kb * kBrick) - 0.5 + ((corner & 4) ? kBrick : 0)};
+            const Vec3 rel = g.indexToLps(ijk) - camera.position;
+            const double depth = dot(rel, view0);
+            const double scale = camera.parallel ? 1.0 : 1.0 / std::max(depth, 1e-6);
+            const double px = (dot(rel, right0) * scale / (h * aspect) + 1.0) * 0.5 * W - 0.5;
+            const double py = (1.0 - dot(rel, up0) * scale / h) * 0.5 * H - 0.5;
+            xmin = std::min(xmin, px);
+            xmax = std::max(xmax, px);
+            ymin = std::min(ymin, py);
+            ymax = std::max(ymax, py);
+            dmax = std::max(dmax, camera.parallel ? depth : norm(rel));
+          }
+          for (int y = std::max(0, static_cast<int>(std::ceil(ymin)));
+               y <= std::min(H - 1, static_cast<int>(std::floor(ymax))); ++y) {
+            for (int x = std::max(0, static_cast<int>(std::ceil(xmin)));
+                 x <= std::min(W - 1, static_cast<int>(std::floor(xmax))); ++x) {
+              float& f = fp.depth.last_hit[static_cast<std::size_t>(x + W * y)];
+              f = std::isfinite(f) ? std::max(f, static_cast<float>(dmax))
+                                   : static_cast<float>(dmax);
+              fp.depth.importance[static_cast<std::size_t>(x + W * y)] = focusImportance;
+            }
+          }
+        }
+      }
+    }
+    st.plan.push_back({"footprint", msSince(t0)});
+  } else if (plan_.has("footprint")) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
     fp.depth.width = W;
@@ -467,6 +566,30 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     const auto t0 = std::chrono::steady_clock::now();
     const bool conical = scene_.compositing != Compositing::MImPCylindrical;
     cut = buildCutout(fp.depth, camera, conical, scene_.effects.cutout_slope);
+    if (scene_.effects.fast_cutout) {
+      // Smooth the blocky brick cut (Sec. 4.4) with a 5 x 5 box over the finite depths.
+      std::vector<float> smooth = cut.depth;
+      for (int y = 0; y < H; ++y) {
+        for (int x = 0; x < W; ++x) {
+          if (!std::isfinite(cut.depth[cut.index(x, y)]))
+            continue;
+          float sum = 0.0f;
+          int count = 0;
+          for (int dy = -2; dy <= 2; ++dy) {
+            for (int dx = -2; dx <= 2; ++dx) {
+              const float e =
+                  cut.depth[cut.index(std::clamp(x + dx, 0, W - 1), std::clamp(y + dy, 0, H - 1))];
+              if (std::isfinite(e)) {
+                sum += e;
+                ++count;
+              }
+            }
+          }
+          smooth[cut.index(x, y)] = sum / static_cast<float>(count);
+        }
+      }
+      cut.depth = std::move(smooth);
+    }
     st.plan.push_back({"cutout", msSince(t0)});
     if (buffers != nullptr)
       buffers->cut_depth = cut.depth;
@@ -642,6 +765,16 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             if (on < 2) {
               continue;
             }
+            S = 1.0f;
+          }
+          if (so.sparseness == Sparseness::Thinning && S < 1.0f) {
+            // Keep the voxels whose gradient (then curvature) rank is in the top fraction S.
+            const Size3& n3 = P.objects.size();
+            const auto ri = std::clamp<std::int64_t>(std::lround(px), 0, n3.x - 1);
+            const auto rj = std::clamp<std::int64_t>(std::lround(py), 0, n3.y - 1);
+            const auto rk = std::clamp<std::int64_t>(std::lround(pz), 0, n3.z - 1);
+            if (static_cast<float>(P.thinningRank[uo].at(ri, rj, rk)) < 255.0f * (1.0f - S))
+              continue;
             S = 1.0f;
           }
           if (S <= 0.0f)

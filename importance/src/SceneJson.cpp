@@ -68,7 +68,8 @@ const std::vector<std::pair<const char*, Sparseness>> kSparseness = {
     {"opacity", Sparseness::Opacity},
     {"opacity-saturation", Sparseness::OpacitySaturation},
     {"screen-door", Sparseness::ScreenDoor},
-    {"style", Sparseness::Style}};
+    {"style", Sparseness::Style},
+    {"thinning", Sparseness::Thinning}};
 
 ObjectSource sourceFromJson(const json& j, const std::string& where) {
   ObjectSource s;

@@ -6,3 +6,7 @@ idv_add_gtest(cli_default_phantom_tests LABELS "phantom;slow"
   SOURCES DefaultPhantomTest.cpp ../support/TestSupport.cpp
   DEPS idv_dicom)
 add_dependencies(cli_default_phantom_tests idv)
+idv_add_gtest(render_cli_tests LABELS phantom
+  SOURCES RenderCliTest.cpp ../support/TestSupport.cpp
+  DEPS idv_importance nlohmann_json::nlohmann_json)
+add_dependencies(render_cli_tests idv)

@@ -225,5 +225,43 @@ TEST(Sparseness, SchemesThinTheContextInTheirOwnWay) {
   EXPECT_LT(alphaAtCentre[2], 0.8);
 }
 
+TEST(Sparseness, VolumeThinningKeepsTheStrongestGradientsFirst) {
+  // A context shell with a soft inner gradient: thinning at S keeps about the top S of voxels.
+  Scene s = focusBehindSlab(Compositing::AImCImage);
+  s.objects[0].sparseness = Sparseness::Thinning;
+  s.objects[1].tf = step(500, 0, 0, 0, 0.0005);
+  Renderer thin(s);
+  s.objects[0].sparseness = Sparseness::Opacity;
+  s.compositing = Compositing::None;
+  Renderer dense(s);
+  const float a = thin.render().at(24, 24).a;
+  const float d = dense.render().at(24, 24).a;
+  EXPECT_LT(a, d);     // the context in front of the focus is thinned ...
+  EXPECT_GT(a, 0.0f);  // ... not removed: the strongest gradients (slab faces) remain
+}
+
+TEST(MImP, FastBrickCutOutCoversTheExactFootprint) {
+  Scene exact = focusBehindSlab(Compositing::MImPConical);
+  Scene fast = exact;
+  fast.effects.fast_cutout = true;
+  Renderer re(std::move(exact));
+  Renderer rf(std::move(fast));
+  RenderBuffers be;
+  RenderBuffers bf;
+  re.render(nullptr, nullptr, {}, &be);
+  const RgbaImage img = rf.render(nullptr, nullptr, {}, &bf);
+  int footprint = 0;
+  for (std::size_t i = 0; i < be.cut_depth.size(); ++i) {
+    if (std::isfinite(be.cut_depth[i]) && std::isfinite(bf.cut_depth[i])) {
+      ++footprint;
+    }
+  }
+  int exactPixels = 0;
+  for (float e : be.cut_depth)
+    exactPixels += std::isfinite(e) ? 1 : 0;
+  EXPECT_EQ(footprint, exactPixels);  // the brick boxes enclose the exact cut
+  EXPECT_GT(img.at(24, 24).r, 0.5f);  // and the focus shows through
+}
+
 }  // namespace
 }  // namespace idv::importance

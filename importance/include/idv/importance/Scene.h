@@ -43,6 +43,7 @@ enum class Sparseness {
   OpacitySaturation,  ///< alpha * S and colour desaturated towards grey by S
   ScreenDoor,         ///< keep voxels on a 3D lattice whose density falls with S
   Style,              ///< below S = 0.5 the object's sparse style replaces DVR
+  Thinning,           ///< keep the fraction S of voxels with the strongest gradient, then curvature
 };
 
 struct ObjectSource {

@@ -1,0 +1,96 @@
+// `idv render` on the phantom example scenes: stats JSON, orbit frames, golden images
+// (tolerance as in tests/importance/GoldenImageTest.cpp; IDV_UPDATE_GOLDEN=1 regenerates).
+#include <cstdlib>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "TestSupport.h"
+#include "idv/importance/Image.h"
+
+namespace idv {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kScenes = IDV_SOURCE_DIR "/resources/scenes";
+const fs::path kGolden = IDV_SOURCE_DIR "/tests/golden";
+
+void expectGolden(const std::string& name, const fs::path& actual) {
+  const fs::path golden = kGolden / (name + ".png");
+  if (std::getenv("IDV_UPDATE_GOLDEN") != nullptr) {
+    fs::copy_file(actual, golden, fs::copy_options::overwrite_existing);
+    GTEST_SKIP() << "regenerated " << golden;
+  }
+  ASSERT_TRUE(fs::exists(golden)) << golden;
+  const auto a = importance::readPng(actual);
+  const auto g = importance::readPng(golden);
+  ASSERT_EQ(a.width, g.width);
+  int bad = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const float d =
+        std::max({std::abs(a.pixels[i].r - g.pixels[i].r), std::abs(a.pixels[i].g - g.pixels[i].g),
+                  std::abs(a.pixels[i].b - g.pixels[i].b)});
+    bad += d * 255.0f > 6.0f ? 1 : 0;
+  }
+  EXPECT_LE(bad, static_cast<int>(0.005 * static_cast<double>(a.pixels.size()))) << name;
+}
+
+TEST(RenderCli, ThoraxNodulesSceneWritesImageStatsAndMatchesItsGolden) {
+  test::TempDir dir("render");
+  std::string out;
+  ASSERT_EQ(
+      test::run(std::string(IDV_CLI) + " render " + (kScenes / "thorax-nodules.json").string() +
+                    " --out " + (dir / "t.png").string() + " --stats " + (dir / "t.json").string(),
+                &out),
+      0)
+      << out;
+  std::ifstream in(dir / "t.json");
+  const auto j = nlohmann::json::parse(in);
+  std::vector<std::string> passes;
+  for (const auto& p : j["plan"])
+    passes.push_back(p["pass"]);
+  EXPECT_EQ(passes,
+            (std::vector<std::string>{"prepare", "footprint", "cutout", "main_cast", "halo"}));
+  for (const char* k : {"samples", "rays_terminated_early", "bricks_skipped",
+                        "gradient_evaluations", "samples_cut"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_GT(j["samples_cut"].get<long>(), 0);
+  expectGolden("thorax-nodules", dir / "t.png");
+}
+
+TEST(RenderCli, BreastTumourSceneMatchesItsGoldenAndOrbitWritesFrames) {
+  test::TempDir dir("render");
+  std::string out;
+  ASSERT_EQ(
+      test::run(std::string(IDV_CLI) + " render " + (kScenes / "breast-tumour.json").string() +
+                    " --out " + (dir / "b.png").string(),
+                &out),
+      0)
+      << out;
+  expectGolden("breast-tumour", dir / "b.png");
+  ASSERT_EQ(test::run(std::string(IDV_CLI) + " render " + (kScenes / "body-organ.json").string() +
+                          " --width 64 --height 64 --orbit 3 --out " + (dir / "o.png").string(),
+                      &out),
+            0)
+      << out;
+  for (const char* f : {"o-000.png", "o-001.png", "o-002.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+}
+
+TEST(RenderCli, ABadSceneFailsWithTheFileNamedAndWritesNoImage) {
+  test::TempDir dir("render");
+  std::ofstream(dir / "bad.json")
+      << R"({"volumes": [{"analytic": "nested-spheres"}], "objects": [{"name": "x", "source": {"everything": true}, "style": "cubist", "tf": {"preset": "ct-lung"}}]})";
+  std::string out;
+  EXPECT_NE(test::run(std::string(IDV_CLI) + " render " + (dir / "bad.json").string() + " --out " +
+                          (dir / "x.png").string(),
+                      &out),
+            0);
+  EXPECT_NE(out.find("bad.json: object 'x': unknown style 'cubist'"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+}  // namespace
+}  // namespace idv
