@@ -32,6 +32,10 @@ foreach(dir phantoms importance apps)
   endif()
 endforeach()
 
+if(IDV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(IDV_BUILD_TESTS)
   enable_testing()
   if(EXISTS ${CMAKE_SOURCE_DIR}/tests/CMakeLists.txt)

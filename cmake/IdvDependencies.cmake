@@ -4,6 +4,11 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(DCMTK REQUIRED CONFIG)
+# VTK's rendering modules (benchmarks only) link X11 and GLEW targets its config does not find;
+# imported targets are directory-scoped, so they are found here, before VTK.
+find_package(X11 QUIET)
+find_package(GLEW QUIET)
+find_package(OpenGL QUIET)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM)
 

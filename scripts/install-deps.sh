@@ -9,6 +9,8 @@ PACKAGES=(
   cmake ninja-build ccache g++ clang clang-format clang-tidy pkg-config
   # Qt 6 (Charts' CMake config needs the OpenGL and xkbcommon dev packages)
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev libxkbcommon-dev libgl-dev
+  # VTK rendering (benchmarks against vtkFixedPointVolumeRayCastMapper; Mesa under xvfb)
+  libglew-dev libx11-dev libgl1-mesa-dri
   # imaging toolkits
   libvtk9-dev libinsighttoolkit5-dev libgdcm-tools libdcmtk-dev
   # test, benchmark, threading, json

@@ -19,6 +19,17 @@ constexpr int kBrick = 8;
 constexpr int kTile = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+/// floor() for x > -1 without a libm call (positions in the volume box are >= -0.5).
+inline float floorFast(float x) { return static_cast<float>(static_cast<std::int64_t>(x + 1.0f) - 1); }
+
+/// x^20 by squaring (the specular exponent; std::pow is far slower).
+inline double pow20(double x) {
+  const double x2 = x * x;
+  const double x4 = x2 * x2;
+  const double x8 = x4 * x4;
+  return x8 * x8 * x4;
+}
+
 struct VolumeView {
   const std::int16_t* i16 = nullptr;
   const float* f32 = nullptr;
@@ -33,36 +44,47 @@ struct VolumeView {
     return i16 != nullptr ? static_cast<float>(i16[o]) : f32[o];
   }
   /// Trilinear interpolation at a continuous index, on the native voxel type.
-  [[nodiscard]] float sample(float x, float y, float z) const {
-    const float fx = std::floor(x);
-    const float fy = std::floor(y);
-    const float fz = std::floor(z);
+  /// Trilinear interpolation at a continuous index, on the native voxel type; with `grad`,
+  /// also the analytic gradient of the trilinear interpolant (index units) from the same eight
+  /// voxels, so shading costs no extra lookups.
+  [[nodiscard]] float sample(float x, float y, float z, float* grad = nullptr) const {
+    const float fx = x > -1.0f ? floorFast(x) : std::floor(x);
+    const float fy = y > -1.0f ? floorFast(y) : std::floor(y);
+    const float fz = z > -1.0f ? floorFast(z) : std::floor(z);
     const auto i = static_cast<std::int64_t>(fx);
     const auto j = static_cast<std::int64_t>(fy);
     const auto k = static_cast<std::int64_t>(fz);
     const float u = x - fx;
     const float v = y - fy;
     const float w = z - fz;
+    float c[8];
     if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz) {
       const std::size_t o = static_cast<std::size_t>(i + nx * (j + ny * k));
       const std::size_t sy = static_cast<std::size_t>(nx);
       const std::size_t sz = static_cast<std::size_t>(nx * ny);
-      auto at = [&](std::size_t q) { return i16 != nullptr ? static_cast<float>(i16[q]) : f32[q]; };
-      const float c00 = at(o) + u * (at(o + 1) - at(o));
-      const float c10 = at(o + sy) + u * (at(o + sy + 1) - at(o + sy));
-      const float c01 = at(o + sz) + u * (at(o + sz + 1) - at(o + sz));
-      const float c11 = at(o + sz + sy) + u * (at(o + sz + sy + 1) - at(o + sz + sy));
-      const float c0 = c00 + v * (c10 - c00);
-      const float c1 = c01 + v * (c11 - c01);
-      return c0 + w * (c1 - c0);
+      const std::size_t q[8] = {o, o + 1, o + sy, o + sy + 1, o + sz, o + sz + 1, o + sz + sy, o + sz + sy + 1};
+      if (i16 != nullptr) {
+        for (int n = 0; n < 8; ++n) c[n] = static_cast<float>(i16[q[n]]);
+      } else {
+        for (int n = 0; n < 8; ++n) c[n] = f32[q[n]];
+      }
+    } else {
+      for (int n = 0; n < 8; ++n) c[n] = voxel(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
     }
-    const float c00 = voxel(i, j, k) + u * (voxel(i + 1, j, k) - voxel(i, j, k));
-    const float c10 = voxel(i, j + 1, k) + u * (voxel(i + 1, j + 1, k) - voxel(i, j + 1, k));
-    const float c01 = voxel(i, j, k + 1) + u * (voxel(i + 1, j, k + 1) - voxel(i, j, k + 1));
-    const float c11 =
-        voxel(i, j + 1, k + 1) + u * (voxel(i + 1, j + 1, k + 1) - voxel(i, j + 1, k + 1));
+    const float c00 = c[0] + u * (c[1] - c[0]);
+    const float c10 = c[2] + u * (c[3] - c[2]);
+    const float c01 = c[4] + u * (c[5] - c[4]);
+    const float c11 = c[6] + u * (c[7] - c[6]);
     const float c0 = c00 + v * (c10 - c00);
     const float c1 = c01 + v * (c11 - c01);
+    if (grad != nullptr) {
+      const float dx00 = c[1] - c[0], dx10 = c[3] - c[2], dx01 = c[5] - c[4], dx11 = c[7] - c[6];
+      const float dx0 = dx00 + v * (dx10 - dx00);
+      const float dx1 = dx01 + v * (dx11 - dx01);
+      grad[0] = dx0 + w * (dx1 - dx0);
+      grad[1] = (c10 - c00) + w * ((c11 - c01) - (c10 - c00));
+      grad[2] = c1 - c0;
+    }
     return c0 + w * (c1 - c0);
   }
 };
@@ -142,7 +164,9 @@ struct Renderer::Prepared {
   std::vector<float> importance;
   std::vector<bool> focus;
   std::int64_t bx = 0, by = 0, bz = 0;
-  std::vector<std::uint8_t> brickFlags;  // bit 0: empty, bit 1: holds a visible focus object
+    std::vector<std::uint8_t> brickFlags;   // bit 0: empty, bit 1: holds a visible focus object
+  std::vector<std::uint8_t> brickObject;  // object index + 1 when one object owns the whole brick,
+                                          // 0 when none does, 255 when objects mix
   float step = 0.5f;
   std::vector<Volume<std::uint8_t>> thinningRank;  // per object (empty unless it thins)
   Mat3 gradientToLps = identity3();                // D * diag(1/s)
@@ -156,6 +180,12 @@ struct Renderer::Prepared {
     const auto k =
         std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
     return brickFlags[static_cast<std::size_t>(i + bx * (j + by * k))];
+  }
+    [[nodiscard]] std::size_t brickIndex(float x, float y, float z) const {
+    const auto i = std::clamp<std::int64_t>(static_cast<std::int64_t>((x + 0.5f) / kBrick), 0, bx - 1);
+    const auto j = std::clamp<std::int64_t>(static_cast<std::int64_t>((y + 0.5f) / kBrick), 0, by - 1);
+    const auto k = std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
+    return static_cast<std::size_t>(i + bx * (j + by * k));
   }
   [[nodiscard]] int objectAt(float x, float y, float z) const {
     const Size3& n = objects.size();
@@ -315,6 +345,29 @@ void Renderer::prepare(RenderStats* stats) {
       }
     }
   });
+    // Which object owns each brick (its own voxels: a sample's nearest voxel lies in its brick).
+  p->brickObject.assign(p->brickFlags.size(), 0);
+  tbb::parallel_for(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
+    for (std::int64_t jb = 0; jb < p->by; ++jb) {
+      for (std::int64_t ib = 0; ib < p->bx; ++ib) {
+        int owner = -2;
+        for (std::int64_t k = kb * kBrick; k < std::min(n.z, kb * kBrick + kBrick) && owner != 255; ++k) {
+          for (std::int64_t j = jb * kBrick; j < std::min(n.y, jb * kBrick + kBrick) && owner != 255; ++j) {
+            for (std::int64_t i = ib * kBrick; i < std::min(n.x, ib * kBrick + kBrick); ++i) {
+              const int o = p->objects.at(i, j, k);
+              if (owner == -2) {
+                owner = o;
+              } else if (owner != o) {
+                owner = 255;
+                break;
+              }
+            }
+          }
+        }
+        p->brickObject[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = static_cast<std::uint8_t>(std::max(owner, 0));
+      }
+    }
+  });
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
       p->gradientToLps[static_cast<std::size_t>(3 * r + c)] =
@@ -398,6 +451,95 @@ void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn 
   });
   if (cancel != nullptr && cancel->load()) {
     throw Cancelled();
+  }
+}
+
+}  // namespace
+
+namespace {
+
+/// Plain single-level DVR (the plan's choice when no importance effect, style or sparseness
+/// is active): the same sampling, classification and compositing as the general loop, without
+/// its per-sample mode branches. Templated on the voxel type and on shading.
+template <typename T, bool Shaded, typename PreparedT>
+void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
+                const PreparedT& P, const Vec3& viewDir, bool skip, Rgba& acc, Counters& c) {
+  const std::int64_t nx = vol.nx, ny = vol.ny, nz = vol.nz;
+  const std::size_t sy = static_cast<std::size_t>(nx), sz = static_cast<std::size_t>(nx * ny);
+  float covered = r.t0;
+  std::size_t brick = static_cast<std::size_t>(-1);
+  std::uint8_t flags = 0, owner = 0;
+  for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
+    const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
+    const std::size_t b = P.brickIndex(px, py, pz);
+    if (b != brick) {
+      brick = b;
+      flags = P.brickFlags[b];
+      owner = P.brickObject[b];
+    }
+    if (skip && (flags & 1)) {
+      float te = kInf;
+      const float pp[3] = {px, py, pz};
+      const float dd[3] = {r.dx, r.dy, r.dz};
+      for (int a = 0; a < 3; ++a) {
+        const float bb = std::floor((pp[a] + 0.5f) / kBrick);
+        if (dd[a] > 1e-12f) te = std::min(te, ((bb + 1) * kBrick - 0.5f - pp[a]) / dd[a]);
+        else if (dd[a] < -1e-12f) te = std::min(te, (bb * kBrick - 0.5f - pp[a]) / dd[a]);
+      }
+      t += std::floor(std::max(te, 0.0f) / step) * step;
+      covered = std::min(t + 0.5f * step, r.t1);
+      ++c.skipped;
+      continue;
+    }
+    ++c.samples;
+    const float intervalEnd = std::min(t + 0.5f * step, r.t1);
+    const float len = intervalEnd - covered;
+    covered = intervalEnd;
+    const int o = owner == 255 ? P.objectAt(px, py, pz) : static_cast<int>(owner) - 1;
+    if (o < 0) continue;
+    // Trilinear on the native type (interior fast path).
+    const float fx = floorFast(px), fy = floorFast(py), fz = floorFast(pz);
+    const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy), k = static_cast<std::int64_t>(fz);
+    float v;
+    if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz) {
+      const T* q = data + static_cast<std::size_t>(i + nx * (j + ny * k));
+      const float u = px - fx, w1 = py - fy, w2 = pz - fz;
+      const float c00 = static_cast<float>(q[0]) + u * (static_cast<float>(q[1]) - static_cast<float>(q[0]));
+      const float c10 = static_cast<float>(q[sy]) + u * (static_cast<float>(q[sy + 1]) - static_cast<float>(q[sy]));
+      const float c01 = static_cast<float>(q[sz]) + u * (static_cast<float>(q[sz + 1]) - static_cast<float>(q[sz]));
+      const float c11 = static_cast<float>(q[sz + sy]) + u * (static_cast<float>(q[sz + sy + 1]) - static_cast<float>(q[sz + sy]));
+      const float c0 = c00 + w1 * (c10 - c00);
+      const float c1 = c01 + w1 * (c11 - c01);
+      v = c0 + w2 * (c1 - c0);
+    } else {
+      v = vol.sample(px, py, pz);
+    }
+    Rgba s = P.tables[static_cast<std::size_t>(o)].at(v);
+    if (s.a <= 0.0f) continue;
+    if (std::abs(len - step) > 1e-6f * step) {
+      const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
+      const float f = a2 / s.a;
+      s = {s.r * f, s.g * f, s.b * f, a2};
+    }
+    if constexpr (Shaded) {
+      ++c.gradients;
+      const float gx = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
+      const float gy = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
+      const float gz = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
+      const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(gx), static_cast<double>(gy), static_cast<double>(gz)};
+      const double gm = norm(gl);
+      const double nl = gm > 1e-6 ? std::abs(dot(gl, viewDir)) / gm : 0.0;
+      const float shade = static_cast<float>(0.3 + 0.7 * nl);
+      const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
+      s.r = s.r * shade + spec;
+      s.g = s.g * shade + spec;
+      s.b = s.b * shade + spec;
+    }
+    compositeBehind(acc, s);
+    if (acc.a >= kEarlyTerminationOpacity) {
+      ++c.early;
+      return;
+    }
   }
 }
 
@@ -659,8 +801,16 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   const Vec3 viewDir = camera.viewDirection();
   std::atomic<std::uint64_t> aSamples{0}, aRays{0}, aEarly{0}, aSkipped{0}, aGrad{0}, aCut{0},
       aSeg{0};
-  const bool twoLevel = plan_.two_level;
+    const bool twoLevel = plan_.two_level;
+    const bool fastGradients = scene_.effects.fast_gradients;
   const Compositing mode = plan_.focus.empty() ? Compositing::None : scene_.compositing;
+  // Plain DVR runs the dedicated kernel: one volume, one shading choice, no importance effect.
+  const bool kernelShaded = scene_.objects.front().shaded;
+  bool plainDvr = !twoLevel && mode == Compositing::None && !fastGradients && !scene_.effects.tone_shading;
+  for (const SceneObject& o : scene_.objects) {
+    plainDvr = plainDvr && o.style == Style::DVR && o.volume == scene_.objects.front().volume && o.shaded == kernelShaded;
+  }
+  const VolumeView& kernelVolume = P.views[static_cast<std::size_t>(scene_.objects.front().volume)];
   forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
     Counters c;
     for (int y = y0; y < y1; ++y) {
@@ -670,7 +820,19 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         const IndexRay r = toIndexRay(g, ray);
         Rgba acc{};
         ++c.rays;
-        if (!r.hit) {
+                if (!r.hit) {
+          image.pixels[pix] = acc;
+          continue;
+        }
+        if (plainDvr) {
+          const float jit = options.jitter ? pixelJitter(x, y) : 0.5f;
+          if (kernelVolume.i16 != nullptr) {
+            kernelShaded ? castDvrRay<std::int16_t, true>(r, step, jit, kernelVolume, kernelVolume.i16, P, viewDir, skip, acc, c)
+                         : castDvrRay<std::int16_t, false>(r, step, jit, kernelVolume, kernelVolume.i16, P, viewDir, skip, acc, c);
+          } else {
+            kernelShaded ? castDvrRay<float, true>(r, step, jit, kernelVolume, kernelVolume.f32, P, viewDir, skip, acc, c)
+                         : castDvrRay<float, false>(r, step, jit, kernelVolume, kernelVolume.f32, P, viewDir, skip, acc, c);
+          }
           image.pixels[pix] = acc;
           continue;
         }
@@ -713,9 +875,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         float covered = r.t0;  // the samples' intervals tile [t0, t1] exactly
         for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
           const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
-          if (skip && (P.brickAt(px, py, pz) & 1)) {
-            if (twoLevel)
-              closeSegment();
+                    const std::size_t brick = P.brickIndex(px, py, pz);
+          if (skip && (P.brickFlags[brick] & 1)) {
+            if (twoLevel) closeSegment();
             const float te = brickExit(r, t);
             t += std::floor((te - t) / step) * step;
             covered = std::min(t + 0.5f * step, r.t1);  // empty space: nothing to composite
@@ -727,8 +889,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           // beyond it (clipped to the volume): first and last carry their true lengths.
           const float intervalEnd = std::min(t + 0.5f * step, r.t1);
           const float len = intervalEnd - covered;
-          covered = intervalEnd;
-          const int o = P.objectAt(px, py, pz);
+                    covered = intervalEnd;
+          const std::uint8_t owner = P.brickObject[brick];
+          const int o = owner == 255 ? P.objectAt(px, py, pz) : static_cast<int>(owner) - 1;
           if (o < 0) {
             if (twoLevel)
               closeSegment();
@@ -780,7 +943,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           if (S <= 0.0f)
             continue;
           const VolumeView& vol = P.views[static_cast<std::size_t>(so.volume)];
-          const float v = vol.sample(px, py, pz);
+                    float g3[3] = {0.0f, 0.0f, 0.0f};
+          const bool wantFastGradient = fastGradients && (so.shaded || style == Style::Contour);
+          const float v = vol.sample(px, py, pz, wantFastGradient ? g3 : nullptr);
           Rgba s = P.tables[uo].at(v);
           if (std::abs(len - step) > 1e-6f * step && s.a > 0.0f) {
             const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
@@ -794,12 +959,14 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           float gradMag = 0.0f;
           if (needsGradient) {
             ++c.gradients;
-            const float gx = vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz);
-            const float gy = vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz);
-            const float gz = vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1);
-            const Vec3 gl =
-                P.gradientToLps * Vec3{0.5 * static_cast<double>(gx), 0.5 * static_cast<double>(gy),
-                                       0.5 * static_cast<double>(gz)};
+                        if (!fastGradients) {
+              // Central differences one voxel apart (smooth; six more interpolations).
+              g3[0] = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
+              g3[1] = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
+              g3[2] = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
+            }
+            const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(g3[0]), static_cast<double>(g3[1]),
+                                                   static_cast<double>(g3[2])};
             gradMag = static_cast<float>(norm(gl));
             normal = gradMag > 1e-6f ? (1.0 / static_cast<double>(gradMag)) * gl : Vec3{0, 0, 0};
             // Just behind a cut-out wall the wall's normal takes over from the gradient.
@@ -831,7 +998,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
               s.b = s.a * (k * (0.5f * bb) + (1 - k) * (0.55f + 0.25f * bb));
             } else {
               const float shade = static_cast<float>(0.3 + 0.7 * nl);
-              const float spec = static_cast<float>(0.2 * std::pow(nl, 20.0)) * s.a;
+              const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
               s.r = s.r * shade + spec;
               s.g = s.g * shade + spec;
               s.b = s.b * shade + spec;

@@ -1,0 +1,14 @@
+# Benchmarks: side-by-side comparisons with the peers (VTK, ITK) and the accuracy/time knobs.
+# They run from bench/ scripts, never as timed unit tests.
+if(X11_FOUND AND GLEW_FOUND)
+  find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2 IOImage)
+endif()
+if(X11_FOUND AND GLEW_FOUND AND VTK_FOUND)
+  add_executable(idv_bench_render RenderVsVtk.cpp)
+  target_link_libraries(idv_bench_render PRIVATE idv_importance idv_phantoms idv_dicom idv_core_vtk
+    VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+  target_compile_definitions(idv_bench_render PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
+    IDV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  vtk_module_autoinit(TARGETS idv_bench_render MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+  idv_target_defaults(idv_bench_render)
+endif()

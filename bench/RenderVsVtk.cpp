@@ -1,0 +1,268 @@
+// Our plain DVR against VTK 9.1's vtkFixedPointVolumeRayCastMapper on the same volume, transfer
+// function, camera, sample distance and image size, in one run; plus our importance modes and
+// the preview frame. Medians over repeated frames; ratio = ours / VTK; PSNR between the images.
+// Run under xvfb-run (VTK needs a render window): bench/run-render-bench.sh.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkFixedPointVolumeRayCastMapper.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "idv/core/VtkView.h"
+#include "idv/dicom/SeriesLoader.h"
+#include "idv/importance/Renderer.h"
+#include "idv/importance/SceneJson.h"
+#include "idv/phantoms/ThoraxPhantom.h"
+
+using namespace idv;
+using namespace idv::importance;
+namespace fs = std::filesystem;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double psnr(const RgbaImage& a, const RgbaImage& b) {
+  double se = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double d[3] = {a.pixels[i].r - b.pixels[i].r, a.pixels[i].g - b.pixels[i].g, a.pixels[i].b - b.pixels[i].b};
+    se += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  }
+  const double mse = se / (3.0 * static_cast<double>(a.pixels.size()));
+  return mse <= 0.0 ? 99.0 : 10.0 * std::log10(1.0 / mse);
+}
+
+/// Our image composited over black and quantised to 8 bits, as VTK's window shows it.
+RgbaImage opaque8(const RgbaImage& in) {
+  RgbaImage out = in;
+  for (Rgba& p : out.pixels) {
+    p = {std::round(std::clamp(p.r, 0.0f, 1.0f) * 255.0f) / 255.0f, std::round(std::clamp(p.g, 0.0f, 1.0f) * 255.0f) / 255.0f,
+         std::round(std::clamp(p.b, 0.0f, 1.0f) * 255.0f) / 255.0f, 1.0f};
+  }
+  return out;
+}
+
+struct VtkResult {
+  double ms = 0.0;
+  RgbaImage image;
+};
+
+VtkResult renderVtk(CtVolume& volume, const TransferFunction& tf, const Camera& cam, double step, bool shaded, int frames) {
+  auto data = asVtkImage(volume);
+  vtkNew<vtkColorTransferFunction> colour;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  for (const TfPoint& p : tf.points()) {
+    const double v = std::clamp(p.value, -32768.0, 32767.0);
+    colour->AddRGBPoint(v, p.r, p.g, p.b);
+    opacity->AddPoint(v, p.opacity);
+  }
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(colour);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(tf.referenceMm());
+  property->SetInterpolationTypeToLinear();
+  property->SetShade(shaded ? 1 : 0);
+  property->SetAmbient(0.3);
+  property->SetDiffuse(0.7);
+  property->SetSpecular(0.2);
+  property->SetSpecularPower(20.0);
+  vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
+  mapper->SetInputData(data);
+  mapper->SetSampleDistance(step);
+  mapper->SetInteractiveSampleDistance(step);
+  mapper->SetImageSampleDistance(1.0);
+  mapper->SetMinimumImageSampleDistance(1.0);
+  mapper->SetMaximumImageSampleDistance(1.0);
+  mapper->SetAutoAdjustSampleDistances(0);
+  mapper->SetLockSampleDistanceToInputSpacing(0);
+  mapper->SetNumberOfThreads(2);
+  vtkNew<vtkVolume> actor;
+  actor->SetMapper(mapper);
+  actor->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(actor);
+  renderer->SetBackground(0, 0, 0);
+  vtkCamera* vc = renderer->GetActiveCamera();
+  vc->SetPosition(cam.position.data());
+  vc->SetFocalPoint(cam.focal_point.data());
+  vc->SetViewUp(cam.view_up.data());
+  vc->SetViewAngle(cam.view_angle_deg);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(cam.width, cam.height);
+  window->AddRenderer(renderer);
+  renderer->ResetCameraClippingRange();
+  window->Render();  // warm-up
+  std::vector<double> times;
+  for (int f = 0; f < frames; ++f) {
+    actor->Modified();
+    const auto t0 = std::chrono::steady_clock::now();
+    window->Render();
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkImageData* img = grab->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  VtkResult r;
+  r.ms = median(times);
+  r.image = RgbaImage(dims[0], dims[1]);
+  const auto* px = static_cast<const unsigned char*>(img->GetScalarPointer());
+  for (int y = 0; y < dims[1]; ++y) {
+    for (int x = 0; x < dims[0]; ++x) {
+      const unsigned char* q = px + 3 * (x + dims[0] * (dims[1] - 1 - y));
+      r.image.at(x, y) = {q[0] / 255.0f, q[1] / 255.0f, q[2] / 255.0f, 1.0f};
+    }
+  }
+  return r;
+}
+
+double renderOurs(Renderer& r, const Camera& cam, int frames, RgbaImage* out, RenderOptions options = {}) {
+  RenderStats st;
+  *out = r.render(&cam, &st, options);  // warm-up (prepares the scene once)
+  std::vector<double> times;
+  for (int f = 0; f < frames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    *out = r.render(&cam, &st, options);
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return median(times);
+}
+
+struct Row {
+  std::string name, peer;
+  double ours = 0, peer_ms = 0, psnr = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string csv = "render-vs-vtk.csv";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    if (a == "--csv" && i + 1 < argc) csv = argv[++i];
+  }
+  const int frames = quick ? 2 : 5;
+  const fs::path resources = IDV_RESOURCES_DIR;
+  std::vector<Row> rows;
+
+  struct Case {
+    std::string name;
+    std::shared_ptr<CtVolume> volume;
+    std::shared_ptr<LabelVolume> labels;
+    std::string tf;
+  };
+  std::vector<Case> cases;
+  {
+    phantoms::ThoraxSpec spec;
+    spec.size = quick ? Size3{256, 256, 99} : Size3{512, 512, 198};
+    spec.spacing_mm = quick ? Vec3{1.36, 1.36, 4.0} : Vec3{0.68, 0.68, 2.0};
+    spec.effects = phantoms::EffectSpec::parse("noise");
+    auto p = phantoms::makeThorax(spec);
+    cases.push_back({"thorax phantom " + std::to_string(spec.size.x) + "x" + std::to_string(spec.size.y) + "x" +
+                         std::to_string(spec.size.z) + ", opaque body",
+                     std::make_shared<CtVolume>(std::move(p.hu)), std::make_shared<LabelVolume>(std::move(p.nodules)),
+                     "ct-body"});
+  }
+  const fs::path lidc = fs::path(IDV_SHARED_DATA_DIR) / "lidc-idri-0001";
+  if (!quick && fs::exists(lidc)) {
+    auto l = dicom::loadPath(lidc);
+    cases.push_back({"LIDC-IDRI-0001 512x512x133, lung transfer function",
+                     std::make_shared<CtVolume>(std::move(l.int16_phases.front())), nullptr, "ct-lung"});
+  }
+  const int size = 512;
+  const double step = 0.68;
+  for (Case& c : cases) {
+    const TransferFunction tf = transferFunctionFromJson(nlohmann::json{{"preset", c.tf}}, resources, "bench");
+    const Camera cam = Camera::framing(c.volume->geometry(), {0, -1, 0.15}, {0, 0, 1}, size, size);
+    for (bool shaded : {false, true}) {
+      Scene s;
+      s.volumes.emplace_back(std::shared_ptr<const CtVolume>(c.volume));
+      SceneObject o;
+      o.name = "all";
+      o.tf = tf;
+      o.shaded = shaded;
+      s.objects.push_back(o);
+      s.camera = cam;
+      s.sample_distance_mm = step;
+      Renderer ours(std::move(s));
+      RgbaImage mine;
+      const double oursMs = renderOurs(ours, cam, frames, &mine);
+      const VtkResult vtk = renderVtk(*c.volume, tf, cam, step, shaded, frames);
+      rows.push_back({c.name + (shaded ? ", shaded" : ", unshaded") + ": plain DVR", "vtkFixedPointVolumeRayCastMapper",
+                      oursMs, vtk.ms, psnr(opaque8(mine), vtk.image)});
+      writePng(mine, "bench-ours-" + std::to_string(rows.size()) + ".png");
+      writePng(vtk.image, "bench-vtk-" + std::to_string(rows.size()) + ".png");
+    }
+    if (c.labels) {
+      // Importance modes against our own plain DVR (same frame), and the 256^2 preview.
+      auto labels = std::shared_ptr<const LabelVolume>(c.labels);
+      auto scene = [&](Compositing mode) {
+        Scene s;
+        s.volumes.emplace_back(std::shared_ptr<const CtVolume>(c.volume));
+        s.labels = labels;
+        SceneObject ctx;
+        ctx.name = "chest";
+        ctx.importance = 0.1;
+        ctx.tf = transferFunctionFromJson(nlohmann::json{{"preset", "ct-lung"}}, resources, "bench");
+        SceneObject focus;
+        focus.name = "nodules";
+        focus.source.kind = ObjectSource::Kind::Label;
+        focus.source.label = 0;
+        focus.importance = 1.0;
+        focus.tf = transferFunctionFromJson(nlohmann::json{{"preset", "nodule-red"}}, resources, "bench");
+        s.objects = {ctx, focus};
+        s.compositing = mode;
+        s.camera = cam;
+        s.sample_distance_mm = step;
+        return s;
+      };
+      RgbaImage img;
+      Renderer dvr(scene(Compositing::None));
+      const double base = renderOurs(dvr, cam, frames, &img);
+      for (auto [mode, label] : {std::pair{Compositing::MImPConical, "MImP conical"}, std::pair{Compositing::AImCImage, "AImC image-space"},
+                                 std::pair{Compositing::AImCObject, "AImC object-space"}}) {
+        Renderer r(scene(mode));
+        rows.push_back({c.name + ": " + label, "idv plain DVR", renderOurs(r, cam, frames, &img), base, 0.0});
+      }
+      Renderer preview(scene(Compositing::MImPConical));
+      Camera small = cam;
+      small.width = small.height = 256;
+      rows.push_back({c.name + ": 256x256 preview, MImP conical", "(target 60 ms)", renderOurs(preview, small, frames, &img), 60.0, 0.0});
+    }
+  }
+  std::ofstream out(csv);
+  out << "case,peer,ours_ms,peer_ms,ratio,psnr_db\n";
+  std::printf("%-78s %9s %9s %7s %7s\n", "case", "ours ms", "peer ms", "ratio", "PSNR");
+  for (const Row& r : rows) {
+    out << '"' << r.name << "\",\"" << r.peer << "\"," << r.ours << ',' << r.peer_ms << ',' << r.ours / r.peer_ms << ',' << r.psnr << "\n";
+    std::printf("%-78s %9.1f %9.1f %7.2f %7.1f\n", r.name.c_str(), r.ours, r.peer_ms, r.ours / r.peer_ms, r.psnr);
+  }
+  std::cout << "wrote " << csv << "\n";
+  return 0;
+}
