@@ -20,7 +20,9 @@ constexpr int kTile = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 /// floor() for x > -1 without a libm call (positions in the volume box are >= -0.5).
-inline float floorFast(float x) { return static_cast<float>(static_cast<std::int64_t>(x + 1.0f) - 1); }
+inline float floorFast(float x) {
+  return static_cast<float>(static_cast<std::int64_t>(x + 1.0f) - 1);
+}
 
 /// x^20 by squaring (the specular exponent; std::pow is far slower).
 inline double pow20(double x) {
@@ -62,14 +64,18 @@ struct VolumeView {
       const std::size_t o = static_cast<std::size_t>(i + nx * (j + ny * k));
       const std::size_t sy = static_cast<std::size_t>(nx);
       const std::size_t sz = static_cast<std::size_t>(nx * ny);
-      const std::size_t q[8] = {o, o + 1, o + sy, o + sy + 1, o + sz, o + sz + 1, o + sz + sy, o + sz + sy + 1};
+      const std::size_t q[8] = {o,      o + 1,      o + sy,      o + sy + 1,
+                                o + sz, o + sz + 1, o + sz + sy, o + sz + sy + 1};
       if (i16 != nullptr) {
-        for (int n = 0; n < 8; ++n) c[n] = static_cast<float>(i16[q[n]]);
+        for (int n = 0; n < 8; ++n)
+          c[n] = static_cast<float>(i16[q[n]]);
       } else {
-        for (int n = 0; n < 8; ++n) c[n] = f32[q[n]];
+        for (int n = 0; n < 8; ++n)
+          c[n] = f32[q[n]];
       }
     } else {
-      for (int n = 0; n < 8; ++n) c[n] = voxel(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+      for (int n = 0; n < 8; ++n)
+        c[n] = voxel(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
     }
     const float c00 = c[0] + u * (c[1] - c[0]);
     const float c10 = c[2] + u * (c[3] - c[2]);
@@ -164,7 +170,8 @@ struct Renderer::Prepared {
   std::vector<float> importance;
   std::vector<bool> focus;
   std::int64_t bx = 0, by = 0, bz = 0;
-    std::vector<std::uint8_t> brickFlags;   // bit 0: empty, bit 1: holds a visible focus object
+  std::vector<std::uint8_t> brickFlags;     // bit 0: empty, bit 1: holds a visible focus object
+  std::vector<std::uint64_t> brickVisible;  // objects (first 64) with non-zero opacity in the brick
   std::vector<std::uint8_t> brickObject;  // object index + 1 when one object owns the whole brick,
                                           // 0 when none does, 255 when objects mix
   float step = 0.5f;
@@ -181,10 +188,13 @@ struct Renderer::Prepared {
         std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
     return brickFlags[static_cast<std::size_t>(i + bx * (j + by * k))];
   }
-    [[nodiscard]] std::size_t brickIndex(float x, float y, float z) const {
-    const auto i = std::clamp<std::int64_t>(static_cast<std::int64_t>((x + 0.5f) / kBrick), 0, bx - 1);
-    const auto j = std::clamp<std::int64_t>(static_cast<std::int64_t>((y + 0.5f) / kBrick), 0, by - 1);
-    const auto k = std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
+  [[nodiscard]] std::size_t brickIndex(float x, float y, float z) const {
+    const auto i =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((x + 0.5f) / kBrick), 0, bx - 1);
+    const auto j =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((y + 0.5f) / kBrick), 0, by - 1);
+    const auto k =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
     return static_cast<std::size_t>(i + bx * (j + by * k));
   }
   [[nodiscard]] int objectAt(float x, float y, float z) const {
@@ -302,6 +312,7 @@ void Renderer::prepare(RenderStats* stats) {
   p->by = (n.y + kBrick - 1) / kBrick;
   p->bz = (n.z + kBrick - 1) / kBrick;
   p->brickFlags.assign(static_cast<std::size_t>(p->bx * p->by * p->bz), 0);
+  p->brickVisible.assign(p->brickFlags.size(), 0);
   const std::size_t nObj = scene_.objects.size();
   tbb::parallel_for(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
     std::vector<float> lo(p->views.size());
@@ -331,6 +342,7 @@ void Renderer::prepare(RenderStats* stats) {
         }
         bool empty = true;
         bool focusHere = false;
+        std::uint64_t visible = 0;
         for (std::size_t o = 0; o < nObj; ++o) {
           if (!present[o])
             continue;
@@ -338,21 +350,26 @@ void Renderer::prepare(RenderStats* stats) {
           if (p->tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
             empty = false;
             focusHere = focusHere || p->focus[o];
+            if (o < 64)
+              visible |= std::uint64_t{1} << o;
           }
         }
         p->brickFlags[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
             static_cast<std::uint8_t>((empty ? 1 : 0) | (focusHere ? 2 : 0));
+        p->brickVisible[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = visible;
       }
     }
   });
-    // Which object owns each brick (its own voxels: a sample's nearest voxel lies in its brick).
+  // Which object owns each brick (its own voxels: a sample's nearest voxel lies in its brick).
   p->brickObject.assign(p->brickFlags.size(), 0);
   tbb::parallel_for(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
     for (std::int64_t jb = 0; jb < p->by; ++jb) {
       for (std::int64_t ib = 0; ib < p->bx; ++ib) {
         int owner = -2;
-        for (std::int64_t k = kb * kBrick; k < std::min(n.z, kb * kBrick + kBrick) && owner != 255; ++k) {
-          for (std::int64_t j = jb * kBrick; j < std::min(n.y, jb * kBrick + kBrick) && owner != 255; ++j) {
+        for (std::int64_t k = kb * kBrick; k < std::min(n.z, kb * kBrick + kBrick) && owner != 255;
+             ++k) {
+          for (std::int64_t j = jb * kBrick;
+               j < std::min(n.y, jb * kBrick + kBrick) && owner != 255; ++j) {
             for (std::int64_t i = ib * kBrick; i < std::min(n.x, ib * kBrick + kBrick); ++i) {
               const int o = p->objects.at(i, j, k);
               if (owner == -2) {
@@ -364,7 +381,8 @@ void Renderer::prepare(RenderStats* stats) {
             }
           }
         }
-        p->brickObject[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = static_cast<std::uint8_t>(std::max(owner, 0));
+        p->brickObject[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
+            static_cast<std::uint8_t>(std::max(owner, 0));
       }
     }
   });
@@ -461,9 +479,65 @@ namespace {
 /// Plain single-level DVR (the plan's choice when no importance effect, style or sparseness
 /// is active): the same sampling, classification and compositing as the general loop, without
 /// its per-sample mode branches. Templated on the voxel type and on shading.
-template <typename T, bool Shaded, typename PreparedT>
+/// Calls fn(x0, x1, y0, y1, farthest) for the pixel rectangle each brick holding a visible
+/// focus object projects to (clipped to the image) and the distance of its farthest corner.
+template <typename PreparedT, typename Fn>
+void forEachFocusBrickRect(const PreparedT& P, const Geometry& g, const Camera& camera, Fn fn) {
+  Vec3 right;
+  Vec3 up;
+  camera.basis(right, up);
+  const Vec3 view = camera.viewDirection();
+  const int W = camera.width;
+  const int H = camera.height;
+  const double h = camera.parallel
+                       ? camera.parallel_scale_mm
+                       : std::tan(0.5 * camera.view_angle_deg * 3.14159265358979323846 / 180.0);
+  const double aspect = static_cast<double>(W) / H;
+  for (std::int64_t kb = 0; kb < P.bz; ++kb) {
+    for (std::int64_t jb = 0; jb < P.by; ++jb) {
+      for (std::int64_t ib = 0; ib < P.bx; ++ib) {
+        if (!(P.brickFlags[static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb))] & 2))
+          continue;
+        double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30, dmax = -1e30;
+        for (int corner = 0; corner < 8; ++corner) {
+          const Vec3 ijk{static_cast<double>(ib * kBrick) - 0.5 + ((corner & 1) ? kBrick : 0),
+                         static_cast<double>(jb * kBrick) - 0.5 + ((corner & 2) ? kBrick : 0),
+                         static_cast<double>(kb * kBrick) - 0.5 + ((corner & 4) ? kBrick : 0)};
+          const Vec3 rel = g.indexToLps(ijk) - camera.position;
+          const double depth = dot(rel, view);
+          const double scale = camera.parallel ? 1.0 : 1.0 / std::max(depth, 1e-6);
+          const double px = (dot(rel, right) * scale / (h * aspect) + 1.0) * 0.5 * W - 0.5;
+          const double py = (1.0 - dot(rel, up) * scale / h) * 0.5 * H - 0.5;
+          xmin = std::min(xmin, px);
+          xmax = std::max(xmax, px);
+          ymin = std::min(ymin, py);
+          ymax = std::max(ymax, py);
+          dmax = std::max(dmax, camera.parallel ? depth : norm(rel));
+        }
+        const int x0 = std::max(0, static_cast<int>(std::ceil(xmin)));
+        const int x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
+        const int y0 = std::max(0, static_cast<int>(std::ceil(ymin)));
+        const int y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
+        if (x0 <= x1 && y0 <= y1)
+          fn(x0, x1, y0, y1, static_cast<float>(dmax));
+      }
+    }
+  }
+}
+
+/// What importance compositing the kernel applies per sample.
+enum class KernelMode { Plain, Cut, Sparse, SparseInFront };
+
+struct KernelPixel {
+  float cut_depth = -kInf;        // e_i of the cut-out buffer
+  float cut_importance = 0.0f;    // objects less important than this are cut / thinned in front
+  const float* sparse = nullptr;  // S_o per object for this pixel
+};
+
+template <typename T, bool Shaded, KernelMode M, typename PreparedT>
 void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
-                const PreparedT& P, const Vec3& viewDir, bool skip, Rgba& acc, Counters& c) {
+                const PreparedT& P, const Vec3& viewDir, bool skip, const KernelPixel& kp,
+                Rgba& acc, Counters& c) {
   const std::int64_t nx = vol.nx, ny = vol.ny, nz = vol.nz;
   const std::size_t sy = static_cast<std::size_t>(nx), sz = static_cast<std::size_t>(nx * ny);
   float covered = r.t0;
@@ -483,8 +557,10 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       const float dd[3] = {r.dx, r.dy, r.dz};
       for (int a = 0; a < 3; ++a) {
         const float bb = std::floor((pp[a] + 0.5f) / kBrick);
-        if (dd[a] > 1e-12f) te = std::min(te, ((bb + 1) * kBrick - 0.5f - pp[a]) / dd[a]);
-        else if (dd[a] < -1e-12f) te = std::min(te, (bb * kBrick - 0.5f - pp[a]) / dd[a]);
+        if (dd[a] > 1e-12f)
+          te = std::min(te, ((bb + 1) * kBrick - 0.5f - pp[a]) / dd[a]);
+        else if (dd[a] < -1e-12f)
+          te = std::min(te, (bb * kBrick - 0.5f - pp[a]) / dd[a]);
       }
       t += std::floor(std::max(te, 0.0f) / step) * step;
       covered = std::min(t + 0.5f * step, r.t1);
@@ -496,18 +572,36 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     const float len = intervalEnd - covered;
     covered = intervalEnd;
     const int o = owner == 255 ? P.objectAt(px, py, pz) : static_cast<int>(owner) - 1;
-    if (o < 0) continue;
+    if (o < 0)
+      continue;
+    float S = 1.0f;
+    if constexpr (M == KernelMode::Cut) {
+      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
+        ++c.cut;
+        continue;
+      }
+    } else if constexpr (M == KernelMode::Sparse) {
+      S = kp.sparse[o];
+    } else if constexpr (M == KernelMode::SparseInFront) {
+      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance)
+        S = kp.sparse[o];
+    }
     // Trilinear on the native type (interior fast path).
     const float fx = floorFast(px), fy = floorFast(py), fz = floorFast(pz);
-    const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy), k = static_cast<std::int64_t>(fz);
+    const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy),
+               k = static_cast<std::int64_t>(fz);
     float v;
     if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz) {
       const T* q = data + static_cast<std::size_t>(i + nx * (j + ny * k));
       const float u = px - fx, w1 = py - fy, w2 = pz - fz;
-      const float c00 = static_cast<float>(q[0]) + u * (static_cast<float>(q[1]) - static_cast<float>(q[0]));
-      const float c10 = static_cast<float>(q[sy]) + u * (static_cast<float>(q[sy + 1]) - static_cast<float>(q[sy]));
-      const float c01 = static_cast<float>(q[sz]) + u * (static_cast<float>(q[sz + 1]) - static_cast<float>(q[sz]));
-      const float c11 = static_cast<float>(q[sz + sy]) + u * (static_cast<float>(q[sz + sy + 1]) - static_cast<float>(q[sz + sy]));
+      const float c00 =
+          static_cast<float>(q[0]) + u * (static_cast<float>(q[1]) - static_cast<float>(q[0]));
+      const float c10 = static_cast<float>(q[sy]) +
+                        u * (static_cast<float>(q[sy + 1]) - static_cast<float>(q[sy]));
+      const float c01 = static_cast<float>(q[sz]) +
+                        u * (static_cast<float>(q[sz + 1]) - static_cast<float>(q[sz]));
+      const float c11 = static_cast<float>(q[sz + sy]) +
+                        u * (static_cast<float>(q[sz + sy + 1]) - static_cast<float>(q[sz + sy]));
       const float c0 = c00 + w1 * (c10 - c00);
       const float c1 = c01 + w1 * (c11 - c01);
       v = c0 + w2 * (c1 - c0);
@@ -515,8 +609,9 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       v = vol.sample(px, py, pz);
     }
     Rgba s = P.tables[static_cast<std::size_t>(o)].at(v);
-    if (s.a <= 0.0f) continue;
-    if (std::abs(len - step) > 1e-6f * step) {
+    if (s.a <= 0.0f)
+      continue;
+    if (std::abs(len - step) > 1e-3f * step) {
       const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
       const float f = a2 / s.a;
       s = {s.r * f, s.g * f, s.b * f, a2};
@@ -526,7 +621,8 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       const float gx = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
       const float gy = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
       const float gz = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
-      const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(gx), static_cast<double>(gy), static_cast<double>(gz)};
+      const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(gx), static_cast<double>(gy),
+                                             static_cast<double>(gz)};
       const double gm = norm(gl);
       const double nl = gm > 1e-6 ? std::abs(dot(gl, viewDir)) / gm : 0.0;
       const float shade = static_cast<float>(0.3 + 0.7 * nl);
@@ -534,6 +630,10 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       s.r = s.r * shade + spec;
       s.g = s.g * shade + spec;
       s.b = s.b * shade + spec;
+    }
+    if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
+      if (S < 1.0f)
+        s = {s.r * S, s.g * S, s.b * S, s.a * S};
     }
     compositeBehind(acc, s);
     if (acc.a >= kEarlyTerminationOpacity) {
@@ -597,53 +697,20 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     fp.depth.height = H;
     fp.depth.last_hit.assign(n, kInf);
     fp.depth.importance.assign(n, 0.0f);
-    Vec3 right0;
-    Vec3 up0;
-    camera.basis(right0, up0);
-    const Vec3 view0 = camera.viewDirection();
-    const double h = camera.parallel
-                         ? camera.parallel_scale_mm
-                         : std::tan(0.5 * camera.view_angle_deg * 3.14159265358979323846 / 180.0);
-    const double aspect = static_cast<double>(W) / H;
     float focusImportance = 0.0f;
     for (std::size_t o = 0; o < nObj; ++o) {
       if (P.focus[o])
         focusImportance = std::max(focusImportance, P.importance[o]);
     }
-    for (std::int64_t kb = 0; kb < P.bz; ++kb) {
-      for (std::int64_t jb = 0; jb < P.by; ++jb) {
-        for (std::int64_t ib = 0; ib < P.bx; ++ib) {
-          if (!(P.brickFlags[static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb))] & 2))
-            continue;
-          double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30, dmax = -1e30;
-          for (int corner = 0; corner < 8; ++corner) {
-            const Vec3 ijk{static_cast<double>(ib * kBrick) - 0.5 + ((corner & 1) ? kBrick : 0),
-                           static_cast<double>(jb * kBrick) - 0.5 + ((corner & 2) ? kBrick : 0),
-                           static_cast<double>(kb * kBrick) - 0.5 + ((corner & 4) ? kBrick : 0)};
-            const Vec3 rel = g.indexToLps(ijk) - camera.position;
-            const double depth = dot(rel, view0);
-            const double scale = camera.parallel ? 1.0 : 1.0 / std::max(depth, 1e-6);
-            const double px = (dot(rel, right0) * scale / (h * aspect) + 1.0) * 0.5 * W - 0.5;
-            const double py = (1.0 - dot(rel, up0) * scale / h) * 0.5 * H - 0.5;
-            xmin = std::min(xmin, px);
-            xmax = std::max(xmax, px);
-            ymin = std::min(ymin, py);
-            ymax = std::max(ymax, py);
-            dmax = std::max(dmax, camera.parallel ? depth : norm(rel));
-          }
-          for (int y = std::max(0, static_cast<int>(std::ceil(ymin)));
-               y <= std::min(H - 1, static_cast<int>(std::floor(ymax))); ++y) {
-            for (int x = std::max(0, static_cast<int>(std::ceil(xmin)));
-                 x <= std::min(W - 1, static_cast<int>(std::floor(xmax))); ++x) {
-              float& f = fp.depth.last_hit[static_cast<std::size_t>(x + W * y)];
-              f = std::isfinite(f) ? std::max(f, static_cast<float>(dmax))
-                                   : static_cast<float>(dmax);
-              fp.depth.importance[static_cast<std::size_t>(x + W * y)] = focusImportance;
-            }
-          }
+    forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float dmax) {
+      for (int y = ya; y <= yb; ++y) {
+        for (int x = xa; x <= xb; ++x) {
+          float& f = fp.depth.last_hit[static_cast<std::size_t>(x + W * y)];
+          f = std::isfinite(f) ? std::max(f, dmax) : dmax;
+          fp.depth.importance[static_cast<std::size_t>(x + W * y)] = focusImportance;
         }
       }
-    }
+    });
     st.plan.push_back({"footprint", msSince(t0)});
   } else if (plan_.has("footprint")) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -656,9 +723,25 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       fp.coverage.assign(n, 0);
     }
     const bool needCoverage = !fp.coverage.empty();
+    // Pixels a focus brick projects to (one pixel of margin): only they can hold a focus hit.
+    std::vector<std::uint8_t> focusCandidate;
+    if (!needCoverage && skip) {
+      focusCandidate.assign(n, 0);
+      forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float) {
+        for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
+          for (int x = std::max(0, xa - 1); x <= std::min(W - 1, xb + 1); ++x) {
+            focusCandidate[static_cast<std::size_t>(x + W * y)] = 1;
+          }
+        }
+      });
+    }
     forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
       for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
+          if (!needCoverage && !focusCandidate.empty() &&
+              !focusCandidate[static_cast<std::size_t>(x + W * y)]) {
+            continue;  // no focus brick projects here
+          }
           const IndexRay r = toIndexRay(g, camera.ray(x, y));
           if (!r.hit)
             continue;
@@ -669,8 +752,13 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
             const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
             if (skip) {
-              const std::uint8_t f = P.brickAt(px, py, pz);
-              if ((f & 1) || (!needCoverage && !(f & 2))) {
+              const std::size_t b = P.brickIndex(px, py, pz);
+              const std::uint8_t f = P.brickFlags[b];
+              // Outside focus bricks only coverage is wanted: take it per brick (the objects
+              // visible in it) and jump; inside focus bricks sample for the exact last hit.
+              if ((f & 1) || !(f & 2)) {
+                if (needCoverage)
+                  cover |= P.brickVisible[b];
                 const float te = brickExit(r, t);
                 t += std::floor((te - t) / step) * step;
                 continue;
@@ -801,14 +889,19 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   const Vec3 viewDir = camera.viewDirection();
   std::atomic<std::uint64_t> aSamples{0}, aRays{0}, aEarly{0}, aSkipped{0}, aGrad{0}, aCut{0},
       aSeg{0};
-    const bool twoLevel = plan_.two_level;
-    const bool fastGradients = scene_.effects.fast_gradients;
+  const bool twoLevel = plan_.two_level;
+  const bool fastGradients = scene_.effects.fast_gradients;
   const Compositing mode = plan_.focus.empty() ? Compositing::None : scene_.compositing;
   // Plain DVR runs the dedicated kernel: one volume, one shading choice, no importance effect.
   const bool kernelShaded = scene_.objects.front().shaded;
-  bool plainDvr = !twoLevel && mode == Compositing::None && !fastGradients && !scene_.effects.tone_shading;
+  // The kernel covers DVR-style objects with opacity sparseness; shaded cut-outs (wall
+  // normals) and every other style or scheme take the general loop.
+  bool plainDvr =
+      !twoLevel && !fastGradients && !scene_.effects.tone_shading && !(kernelShaded && cutActive);
   for (const SceneObject& o : scene_.objects) {
-    plainDvr = plainDvr && o.style == Style::DVR && o.volume == scene_.objects.front().volume && o.shaded == kernelShaded;
+    plainDvr = plainDvr && o.style == Style::DVR && o.volume == scene_.objects.front().volume &&
+               o.shaded == kernelShaded &&
+               (mode == Compositing::None || o.sparseness == Sparseness::Opacity);
   }
   const VolumeView& kernelVolume = P.views[static_cast<std::size_t>(scene_.objects.front().volume)];
   forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
@@ -820,19 +913,51 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         const IndexRay r = toIndexRay(g, ray);
         Rgba acc{};
         ++c.rays;
-                if (!r.hit) {
+        if (!r.hit) {
           image.pixels[pix] = acc;
           continue;
         }
         if (plainDvr) {
           const float jit = options.jitter ? pixelJitter(x, y) : 0.5f;
-          if (kernelVolume.i16 != nullptr) {
-            kernelShaded ? castDvrRay<std::int16_t, true>(r, step, jit, kernelVolume, kernelVolume.i16, P, viewDir, skip, acc, c)
-                         : castDvrRay<std::int16_t, false>(r, step, jit, kernelVolume, kernelVolume.i16, P, viewDir, skip, acc, c);
-          } else {
-            kernelShaded ? castDvrRay<float, true>(r, step, jit, kernelVolume, kernelVolume.f32, P, viewDir, skip, acc, c)
-                         : castDvrRay<float, false>(r, step, jit, kernelVolume, kernelVolume.f32, P, viewDir, skip, acc, c);
+          KernelPixel kp;
+          if (cutActive) {
+            kp.cut_depth = cut.depth[pix];
+            kp.cut_importance = cut.importance[pix];
           }
+          if (!sparse.empty())
+            kp.sparse = &sparse[pix * nObj];
+          auto run = [&](auto tag, auto shadedTag, auto modeTag) {
+            using T = decltype(tag);
+            const T* d = nullptr;
+            if constexpr (std::is_same_v<T, std::int16_t>)
+              d = kernelVolume.i16;
+            else
+              d = kernelVolume.f32;
+            castDvrRay<T, decltype(shadedTag)::value, decltype(modeTag)::value>(
+                r, step, jit, kernelVolume, d, P, viewDir, skip, kp, acc, c);
+          };
+          auto withMode = [&](auto tag, auto shadedTag) {
+            switch (mode) {
+              case Compositing::MImPCylindrical:
+              case Compositing::MImPConical:
+                run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Cut>{});
+                break;
+              case Compositing::AImCImage:
+                run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Sparse>{});
+                break;
+              case Compositing::AImCObject:
+                run(tag, shadedTag,
+                    std::integral_constant<KernelMode, KernelMode::SparseInFront>{});
+                break;
+              case Compositing::None:
+                run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Plain>{});
+                break;
+            }
+          };
+          auto withShading = [&](auto tag) {
+            kernelShaded ? withMode(tag, std::true_type{}) : withMode(tag, std::false_type{});
+          };
+          kernelVolume.i16 != nullptr ? withShading(std::int16_t{}) : withShading(float{});
           image.pixels[pix] = acc;
           continue;
         }
@@ -875,9 +1000,10 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         float covered = r.t0;  // the samples' intervals tile [t0, t1] exactly
         for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
           const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
-                    const std::size_t brick = P.brickIndex(px, py, pz);
+          const std::size_t brick = P.brickIndex(px, py, pz);
           if (skip && (P.brickFlags[brick] & 1)) {
-            if (twoLevel) closeSegment();
+            if (twoLevel)
+              closeSegment();
             const float te = brickExit(r, t);
             t += std::floor((te - t) / step) * step;
             covered = std::min(t + 0.5f * step, r.t1);  // empty space: nothing to composite
@@ -889,7 +1015,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           // beyond it (clipped to the volume): first and last carry their true lengths.
           const float intervalEnd = std::min(t + 0.5f * step, r.t1);
           const float len = intervalEnd - covered;
-                    covered = intervalEnd;
+          covered = intervalEnd;
           const std::uint8_t owner = P.brickObject[brick];
           const int o = owner == 255 ? P.objectAt(px, py, pz) : static_cast<int>(owner) - 1;
           if (o < 0) {
@@ -943,11 +1069,11 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           if (S <= 0.0f)
             continue;
           const VolumeView& vol = P.views[static_cast<std::size_t>(so.volume)];
-                    float g3[3] = {0.0f, 0.0f, 0.0f};
+          float g3[3] = {0.0f, 0.0f, 0.0f};
           const bool wantFastGradient = fastGradients && (so.shaded || style == Style::Contour);
           const float v = vol.sample(px, py, pz, wantFastGradient ? g3 : nullptr);
           Rgba s = P.tables[uo].at(v);
-          if (std::abs(len - step) > 1e-6f * step && s.a > 0.0f) {
+          if (std::abs(len - step) > 1e-3f * step && s.a > 0.0f) {
             const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
             const float f = a2 / s.a;
             s = {s.r * f, s.g * f, s.b * f, a2};
@@ -959,14 +1085,15 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           float gradMag = 0.0f;
           if (needsGradient) {
             ++c.gradients;
-                        if (!fastGradients) {
+            if (!fastGradients) {
               // Central differences one voxel apart (smooth; six more interpolations).
               g3[0] = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
               g3[1] = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
               g3[2] = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
             }
-            const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(g3[0]), static_cast<double>(g3[1]),
-                                                   static_cast<double>(g3[2])};
+            const Vec3 gl =
+                P.gradientToLps * Vec3{static_cast<double>(g3[0]), static_cast<double>(g3[1]),
+                                       static_cast<double>(g3[2])};
             gradMag = static_cast<float>(norm(gl));
             normal = gradMag > 1e-6f ? (1.0 / static_cast<double>(gradMag)) * gl : Vec3{0, 0, 0};
             // Just behind a cut-out wall the wall's normal takes over from the gradient.

@@ -232,7 +232,7 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       if (e.contains("halo_rgb"))
         s.effects.halo_rgb = e["halo_rgb"].get<std::array<double, 3>>();
       s.effects.wall_layer_mm = number(e, "wall_layer_mm", s.effects.wall_layer_mm, where);
-            s.effects.tone_shading = e.value("tone_shading", false);
+      s.effects.tone_shading = e.value("tone_shading", false);
       s.effects.fast_gradients = e.value("fast_gradients", false);
     }
     s.sample_distance_mm = number(j, "sample_distance_mm", 0.5, where);

@@ -79,10 +79,10 @@ struct Effects {
   bool halo = false;
   double halo_width_px = 6.0;
   std::array<double, 3> halo_rgb{0.2, 1.0, 0.3};
-  double wall_layer_mm = 2.0;  ///< normals blended from wall to gradient over this depth
-    bool tone_shading = false;        ///< cool-to-warm instead of Phong
-  bool fast_gradients = false;      ///< gradient of the trilinear cell (no extra lookups, faceted)
-                                    ///< instead of central differences one voxel apart
+  double wall_layer_mm = 2.0;   ///< normals blended from wall to gradient over this depth
+  bool tone_shading = false;    ///< cool-to-warm instead of Phong
+  bool fast_gradients = false;  ///< gradient of the trilinear cell (no extra lookups, faceted)
+                                ///< instead of central differences one voxel apart
 };
 
 struct Scene {
