@@ -30,8 +30,9 @@ std::vector<int> nearestSeed(int w, int h, const std::vector<bool>& seed) {
       cur = s;
     }
   };
-  // Forward and backward raster passes, twice (propagates nearest seeds; near-exact Euclidean).
-  for (int iter = 0; iter < 2; ++iter) {
+  // One forward and one backward raster pass propagate the nearest seeds (8SSEDT-style;
+  // near-exact Euclidean, errors below a pixel in rare configurations).
+  for (int iter = 0; iter < 1; ++iter) {
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         relax(x, y, x - 1, y);

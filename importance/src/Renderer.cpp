@@ -449,7 +449,9 @@ namespace {
 /// objects each ray meets with non-zero opacity.
 struct Footprint {
   FootprintDepth depth;
-  std::vector<std::uint64_t> coverage;
+  std::vector<std::uint64_t> coverage;  // at half resolution
+  int coverage_width = 0;
+  int coverage_height = 0;
 };
 
 template <typename Fn>
@@ -541,31 +543,35 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
   const std::int64_t nx = vol.nx, ny = vol.ny, nz = vol.nz;
   const std::size_t sy = static_cast<std::size_t>(nx), sz = static_cast<std::size_t>(nx * ny);
   float covered = r.t0;
-  std::size_t brick = static_cast<std::size_t>(-1);
   std::uint8_t flags = 0, owner = 0;
+  float brickEnd = -kInf;  // t where the ray leaves the current brick
+  float brickLeft = 0.0f;  // distance from the brick's first sample to its exit
   for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
     const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
-    const std::size_t b = P.brickIndex(px, py, pz);
-    if (b != brick) {
-      brick = b;
+    if (t >= brickEnd) {
+      // Entered another brick: its flags, owner and exit, once per brick instead of per sample.
+      const std::size_t b = P.brickIndex(px, py, pz);
       flags = P.brickFlags[b];
       owner = P.brickObject[b];
-    }
-    if (skip && (flags & 1)) {
       float te = kInf;
       const float pp[3] = {px, py, pz};
       const float dd[3] = {r.dx, r.dy, r.dz};
       for (int a = 0; a < 3; ++a) {
-        const float bb = std::floor((pp[a] + 0.5f) / kBrick);
-        if (dd[a] > 1e-12f)
+        const float bb = floorFast((pp[a] + 0.5f) / kBrick);
+        if (dd[a] > 1e-12f) {
           te = std::min(te, ((bb + 1) * kBrick - 0.5f - pp[a]) / dd[a]);
-        else if (dd[a] < -1e-12f)
+        } else if (dd[a] < -1e-12f) {
           te = std::min(te, (bb * kBrick - 0.5f - pp[a]) / dd[a]);
+        }
       }
-      t += std::floor(std::max(te, 0.0f) / step) * step;
-      covered = std::min(t + 0.5f * step, r.t1);
-      ++c.skipped;
-      continue;
+      brickLeft = std::max(te, 0.0f);
+      brickEnd = t + brickLeft;
+      if (skip && (flags & 1)) {
+        t += std::floor(brickLeft / step) * step;
+        covered = std::min(t + 0.5f * step, r.t1);
+        ++c.skipped;
+        continue;
+      }
     }
     ++c.samples;
     const float intervalEnd = std::min(t + 0.5f * step, r.t1);
@@ -719,14 +725,46 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     fp.depth.height = H;
     fp.depth.last_hit.assign(n, kInf);
     fp.depth.importance.assign(n, 0.0f);
-    if (plan_.footprint_all_objects || scene_.compositing == Compositing::AImCObject) {
-      fp.coverage.assign(n, 0);
-    }
-    const bool needCoverage = !fp.coverage.empty();
-    // Pixels a focus brick projects to (one pixel of margin): only they can hold a focus hit.
-    std::vector<std::uint8_t> focusCandidate;
-    if (!needCoverage && skip) {
-      focusCandidate.assign(n, 0);
+    const bool needCoverage = plan_.footprint_all_objects;
+    // One ray: the focus's last visible hit and (coverage rays) the objects it meets; outside
+    // focus bricks coverage is taken per brick (the objects visible in it) and the ray jumps.
+    auto castFootprintRay = [&](const Ray& ray, float jitter, bool coverage, float& last,
+                                float& imp, std::uint64_t& cover) {
+      const IndexRay r = toIndexRay(g, ray);
+      if (!r.hit)
+        return;
+      for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
+        const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
+        if (skip) {
+          const std::size_t b = P.brickIndex(px, py, pz);
+          const std::uint8_t f = P.brickFlags[b];
+          if ((f & 1) || !(f & 2)) {
+            if (coverage)
+              cover |= P.brickVisible[b];
+            const float te = brickExit(r, t);
+            t += std::floor((te - t) / step) * step;
+            continue;
+          }
+        }
+        const int o = P.objectAt(px, py, pz);
+        if (o < 0)
+          continue;
+        const auto uo = static_cast<std::size_t>(o);
+        const float v =
+            P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
+        if (P.tables[uo].at(v).a <= 0.0f)
+          continue;
+        if (coverage)
+          cover |= (std::uint64_t{1} << uo);
+        if (P.focus[uo]) {
+          last = t;
+          imp = std::max(imp, P.importance[uo]);
+        }
+      }
+    };
+    // Focus depth at full resolution, only where a focus brick projects (one pixel margin).
+    std::vector<std::uint8_t> focusCandidate(n, skip ? 0 : 1);
+    if (skip) {
       forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float) {
         for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
           for (int x = std::max(0, xa - 1); x <= std::min(W - 1, xb + 1); ++x) {
@@ -738,55 +776,42 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
       for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
-          if (!needCoverage && !focusCandidate.empty() &&
-              !focusCandidate[static_cast<std::size_t>(x + W * y)]) {
-            continue;  // no focus brick projects here
-          }
-          const IndexRay r = toIndexRay(g, camera.ray(x, y));
-          if (!r.hit)
+          const std::size_t i = static_cast<std::size_t>(x + W * y);
+          if (!focusCandidate[i])
             continue;
           float last = kInf;
           float imp = 0.0f;
           std::uint64_t cover = 0;
-          const float jitter = options.jitter ? pixelJitter(x, y) : 0.5f;
-          for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
-            const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
-            if (skip) {
-              const std::size_t b = P.brickIndex(px, py, pz);
-              const std::uint8_t f = P.brickFlags[b];
-              // Outside focus bricks only coverage is wanted: take it per brick (the objects
-              // visible in it) and jump; inside focus bricks sample for the exact last hit.
-              if ((f & 1) || !(f & 2)) {
-                if (needCoverage)
-                  cover |= P.brickVisible[b];
-                const float te = brickExit(r, t);
-                t += std::floor((te - t) / step) * step;
-                continue;
-              }
-            }
-            const int o = P.objectAt(px, py, pz);
-            if (o < 0)
-              continue;
-            const auto uo = static_cast<std::size_t>(o);
-            const float v =
-                P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
-            if (P.tables[uo].at(v).a <= 0.0f)
-              continue;
-            if (needCoverage)
-              cover |= (std::uint64_t{1} << uo);
-            if (P.focus[uo]) {
-              last = t;
-              imp = std::max(imp, P.importance[uo]);
-            }
-          }
-          const std::size_t i = static_cast<std::size_t>(x + W * y);
+          castFootprintRay(camera.ray(x, y), options.jitter ? pixelJitter(x, y) : 0.5f, false, last,
+                           imp, cover);
           fp.depth.last_hit[i] = last;
           fp.depth.importance[i] = imp;
-          if (needCoverage)
-            fp.coverage[i] = cover;
         }
       }
     });
+    // Object coverage for AImC at half resolution: the footprints are dilated and averaged
+    // into smooth weights anyway (Sec. 4.2), so one ray per 2 x 2 pixels is enough.
+    if (needCoverage) {
+      fp.coverage_width = (W + 1) / 2;
+      fp.coverage_height = (H + 1) / 2;
+      fp.coverage.assign(static_cast<std::size_t>(fp.coverage_width) *
+                             static_cast<std::size_t>(fp.coverage_height),
+                         0);
+      forEachTile(fp.coverage_width, fp.coverage_height, options.threads, options.cancel,
+                  [&](int x0, int y0, int x1, int y1) {
+                    for (int y = y0; y < y1; ++y) {
+                      for (int x = x0; x < x1; ++x) {
+                        float last = kInf;
+                        float imp = 0.0f;
+                        std::uint64_t cover = 0;
+                        castFootprintRay(camera.ray(2.0 * x + 0.5, 2.0 * y + 0.5),
+                                         options.jitter ? pixelJitter(x, y) : 0.5f, true, last, imp,
+                                         cover);
+                        fp.coverage[static_cast<std::size_t>(x + fp.coverage_width * y)] = cover;
+                      }
+                    }
+                  });
+    }
     st.plan.push_back({"footprint", msSince(t0)});
   }
 
@@ -830,38 +855,41 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   std::vector<float> sparse;
   if (plan_.has("importance")) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
-    std::vector<float> weight(n * nObj, 0.0f);
+    // On the half-resolution coverage grid, then copied to every pixel of each 2 x 2 block.
+    const int cw = fp.coverage_width;
+    const int ch = fp.coverage_height;
+    const std::size_t nc = static_cast<std::size_t>(cw) * static_cast<std::size_t>(ch);
+    std::vector<float> weight(nc * nObj, 0.0f);
     const bool image = scene_.compositing == Compositing::AImCImage;
-    const double r = std::max(1.0, scene_.effects.footprint_dilation_px);
+    const double r = std::max(0.5, 0.5 * scene_.effects.footprint_dilation_px);  // half-res pixels
     for (std::size_t o = 0; o < nObj; ++o) {
-      std::vector<bool> seed(n);
+      std::vector<bool> seed(nc);
       bool any = false;
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = 0; i < nc; ++i) {
         seed[i] = (fp.coverage[i] >> o) & 1u;
         any = any || seed[i];
       }
       if (!any)
         continue;
       if (!image) {
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < nc; ++i)
           weight[i * nObj + o] = seed[i] ? 1.0f : 0.0f;
         continue;
       }
       // Dilated footprint with a linear fall-off: weights fall smoothly from 1 to 0.
-      const auto nearest = nearestSeed(W, H, seed);
-      for (std::size_t i = 0; i < n; ++i) {
-        const int s = nearest[i];
-        if (s < 0)
+      const auto nearest = nearestSeed(cw, ch, seed);
+      for (std::size_t i = 0; i < nc; ++i) {
+        const int sd = nearest[i];
+        if (sd < 0)
           continue;
-        const double dx = static_cast<double>(static_cast<int>(i) % W - s % W);
-        const double dy = static_cast<double>(static_cast<int>(i) / W - s / W);
+        const double dx = static_cast<double>(static_cast<int>(i) % cw - sd % cw);
+        const double dy = static_cast<double>(static_cast<int>(i) / cw - sd / cw);
         weight[i * nObj + o] =
             static_cast<float>(std::clamp(1.0 - std::sqrt(dx * dx + dy * dy) / r, 0.0, 1.0));
       }
     }
-    sparse.assign(n * nObj, 1.0f);
-    for (std::size_t i = 0; i < n; ++i) {
+    std::vector<float> half(nc * nObj, 1.0f);
+    for (std::size_t i = 0; i < nc; ++i) {
       double sum = 0.0;
       for (std::size_t o = 0; o < nObj; ++o)
         sum += static_cast<double>(P.importance[o] * weight[i * nObj + o]);
@@ -869,8 +897,18 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         continue;  // no importance on this ray: every object stays dense (S = 1)
       for (std::size_t o = 0; o < nObj; ++o) {
         const float w = weight[i * nObj + o];
-        sparse[i * nObj + o] =
+        half[i * nObj + o] =
             w > 0.0f ? static_cast<float>(static_cast<double>(P.importance[o] * w) / sum) : 1.0f;
+      }
+    }
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    sparse.resize(n * nObj);
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        const std::size_t src = static_cast<std::size_t>(x / 2 + cw * (y / 2)) * nObj;
+        std::copy_n(half.begin() + static_cast<std::ptrdiff_t>(src), nObj,
+                    sparse.begin() +
+                        static_cast<std::ptrdiff_t>(static_cast<std::size_t>(x + W * y) * nObj));
       }
     }
     st.plan.push_back({"importance", msSince(t0)});
