@@ -5,55 +5,71 @@
 namespace idv::importance {
 
 std::vector<int> nearestSeed(int w, int h, const std::vector<bool>& seed) {
-  std::vector<int> nearest(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), -1);
-  auto d2 = [&](int p, int s) {
-    const int dx = p % w - s % w;
-    const int dy = p / w - s / w;
-    return static_cast<long>(dx) * dx + static_cast<long>(dy) * dy;
-  };
-  for (int i = 0; i < w * h; ++i) {
-    if (seed[static_cast<std::size_t>(i)]) {
-      nearest[static_cast<std::size_t>(i)] = i;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  // Nearest seed kept as coordinates (sx, sy); -1 where none has arrived yet.
+  std::vector<int> sx(n, -1);
+  std::vector<int> sy(n, -1);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i =
+          static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
+      if (seed[i]) {
+        sx[i] = x;
+        sy[i] = y;
+      }
     }
   }
   auto relax = [&](int x, int y, int nx, int ny) {
     if (nx < 0 || ny < 0 || nx >= w || ny >= h) {
       return;
     }
-    const int p = x + w * y;
-    const int s = nearest[static_cast<std::size_t>(nx + w * ny)];
-    if (s < 0) {
+    const std::size_t q =
+        static_cast<std::size_t>(nx) + static_cast<std::size_t>(w) * static_cast<std::size_t>(ny);
+    if (sx[q] < 0) {
       return;
     }
-    int& cur = nearest[static_cast<std::size_t>(p)];
-    if (cur < 0 || d2(p, s) < d2(p, cur)) {
-      cur = s;
+    const std::size_t p =
+        static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
+    const long dxn = x - sx[q], dyn = y - sy[q];
+    if (sx[p] < 0) {
+      sx[p] = sx[q];
+      sy[p] = sy[q];
+      return;
+    }
+    const long dxc = x - sx[p], dyc = y - sy[p];
+    if (dxn * dxn + dyn * dyn < dxc * dxc + dyc * dyc) {
+      sx[p] = sx[q];
+      sy[p] = sy[q];
     }
   };
   // One forward and one backward raster pass propagate the nearest seeds (8SSEDT-style;
   // near-exact Euclidean, errors below a pixel in rare configurations).
-  for (int iter = 0; iter < 1; ++iter) {
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        relax(x, y, x - 1, y);
-        relax(x, y, x, y - 1);
-        relax(x, y, x - 1, y - 1);
-        relax(x, y, x + 1, y - 1);
-      }
-      for (int x = w - 1; x >= 0; --x) {
-        relax(x, y, x + 1, y);
-      }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      relax(x, y, x - 1, y);
+      relax(x, y, x, y - 1);
+      relax(x, y, x - 1, y - 1);
+      relax(x, y, x + 1, y - 1);
     }
-    for (int y = h - 1; y >= 0; --y) {
-      for (int x = w - 1; x >= 0; --x) {
-        relax(x, y, x + 1, y);
-        relax(x, y, x, y + 1);
-        relax(x, y, x + 1, y + 1);
-        relax(x, y, x - 1, y + 1);
-      }
-      for (int x = 0; x < w; ++x) {
-        relax(x, y, x - 1, y);
-      }
+    for (int x = w - 1; x >= 0; --x) {
+      relax(x, y, x + 1, y);
+    }
+  }
+  for (int y = h - 1; y >= 0; --y) {
+    for (int x = w - 1; x >= 0; --x) {
+      relax(x, y, x + 1, y);
+      relax(x, y, x, y + 1);
+      relax(x, y, x + 1, y + 1);
+      relax(x, y, x - 1, y + 1);
+    }
+    for (int x = 0; x < w; ++x) {
+      relax(x, y, x - 1, y);
+    }
+  }
+  std::vector<int> nearest(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (sx[i] >= 0) {
+      nearest[i] = sx[i] + w * sy[i];
     }
   }
   return nearest;

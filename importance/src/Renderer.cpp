@@ -566,7 +566,13 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       }
       brickLeft = std::max(te, 0.0f);
       brickEnd = t + brickLeft;
-      if (skip && (flags & 1)) {
+      bool cutWhole = false;
+      if constexpr (M == KernelMode::Cut) {
+        // A brick with no focus, wholly in front of the cut, is cut away: jump over it.
+        cutWhole = !(flags & 2) && brickEnd < kp.cut_depth && owner != 255 && owner != 0 &&
+                   P.importance[static_cast<std::size_t>(owner - 1)] < kp.cut_importance;
+      }
+      if (skip && ((flags & 1) || cutWhole)) {
         t += std::floor(brickLeft / step) * step;
         covered = std::min(t + 0.5f * step, r.t1);
         ++c.skipped;
