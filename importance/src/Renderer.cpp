@@ -636,7 +636,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(gx), static_cast<double>(gy),
                                              static_cast<double>(gz)};
       const double gm = norm(gl);
-      const double nl = gm > 1e-6 ? std::abs(dot(gl, viewDir)) / gm : 0.0;
+      const double nl = gm > 1e-6 ? std::max(0.0, dot(gl, viewDir)) / gm : 0.0;  // one-sided, N = -grad f
       const float shade = static_cast<float>(0.3 + 0.7 * nl);
       const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
       s.r = s.r * shade + spec;
@@ -1160,7 +1160,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             s = {s.r * f, s.g * f, s.b * f, a2};
           }
           if (so.shaded && (style == Style::DVR || style == Style::Contour) && s.a > 0.0f) {
-            const double nl = std::abs(dot(normal, viewDir));
+            const double nl = std::max(0.0, dot(normal, viewDir));  // one-sided: N = -grad f faces the eye
             if (scene_.effects.tone_shading) {
               const float k = static_cast<float>(0.5 * (1.0 + nl));
               const float br = s.r / s.a, bg = s.g / s.a, bb = s.b / s.a;
