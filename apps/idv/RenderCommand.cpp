@@ -27,8 +27,9 @@ struct RenderArgs {
 
 json statsJson(const importance::RenderStats& s) {
   json plan = json::array();
-  for (const auto& p : s.plan)
+  for (const auto& p : s.plan) {
     plan.push_back({{"pass", p.pass}, {"ms", p.ms}});
+  }
   return {{"plan", plan},
           {"samples", s.samples},
           {"rays", s.rays},
@@ -40,8 +41,9 @@ json statsJson(const importance::RenderStats& s) {
 }
 
 fs::path frameName(const fs::path& out, int frame, int frames) {
-  if (frames <= 1)
+  if (frames <= 1) {
     return out;
+  }
   char suffix[16];
   std::snprintf(suffix, sizeof suffix, "-%03d", frame);
   return out.parent_path() / (out.stem().string() + suffix + out.extension().string());
@@ -50,10 +52,12 @@ fs::path frameName(const fs::path& out, int frame, int frames) {
 void runRender(const RenderArgs& a) {
   const fs::path scenePath(a.scene);
   importance::SceneFile file = importance::readSceneFile(scenePath, resourceDir());
-  if (a.width > 0)
+  if (a.width > 0) {
     file.scene.camera.width = a.width;
-  if (a.height > 0)
+  }
+  if (a.height > 0) {
     file.scene.camera.height = a.height;
+  }
   importance::Scene scene = resolveScene(std::move(file), scenePath.parent_path());
   importance::Renderer renderer(std::move(scene));
   const int frames = std::max(1, a.orbit);
@@ -76,8 +80,9 @@ void runRender(const RenderArgs& a) {
     s["image"] = out.string();
     statsOut.push_back(s);
     double total = 0.0;
-    for (const auto& p : stats.plan)
+    for (const auto& p : stats.plan) {
       total += p.ms;
+    }
     std::cout << "wrote " << out.string() << " (" << image.width << "x" << image.height << ", "
               << total << " ms: ";
     for (std::size_t i = 0; i < stats.plan.size(); ++i) {

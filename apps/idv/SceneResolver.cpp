@@ -65,8 +65,9 @@ Resolved resolveVolume(const json& j, const fs::path& dir) {
       }
       auto p = phantoms::makeBreastDce(spec);
       const auto phase = static_cast<std::size_t>(j.value("phase", 2));
-      if (phase >= p.dce.phaseCount())
+      if (phase >= p.dce.phaseCount()) {
         throw InputError("breast-dce phase " + std::to_string(phase) + " does not exist");
+      }
       const Volume<std::uint16_t>& v = p.dce.phase(phase).volume;
       Volume<float> f(v.geometry());
       std::transform(v.voxels().begin(), v.voxels().end(), f.voxels().begin(),
@@ -89,8 +90,9 @@ Resolved resolveVolume(const json& j, const fs::path& dir) {
     const fs::path p = dir / j["dicom"].get<std::string>();
     dicom::LoadedSeries s = dicom::loadPath(p, j.value("series", ""));
     const auto phase = static_cast<std::size_t>(j.value("phase", 0));
-    if (phase >= s.phaseCount())
+    if (phase >= s.phaseCount()) {
       throw InputError(p.string() + ": phase " + std::to_string(phase) + " does not exist");
+    }
     if (s.isFloat()) {
       r.volume = share(std::move(s.float_phases[phase]));
     } else {
@@ -111,16 +113,18 @@ importance::Scene resolveScene(importance::SceneFile file, const fs::path& dir) 
   std::shared_ptr<const LabelVolume> truth;
   for (const json& v : file.volumes) {
     Resolved r = resolveVolume(v, dir);
-    if (!truth)
+    if (!truth) {
       truth = r.truth;
+    }
     scene.volumes.push_back(std::move(r.volume));
   }
   const Geometry& g = scene.geometry();
   if (!file.labels.is_null()) {
     const json& l = file.labels;
     if (l.contains("truth")) {
-      if (!truth)
+      if (!truth) {
         throw InputError("labels 'truth' needs a phantom or analytic volume");
+      }
       scene.labels = truth;
     } else if (l.contains("file")) {
       scene.labels =

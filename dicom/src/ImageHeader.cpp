@@ -211,20 +211,27 @@ std::optional<ImageHeader> readImageHeader(const fs::path& file) {
     return h;
   }
   Uint16 u = 0;
-  if (d.findAndGetUint16(DCM_Rows, u).good())
+  if (d.findAndGetUint16(DCM_Rows, u).good()) {
     h.rows = u;
-  if (d.findAndGetUint16(DCM_Columns, u).good())
+  }
+  if (d.findAndGetUint16(DCM_Columns, u).good()) {
     h.columns = u;
-  if (d.findAndGetUint16(DCM_SamplesPerPixel, u).good())
+  }
+  if (d.findAndGetUint16(DCM_SamplesPerPixel, u).good()) {
     h.samples_per_pixel = u;
-  if (d.findAndGetUint16(DCM_BitsAllocated, u).good())
+  }
+  if (d.findAndGetUint16(DCM_BitsAllocated, u).good()) {
     h.bits_allocated = u;
-  if (d.findAndGetUint16(DCM_BitsStored, u).good())
+  }
+  if (d.findAndGetUint16(DCM_BitsStored, u).good()) {
     h.bits_stored = u;
-  if (d.findAndGetUint16(DCM_HighBit, u).good())
+  }
+  if (d.findAndGetUint16(DCM_HighBit, u).good()) {
     h.high_bit = u;
-  if (d.findAndGetUint16(DCM_PixelRepresentation, u).good())
+  }
+  if (d.findAndGetUint16(DCM_PixelRepresentation, u).good()) {
     h.pixel_representation = u;
+  }
   h.photometric = str(d, DCM_PhotometricInterpretation);
   // The header read stops before PixelData, so an image is what describes pixels; a missing
   // PixelData element is reported when the pixels are decoded.

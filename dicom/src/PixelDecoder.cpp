@@ -60,16 +60,18 @@ DecodedFrames decodeFrames(const ImageHeader& h, float paddingValue) {
         throw InputError(f + ": FloatPixelData holds " + std::to_string(count) + " values, " +
                          std::to_string(n) + " needed");
       }
-      for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t i = 0; i < n; ++i) {
         out.values[i] = fp[i];
+      }
     } else if (ds.findAndGetFloat64Array(DCM_DoubleFloatPixelData, dp, &count).good() &&
                dp != nullptr) {
       if (count < n) {
         throw InputError(f + ": DoubleFloatPixelData holds " + std::to_string(count) + " values, " +
                          std::to_string(n) + " needed");
       }
-      for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t i = 0; i < n; ++i) {
         out.values[i] = static_cast<float>(dp[i]);
+      }
     } else {
       throw InputError(f + ": float pixel data is missing or unreadable");
     }

@@ -105,12 +105,14 @@ std::string scanToText(const ScanResult& scan, bool keepPhi) {
   const json j = scanToJson(scan, keepPhi);
   std::ostringstream os;
   os << scan.root.string() << ": " << scan.dicom_files << " DICOM files";
-  if (scan.from_dicomdir)
+  if (scan.from_dicomdir) {
     os << " (from DICOMDIR)";
+  }
   os << ", " << scan.non_dicom_skipped << " other files skipped, " << scan.unreadable
      << " unreadable\n";
-  for (const auto& w : scan.warnings)
+  for (const auto& w : scan.warnings) {
     os << "  warning: " << w << "\n";
+  }
   for (const auto& p : j["patients"]) {
     os << "patient " << p["patient_id"].get<std::string>() << "  "
        << p["patient_name"].get<std::string>() << "\n";
@@ -127,15 +129,19 @@ std::string scanToText(const ScanResult& scan, bool keepPhi) {
              << se["spacing"][0].get<double>() << " x " << se["spacing"][1].get<double>() << " x "
              << se["spacing"][2].get<double>() << " mm";
         }
-        if (se["localizers"].get<int>() > 0)
+        if (se["localizers"].get<int>() > 0) {
           os << ", " << se["localizers"] << " localizer(s) apart";
-        if (se.contains("phases"))
+        }
+        if (se.contains("phases")) {
           os << ", " << se["phases"].size() << " phases by " << se["phase_key"].get<std::string>();
+        }
         os << "\n";
-        if (se.contains("error"))
+        if (se.contains("error")) {
           os << "      error: " << se["error"].get<std::string>() << "\n";
-        for (const auto& w : se["warnings"])
+        }
+        for (const auto& w : se["warnings"]) {
           os << "      warning: " << w.get<std::string>() << "\n";
+        }
       }
     }
   }

@@ -26,8 +26,8 @@ void writePng(const RgbaImage& image, const fs::path& file, std::array<double, 3
       const Rgba& p = image.at(x, y);
       // VTK images start at the bottom row.
       unsigned char* q = out + 3 * (x + image.width * (image.height - 1 - y));
-      const auto r = static_cast<double>(p.r), g = static_cast<double>(p.g), b = static_cast<double>(p.b),
-                 a = static_cast<double>(p.a);
+      const auto r = static_cast<double>(p.r), g = static_cast<double>(p.g),
+                 b = static_cast<double>(p.b), a = static_cast<double>(p.a);
       const double c[3] = {r + (1.0 - a) * bg[0], g + (1.0 - a) * bg[1], b + (1.0 - a) * bg[2]};
       for (int k = 0; k < 3; ++k) {
         q[k] = static_cast<unsigned char>(std::clamp(std::lround(c[k] * 255.0), 0L, 255L));

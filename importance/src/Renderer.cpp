@@ -636,7 +636,8 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(gx), static_cast<double>(gy),
                                              static_cast<double>(gz)};
       const double gm = norm(gl);
-      const double nl = gm > 1e-6 ? std::max(0.0, dot(gl, viewDir)) / gm : 0.0;  // one-sided, N = -grad f
+      const double nl =
+          gm > 1e-6 ? std::max(0.0, dot(gl, viewDir)) / gm : 0.0;  // one-sided, N = -grad f
       const float shade = static_cast<float>(0.3 + 0.7 * nl);
       const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
       s.r = s.r * shade + spec;
@@ -739,6 +740,74 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       const IndexRay r = toIndexRay(g, ray);
       if (!r.hit)
         return;
+      auto sampleAt = [&](float t) {
+        const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
+        const int o = P.objectAt(px, py, pz);
+        if (o < 0)
+          return;
+        const auto uo = static_cast<std::size_t>(o);
+        const float v =
+            P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
+        if (P.tables[uo].at(v).a <= 0.0f)
+          return;
+        if (coverage)
+          cover |= (std::uint64_t{1} << uo);
+        if (P.focus[uo]) {
+          last = t;
+          imp = std::max(imp, P.importance[uo]);
+        }
+      };
+      if (skip) {
+        // Brick DDA (Amanatides-Woo): visit the bricks along the ray; sample only inside
+        // bricks with a visible focus, take the others' coverage from their object masks.
+        const float o3[3] = {r.ox, r.oy, r.oz};
+        const float d3[3] = {r.dx, r.dy, r.dz};
+        const std::int64_t nb[3] = {P.bx, P.by, P.bz};
+        std::int64_t b[3];
+        float tMax[3];
+        float tDelta[3];
+        int stepDir[3];
+        for (int a = 0; a < 3; ++a) {
+          const float pa = o3[a] + r.t0 * d3[a];
+          b[a] = std::clamp<std::int64_t>(
+              static_cast<std::int64_t>(floorFast((pa + 0.5f) / kBrick)), 0, nb[a] - 1);
+          if (d3[a] > 1e-12f) {
+            stepDir[a] = 1;
+            tMax[a] = r.t0 + (static_cast<float>((b[a] + 1) * kBrick) - 0.5f - pa) / d3[a];
+            tDelta[a] = kBrick / d3[a];
+          } else if (d3[a] < -1e-12f) {
+            stepDir[a] = -1;
+            tMax[a] = r.t0 + (static_cast<float>(b[a] * kBrick) - 0.5f - pa) / d3[a];
+            tDelta[a] = -kBrick / d3[a];
+          } else {
+            stepDir[a] = 0;
+            tMax[a] = kInf;
+            tDelta[a] = kInf;
+          }
+        }
+        float t = r.t0;
+        while (t < r.t1) {
+          const std::size_t bi = static_cast<std::size_t>(b[0] + P.bx * (b[1] + P.by * b[2]));
+          const int axis =
+              tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
+          const float tNext = std::min(tMax[axis], r.t1);
+          const std::uint8_t f = P.brickFlags[bi];
+          if (!(f & 1) && (f & 2)) {
+            // Lattice samples t0 + (k + jitter) step inside [t, tNext).
+            const float k0 = std::ceil((t - r.t0) / step - jitter);
+            for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext; ts += step)
+              sampleAt(ts);
+          } else if (coverage) {
+            cover |= P.brickVisible[bi];
+          }
+          t = tNext;
+          b[axis] += stepDir[axis];
+          if (b[axis] < 0 || b[axis] >= nb[axis])
+            break;
+          tMax[axis] += tDelta[axis];
+        }
+        return;
+      }
       for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
         const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
         if (skip) {
@@ -1160,7 +1229,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             s = {s.r * f, s.g * f, s.b * f, a2};
           }
           if (so.shaded && (style == Style::DVR || style == Style::Contour) && s.a > 0.0f) {
-            const double nl = std::max(0.0, dot(normal, viewDir));  // one-sided: N = -grad f faces the eye
+            const double nl =
+                std::max(0.0, dot(normal, viewDir));  // one-sided: N = -grad f faces the eye
             if (scene_.effects.tone_shading) {
               const float k = static_cast<float>(0.5 * (1.0 + nl));
               const float br = s.r / s.a, bg = s.g / s.a, bb = s.b / s.a;

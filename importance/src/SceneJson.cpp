@@ -44,12 +44,14 @@ E enumFrom(const json& j, const char* key, E fallback,
   }
   const std::string v = j[key].get<std::string>();
   for (const auto& [n, e] : names) {
-    if (v == n)
+    if (v == n) {
       return e;
+    }
   }
   std::string known;
-  for (const auto& [n, e] : names)
+  for (const auto& [n, e] : names) {
     known += (known.empty() ? "" : ", ") + std::string(n);
+  }
   throw InputError(where + ": unknown " + key + " '" + v + "' (known: " + known + ")");
 }
 
@@ -84,8 +86,9 @@ ObjectSource sourceFromJson(const json& j, const std::string& where) {
       s.label = 0;  // every labelled voxel
     } else {
       const int l = j["label"].get<int>();
-      if (l < 1 || l > 65535)
+      if (l < 1 || l > 65535) {
         throw InputError(where + ": label must be 1..65535 or \"any\"");
+      }
       s.label = static_cast<std::uint16_t>(l);
     }
   } else if (j.contains("range")) {
@@ -119,15 +122,19 @@ ObjectSource sourceFromJson(const json& j, const std::string& where) {
 }  // namespace
 
 std::string toString(Style s) {
-  for (const auto& [n, e] : kStyles)
-    if (e == s)
+  for (const auto& [n, e] : kStyles) {
+    if (e == s) {
       return n;
+    }
+  }
   return "dvr";
 }
 std::string toString(Compositing c) {
-  for (const auto& [n, e] : kModes)
-    if (e == c)
+  for (const auto& [n, e] : kModes) {
+    if (e == c) {
       return n;
+    }
+  }
   return "none";
 }
 
@@ -183,8 +190,9 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
     if (!j.contains("volumes") || !j["volumes"].is_array() || j["volumes"].empty()) {
       throw InputError(where + ": 'volumes' must list at least one volume source");
     }
-    for (const json& v : j["volumes"])
+    for (const json& v : j["volumes"]) {
       out.volumes.push_back(v);
+    }
     out.labels = j.value("labels", json());
     if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty()) {
       throw InputError(where + ": 'objects' must list at least one object");
@@ -194,19 +202,22 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       SceneObject obj;
       obj.name = o.value("name", "object " + std::to_string(s.objects.size() + 1));
       const std::string w = where + ": object '" + obj.name + "'";
-      if (!o.contains("source"))
+      if (!o.contains("source")) {
         throw InputError(w + " has no 'source'");
+      }
       obj.source = sourceFromJson(o["source"], w);
       if (o.contains("importance") && !o["importance"].is_number()) {
         throw InputError(w + ": importance must be a number");
       }
       obj.importance = number(o, "importance", 1.0, w);
-      if (obj.importance < 0.0)
+      if (obj.importance < 0.0) {
         throw InputError(w + ": importance " + std::to_string(obj.importance) + " is negative");
+      }
       obj.focus = o.value("focus", false);
       obj.volume = o.value("volume", 0);
-      if (!o.contains("tf"))
+      if (!o.contains("tf")) {
         throw InputError(w + " has no transfer function 'tf'");
+      }
       obj.tf = transferFunctionFromJson(o["tf"], resources, w);
       obj.style = enumFrom(o, "style", Style::DVR, kStyles, w);
       obj.sparse_style = enumFrom(o, "sparse_style", Style::Contour, kStyles, w);
@@ -229,15 +240,17 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
           number(e, "footprint_dilation_px", s.effects.footprint_dilation_px, where);
       s.effects.halo = e.value("halo", false);
       s.effects.halo_width_px = number(e, "halo_width_px", s.effects.halo_width_px, where);
-      if (e.contains("halo_rgb"))
+      if (e.contains("halo_rgb")) {
         s.effects.halo_rgb = e["halo_rgb"].get<std::array<double, 3>>();
+      }
       s.effects.wall_layer_mm = number(e, "wall_layer_mm", s.effects.wall_layer_mm, where);
       s.effects.tone_shading = e.value("tone_shading", false);
       s.effects.fast_gradients = e.value("fast_gradients", false);
     }
     s.sample_distance_mm = number(j, "sample_distance_mm", 0.5, where);
-    if (j.contains("background"))
+    if (j.contains("background")) {
       s.background = j["background"].get<std::array<double, 3>>();
+    }
     const json image = j.value("image", json::object());
     s.camera.width = image.value("width", 512);
     s.camera.height = image.value("height", 512);
@@ -277,22 +290,23 @@ Camera cameraFromJson(const json& j, const Geometry& grid, int width, int height
     if (j.contains("from")) {
       if (j["from"].is_string()) {
         const std::string f = j["from"].get<std::string>();
-        if (f == "anterior")
+        if (f == "anterior") {
           from = {0, -1, 0};
-        else if (f == "posterior")
+        } else if (f == "posterior") {
           from = {0, 1, 0};
-        else if (f == "left")
+        } else if (f == "left") {
           from = {1, 0, 0};
-        else if (f == "right")
+        } else if (f == "right") {
           from = {-1, 0, 0};
-        else if (f == "superior")
+        } else if (f == "superior") {
           from = {0, 0, 1};
-        else if (f == "inferior")
+        } else if (f == "inferior") {
           from = {0, 0, -1};
-        else
+        } else {
           throw InputError(
               "camera 'from' must be anterior, posterior, left, right, superior, inferior or [x, "
               "y, z]");
+        }
       } else {
         from = normalized(vec3(j["from"], "camera from"));
       }
@@ -311,8 +325,9 @@ Camera cameraFromJson(const json& j, const Geometry& grid, int width, int height
     Camera c = Camera::framing(grid, from, up, width, height, j.value("parallel", false));
     if (j.contains("zoom")) {
       const double z = j["zoom"].get<double>();
-      if (!(z > 0.0))
+      if (!(z > 0.0)) {
         throw InputError("camera zoom must be positive");
+      }
       c.parallel_scale_mm /= z;
       c.position = c.focal_point + (1.0 / z) * (c.position - c.focal_point);
     }

@@ -46,8 +46,9 @@ AnalyticScene build(int size, const std::vector<Shape>& shapes,
                  [](float v) { return static_cast<std::int16_t>(std::lround(v)); });
   out.labels = LabelVolume(g);
   out.labels.voxels() = mapClasses<std::uint16_t>(classes, ids);
-  for (const auto& l : labels)
+  for (const auto& l : labels) {
     out.labels.setLabel(l);
+  }
   return out;
 }
 

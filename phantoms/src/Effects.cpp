@@ -42,31 +42,41 @@ EffectSpec EffectSpec::parse(const std::string& list) {
 
 std::vector<std::string> EffectSpec::enabled() const {
   std::vector<std::string> out;
-  if (motion)
+  if (motion) {
     out.emplace_back("motion");
-  if (slice_thickness)
+  }
+  if (slice_thickness) {
     out.emplace_back("slice-thickness");
-  if (pve)
+  }
+  if (pve) {
     out.emplace_back("pve");
-  if (bias_field)
+  }
+  if (bias_field) {
     out.emplace_back("bias");
-  if (noise)
+  }
+  if (noise) {
     out.emplace_back("noise");
+  }
   return out;
 }
 
 nlohmann::json EffectSpec::toJson() const {
   nlohmann::json j = nlohmann::json::object();
-  if (motion)
+  if (motion) {
     j["motion"] = {{"rms_mm", motion_mm}};
-  if (slice_thickness)
+  }
+  if (slice_thickness) {
     j["slice-thickness"] = {{"width_mm", slice_thickness_mm}};
-  if (pve)
+  }
+  if (pve) {
     j["pve"] = {{"psf_fwhm_mm", psf_fwhm_mm}};
-  if (bias_field)
+  }
+  if (bias_field) {
     j["bias"] = {{"amplitude", bias_amplitude}};
-  if (noise)
+  }
+  if (noise) {
     j["noise"] = {{"sigma", noise_sigma}};
+  }
   return j;
 }
 

@@ -18,12 +18,15 @@ std::string_view toString(KineticType k) {
 }
 
 std::optional<KineticType> kineticFromString(std::string_view s) {
-  if (s == "persistent")
+  if (s == "persistent") {
     return KineticType::Persistent;
-  if (s == "plateau")
+  }
+  if (s == "plateau") {
     return KineticType::Plateau;
-  if (s == "washout")
+  }
+  if (s == "washout") {
     return KineticType::Washout;
+  }
   return std::nullopt;
 }
 
@@ -72,10 +75,12 @@ KineticType classifyCurve(std::span<const double> times, std::span<const double>
     return KineticType::Persistent;
   }
   const double change = (late - early) / std::abs(early);
-  if (change > 0.10)
+  if (change > 0.10) {
     return KineticType::Persistent;
-  if (change < -0.10)
+  }
+  if (change < -0.10) {
     return KineticType::Washout;
+  }
   return KineticType::Plateau;
 }
 
