@@ -98,8 +98,9 @@ CutoutBuffer buildCutout(const FootprintDepth& fp, const Camera& camera, bool co
   std::vector<float> componentMax;
   std::vector<int> stack;
   for (std::size_t start = 0; start < n; ++start) {
-    if (!seed[start] || component[start] >= 0)
+    if (!seed[start] || component[start] >= 0) {
       continue;
+    }
     const int id = static_cast<int>(componentMax.size());
     componentMax.push_back(-inf);
     stack.assign(1, static_cast<int>(start));
@@ -113,8 +114,9 @@ CutoutBuffer buildCutout(const FootprintDepth& fp, const Camera& camera, bool co
       const int py = p / fp.width;
       const int nb[4][2] = {{px - 1, py}, {px + 1, py}, {px, py - 1}, {px, py + 1}};
       for (const auto& q : nb) {
-        if (q[0] < 0 || q[1] < 0 || q[0] >= fp.width || q[1] >= fp.height)
+        if (q[0] < 0 || q[1] < 0 || q[0] >= fp.width || q[1] >= fp.height) {
           continue;
+        }
         const auto qi = static_cast<std::size_t>(q[0] + fp.width * q[1]);
         if (seed[qi] && component[qi] < 0) {
           component[qi] = id;

@@ -67,15 +67,18 @@ struct VolumeView {
       const std::size_t q[8] = {o,      o + 1,      o + sy,      o + sy + 1,
                                 o + sz, o + sz + 1, o + sz + sy, o + sz + sy + 1};
       if (i16 != nullptr) {
-        for (int n = 0; n < 8; ++n)
+        for (int n = 0; n < 8; ++n) {
           c[n] = static_cast<float>(i16[q[n]]);
+        }
       } else {
-        for (int n = 0; n < 8; ++n)
+        for (int n = 0; n < 8; ++n) {
           c[n] = f32[q[n]];
+        }
       }
     } else {
-      for (int n = 0; n < 8; ++n)
+      for (int n = 0; n < 8; ++n) {
         c[n] = voxel(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+      }
     }
     const float c00 = c[0] + u * (c[1] - c[0]);
     const float c10 = c[2] + u * (c[3] - c[2]);
@@ -149,8 +152,9 @@ IndexRay toIndexRay(const Geometry& g, const Ray& r) {
     }
     double ta = (lo - o[static_cast<std::size_t>(a)]) / d[static_cast<std::size_t>(a)];
     double tb = (hi - o[static_cast<std::size_t>(a)]) / d[static_cast<std::size_t>(a)];
-    if (ta > tb)
+    if (ta > tb) {
       std::swap(ta, tb);
+    }
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
   }
@@ -253,8 +257,9 @@ void Renderer::prepare(RenderStats* stats) {
   // Object map: every voxel belongs to the most important object whose source claims it.
   p->objects = Volume<std::uint8_t>(g, 0);
   std::vector<std::size_t> order(scene_.objects.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
+  for (std::size_t i = 0; i < order.size(); ++i) {
     order[i] = i;
+  }
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return scene_.objects[a].importance > scene_.objects[b].importance;
   });
@@ -330,8 +335,9 @@ void Renderer::prepare(RenderStats* stats) {
             for (std::int64_t i = std::max<std::int64_t>(0, ib * kBrick - 1);
                  i <= std::min(n.x - 1, ib * kBrick + kBrick); ++i) {
               const int o = static_cast<int>(p->objects.at(i, j, k)) - 1;
-              if (o >= 0)
+              if (o >= 0) {
                 present[static_cast<std::size_t>(o)] = true;
+              }
               for (std::size_t v = 0; v < p->views.size(); ++v) {
                 const float x = p->views[v].voxel(i, j, k);
                 lo[v] = std::min(lo[v], x);
@@ -344,14 +350,16 @@ void Renderer::prepare(RenderStats* stats) {
         bool focusHere = false;
         std::uint64_t visible = 0;
         for (std::size_t o = 0; o < nObj; ++o) {
-          if (!present[o])
+          if (!present[o]) {
             continue;
+          }
           const auto v = static_cast<std::size_t>(scene_.objects[o].volume);
           if (p->tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
             empty = false;
             focusHere = focusHere || p->focus[o];
-            if (o < 64)
+            if (o < 64) {
               visible |= std::uint64_t{1} << o;
+            }
           }
         }
         p->brickFlags[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
@@ -397,16 +405,18 @@ void Renderer::prepare(RenderStats* stats) {
   // ties broken by curvature (|Laplacian|); a level S keeps the top fraction S.
   p->thinningRank.resize(nObj);
   for (std::size_t o = 0; o < nObj; ++o) {
-    if (scene_.objects[o].sparseness != Sparseness::Thinning)
+    if (scene_.objects[o].sparseness != Sparseness::Thinning) {
       continue;
+    }
     const VolumeView& v = p->views[static_cast<std::size_t>(scene_.objects[o].volume)];
     Volume<float> key(g, -1.0f);
     std::vector<float> keys;
     for (std::int64_t k = 0; k < n.z; ++k) {
       for (std::int64_t j = 0; j < n.y; ++j) {
         for (std::int64_t i = 0; i < n.x; ++i) {
-          if (static_cast<std::size_t>(p->objects.at(i, j, k)) != o + 1)
+          if (static_cast<std::size_t>(p->objects.at(i, j, k)) != o + 1) {
             continue;
+          }
           const float gx = v.voxel(i + 1, j, k) - v.voxel(i - 1, j, k);
           const float gy = v.voxel(i, j + 1, k) - v.voxel(i, j - 1, k);
           const float gz = v.voxel(i, j, k + 1) - v.voxel(i, j, k - 1);
@@ -423,8 +433,9 @@ void Renderer::prepare(RenderStats* stats) {
     Volume<std::uint8_t> rank(g, 0);
     for (std::size_t q = 0; q < key.voxelCount(); ++q) {
       const float kv = key.data()[q];
-      if (kv < 0.0f || keys.empty())
+      if (kv < 0.0f || keys.empty()) {
         continue;
+      }
       const auto pos =
           static_cast<double>(std::upper_bound(keys.begin(), keys.end(), kv) - keys.begin());
       rank.data()[q] = static_cast<std::uint8_t>(
@@ -433,8 +444,9 @@ void Renderer::prepare(RenderStats* stats) {
     p->thinningRank[o] = std::move(rank);
   }
   float range = 1.0f;
-  for (const auto& v : p->views)
+  for (const auto& v : p->views) {
     range = std::max(range, v.hi - v.lo);
+  }
   const double minSpacing = std::min({g.spacing()[0], g.spacing()[1], g.spacing()[2]});
   p->gradientScale = static_cast<float>(minSpacing / (0.25 * static_cast<double>(range)));
   prepared_ = std::move(p);
@@ -498,8 +510,9 @@ void forEachFocusBrickRect(const PreparedT& P, const Geometry& g, const Camera& 
   for (std::int64_t kb = 0; kb < P.bz; ++kb) {
     for (std::int64_t jb = 0; jb < P.by; ++jb) {
       for (std::int64_t ib = 0; ib < P.bx; ++ib) {
-        if (!(P.brickFlags[static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb))] & 2))
+        if (!(P.brickFlags[static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb))] & 2)) {
           continue;
+        }
         double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30, dmax = -1e30;
         for (int corner = 0; corner < 8; ++corner) {
           const Vec3 ijk{static_cast<double>(ib * kBrick) - 0.5 + ((corner & 1) ? kBrick : 0),
@@ -520,8 +533,9 @@ void forEachFocusBrickRect(const PreparedT& P, const Geometry& g, const Camera& 
         const int x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
         const int y0 = std::max(0, static_cast<int>(std::ceil(ymin)));
         const int y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
-        if (x0 <= x1 && y0 <= y1)
+        if (x0 <= x1 && y0 <= y1) {
           fn(x0, x1, y0, y1, static_cast<float>(dmax));
+        }
       }
     }
   }
@@ -584,8 +598,9 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     const float len = intervalEnd - covered;
     covered = intervalEnd;
     const int o = owner == 255 ? P.objectAt(px, py, pz) : static_cast<int>(owner) - 1;
-    if (o < 0)
+    if (o < 0) {
       continue;
+    }
     float S = 1.0f;
     if constexpr (M == KernelMode::Cut) {
       if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
@@ -595,8 +610,9 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     } else if constexpr (M == KernelMode::Sparse) {
       S = kp.sparse[o];
     } else if constexpr (M == KernelMode::SparseInFront) {
-      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance)
+      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
         S = kp.sparse[o];
+      }
     }
     // Trilinear on the native type (interior fast path).
     const float fx = floorFast(px), fy = floorFast(py), fz = floorFast(pz);
@@ -621,8 +637,9 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       v = vol.sample(px, py, pz);
     }
     Rgba s = P.tables[static_cast<std::size_t>(o)].at(v);
-    if (s.a <= 0.0f)
+    if (s.a <= 0.0f) {
       continue;
+    }
     if (std::abs(len - step) > 1e-3f * step) {
       const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
       const float f = a2 / s.a;
@@ -645,8 +662,9 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       s.b = s.b * shade + spec;
     }
     if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
-      if (S < 1.0f)
+      if (S < 1.0f) {
         s = {s.r * S, s.g * S, s.b * S, s.a * S};
+      }
     }
     compositeBehind(acc, s);
     if (acc.a >= kEarlyTerminationOpacity) {
@@ -712,8 +730,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     fp.depth.importance.assign(n, 0.0f);
     float focusImportance = 0.0f;
     for (std::size_t o = 0; o < nObj; ++o) {
-      if (P.focus[o])
+      if (P.focus[o]) {
         focusImportance = std::max(focusImportance, P.importance[o]);
+      }
     }
     forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float dmax) {
       for (int y = ya; y <= yb; ++y) {
@@ -738,20 +757,24 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     auto castFootprintRay = [&](const Ray& ray, float jitter, bool coverage, float& last,
                                 float& imp, std::uint64_t& cover) {
       const IndexRay r = toIndexRay(g, ray);
-      if (!r.hit)
+      if (!r.hit) {
         return;
+      }
       auto sampleAt = [&](float t) {
         const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
         const int o = P.objectAt(px, py, pz);
-        if (o < 0)
+        if (o < 0) {
           return;
+        }
         const auto uo = static_cast<std::size_t>(o);
         const float v =
             P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
-        if (P.tables[uo].at(v).a <= 0.0f)
+        if (P.tables[uo].at(v).a <= 0.0f) {
           return;
-        if (coverage)
+        }
+        if (coverage) {
           cover |= (std::uint64_t{1} << uo);
+        }
         if (P.focus[uo]) {
           last = t;
           imp = std::max(imp, P.importance[uo]);
@@ -795,15 +818,17 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           if (!(f & 1) && (f & 2)) {
             // Lattice samples t0 + (k + jitter) step inside [t, tNext).
             const float k0 = std::ceil((t - r.t0) / step - jitter);
-            for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext; ts += step)
+            for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext; ts += step) {
               sampleAt(ts);
+            }
           } else if (coverage) {
             cover |= P.brickVisible[bi];
           }
           t = tNext;
           b[axis] += stepDir[axis];
-          if (b[axis] < 0 || b[axis] >= nb[axis])
+          if (b[axis] < 0 || b[axis] >= nb[axis]) {
             break;
+          }
           tMax[axis] += tDelta[axis];
         }
         return;
@@ -814,23 +839,27 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           const std::size_t b = P.brickIndex(px, py, pz);
           const std::uint8_t f = P.brickFlags[b];
           if ((f & 1) || !(f & 2)) {
-            if (coverage)
+            if (coverage) {
               cover |= P.brickVisible[b];
+            }
             const float te = brickExit(r, t);
             t += std::floor((te - t) / step) * step;
             continue;
           }
         }
         const int o = P.objectAt(px, py, pz);
-        if (o < 0)
+        if (o < 0) {
           continue;
+        }
         const auto uo = static_cast<std::size_t>(o);
         const float v =
             P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
-        if (P.tables[uo].at(v).a <= 0.0f)
+        if (P.tables[uo].at(v).a <= 0.0f) {
           continue;
-        if (coverage)
+        }
+        if (coverage) {
           cover |= (std::uint64_t{1} << uo);
+        }
         if (P.focus[uo]) {
           last = t;
           imp = std::max(imp, P.importance[uo]);
@@ -852,8 +881,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
           const std::size_t i = static_cast<std::size_t>(x + W * y);
-          if (!focusCandidate[i])
+          if (!focusCandidate[i]) {
             continue;
+          }
           float last = kInf;
           float imp = 0.0f;
           std::uint64_t cover = 0;
@@ -901,8 +931,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       std::vector<float> smooth = cut.depth;
       for (int y = 0; y < H; ++y) {
         for (int x = 0; x < W; ++x) {
-          if (!std::isfinite(cut.depth[cut.index(x, y)]))
+          if (!std::isfinite(cut.depth[cut.index(x, y)])) {
             continue;
+          }
           float sum = 0.0f;
           int count = 0;
           for (int dy = -2; dy <= 2; ++dy) {
@@ -921,8 +952,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       cut.depth = std::move(smooth);
     }
     st.plan.push_back({"cutout", msSince(t0)});
-    if (buffers != nullptr)
+    if (buffers != nullptr) {
       buffers->cut_depth = cut.depth;
+    }
   }
   const bool cutActive = plan_.cut_depth;
 
@@ -944,19 +976,22 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         seed[i] = (fp.coverage[i] >> o) & 1u;
         any = any || seed[i];
       }
-      if (!any)
+      if (!any) {
         continue;
+      }
       if (!image) {
-        for (std::size_t i = 0; i < nc; ++i)
+        for (std::size_t i = 0; i < nc; ++i) {
           weight[i * nObj + o] = seed[i] ? 1.0f : 0.0f;
+        }
         continue;
       }
       // Dilated footprint with a linear fall-off: weights fall smoothly from 1 to 0.
       const auto nearest = nearestSeed(cw, ch, seed);
       for (std::size_t i = 0; i < nc; ++i) {
         const int sd = nearest[i];
-        if (sd < 0)
+        if (sd < 0) {
           continue;
+        }
         const double dx = static_cast<double>(static_cast<int>(i) % cw - sd % cw);
         const double dy = static_cast<double>(static_cast<int>(i) / cw - sd / cw);
         weight[i * nObj + o] =
@@ -966,10 +1001,12 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     std::vector<float> half(nc * nObj, 1.0f);
     for (std::size_t i = 0; i < nc; ++i) {
       double sum = 0.0;
-      for (std::size_t o = 0; o < nObj; ++o)
+      for (std::size_t o = 0; o < nObj; ++o) {
         sum += static_cast<double>(P.importance[o] * weight[i * nObj + o]);
-      if (sum <= 0.0)
+      }
+      if (sum <= 0.0) {
         continue;  // no importance on this ray: every object stays dense (S = 1)
+      }
       for (std::size_t o = 0; o < nObj; ++o) {
         const float w = weight[i * nObj + o];
         half[i * nObj + o] =
@@ -1037,15 +1074,17 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             kp.cut_depth = cut.depth[pix];
             kp.cut_importance = cut.importance[pix];
           }
-          if (!sparse.empty())
+          if (!sparse.empty()) {
             kp.sparse = &sparse[pix * nObj];
+          }
           auto run = [&](auto tag, auto shadedTag, auto modeTag) {
             using T = decltype(tag);
             const T* d = nullptr;
-            if constexpr (std::is_same_v<T, std::int16_t>)
+            if constexpr (std::is_same_v<T, std::int16_t>) {
               d = kernelVolume.i16;
-            else
+            } else {
               d = kernelVolume.f32;
+            }
             castDvrRay<T, decltype(shadedTag)::value, decltype(modeTag)::value>(
                 r, step, jit, kernelVolume, d, P, viewDir, skip, kp, acc, c);
           };
@@ -1085,8 +1124,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         bool segDone = false;
         float segS = 1.0f;
         auto closeSegment = [&]() {
-          if (segObj < 0)
+          if (segObj < 0) {
             return;
+          }
           const SceneObject& so = scene_.objects[static_cast<std::size_t>(segObj)];
           Rgba out = seg;
           auto fromValue = [&](float v, float alpha) {
@@ -1115,8 +1155,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
           const std::size_t brick = P.brickIndex(px, py, pz);
           if (skip && (P.brickFlags[brick] & 1)) {
-            if (twoLevel)
+            if (twoLevel) {
               closeSegment();
+            }
             const float te = brickExit(r, t);
             t += std::floor((te - t) / step) * step;
             covered = std::min(t + 0.5f * step, r.t1);  // empty space: nothing to composite
@@ -1132,8 +1173,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           const std::uint8_t owner = P.brickObject[brick];
           const int o = owner == 255 ? P.objectAt(px, py, pz) : static_cast<int>(owner) - 1;
           if (o < 0) {
-            if (twoLevel)
+            if (twoLevel) {
               closeSegment();
+            }
             continue;
           }
           const auto uo = static_cast<std::size_t>(o);
@@ -1144,8 +1186,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           if (mode == Compositing::MImPCylindrical || mode == Compositing::MImPConical) {
             if (inFront) {
               ++c.cut;
-              if (twoLevel)
+              if (twoLevel) {
                 closeSegment();
+              }
               continue;
             }
           } else if (mode == Compositing::AImCImage) {
@@ -1175,12 +1218,14 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             const auto ri = std::clamp<std::int64_t>(std::lround(px), 0, n3.x - 1);
             const auto rj = std::clamp<std::int64_t>(std::lround(py), 0, n3.y - 1);
             const auto rk = std::clamp<std::int64_t>(std::lround(pz), 0, n3.z - 1);
-            if (static_cast<float>(P.thinningRank[uo].at(ri, rj, rk)) < 255.0f * (1.0f - S))
+            if (static_cast<float>(P.thinningRank[uo].at(ri, rj, rk)) < 255.0f * (1.0f - S)) {
               continue;
+            }
             S = 1.0f;
           }
-          if (S <= 0.0f)
+          if (S <= 0.0f) {
             continue;
+          }
           const VolumeView& vol = P.views[static_cast<std::size_t>(so.volume)];
           float g3[3] = {0.0f, 0.0f, 0.0f};
           const bool wantFastGradient = fastGradients && (so.shaded || style == Style::Contour);
@@ -1255,8 +1300,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             s = {s.r * S, s.g * S, s.b * S, s.a * S};
           }
           if (!twoLevel) {
-            if (s.a <= 0.0f)
+            if (s.a <= 0.0f) {
               continue;
+            }
             compositeBehind(acc, s);
             if (acc.a >= kEarlyTerminationOpacity) {
               ++c.early;
@@ -1281,8 +1327,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           switch (style) {
             case Style::DVR:
             case Style::Contour:
-              if (s.a > 0.0f)
+              if (s.a > 0.0f) {
                 compositeBehind(seg, s);
+              }
               break;
             case Style::MIP:
               segMax = std::max(segMax, v);
@@ -1308,8 +1355,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             break;
           }
         }
-        if (twoLevel)
+        if (twoLevel) {
           closeSegment();
+        }
         image.pixels[pix] = acc;
       }
     }
