@@ -44,7 +44,8 @@ double median(std::vector<double> v) {
 double psnr(const RgbaImage& a, const RgbaImage& b) {
   double se = 0.0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    const double d[3] = {a.pixels[i].r - b.pixels[i].r, a.pixels[i].g - b.pixels[i].g, a.pixels[i].b - b.pixels[i].b};
+    const double d[3] = {a.pixels[i].r - b.pixels[i].r, a.pixels[i].g - b.pixels[i].g,
+                         a.pixels[i].b - b.pixels[i].b};
     se += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
   }
   const double mse = se / (3.0 * static_cast<double>(a.pixels.size()));
@@ -55,99 +56,103 @@ double psnr(const RgbaImage& a, const RgbaImage& b) {
 RgbaImage opaque8(const RgbaImage& in) {
   RgbaImage out = in;
   for (Rgba& p : out.pixels) {
-    p = {std::round(std::clamp(p.r, 0.0f, 1.0f) * 255.0f) / 255.0f, std::round(std::clamp(p.g, 0.0f, 1.0f) * 255.0f) / 255.0f,
+    p = {std::round(std::clamp(p.r, 0.0f, 1.0f) * 255.0f) / 255.0f,
+         std::round(std::clamp(p.g, 0.0f, 1.0f) * 255.0f) / 255.0f,
          std::round(std::clamp(p.b, 0.0f, 1.0f) * 255.0f) / 255.0f, 1.0f};
   }
   return out;
 }
 
-struct VtkResult {
-  double ms = 0.0;
-  RgbaImage image;
+/// VTK's pipeline for one case, kept alive so its frames can interleave with ours.
+class VtkPeer {
+ public:
+  VtkPeer(CtVolume& volume, const TransferFunction& tf, const Camera& cam, double step, bool shaded)
+      : data_(asVtkImage(volume)) {
+    for (const TfPoint& p : tf.points()) {
+      const double v = std::clamp(p.value, -32768.0, 32767.0);
+      colour_->AddRGBPoint(v, p.r, p.g, p.b);
+      opacity_->AddPoint(v, p.opacity);
+    }
+    property_->SetColor(colour_);
+    property_->SetScalarOpacity(opacity_);
+    property_->SetScalarOpacityUnitDistance(tf.referenceMm());
+    property_->SetInterpolationTypeToLinear();
+    property_->SetShade(shaded ? 1 : 0);
+    property_->SetAmbient(0.3);
+    property_->SetDiffuse(0.7);
+    property_->SetSpecular(0.2);
+    property_->SetSpecularPower(20.0);
+    mapper_->SetInputData(data_);
+    mapper_->SetSampleDistance(step);
+    mapper_->SetInteractiveSampleDistance(step);
+    mapper_->SetImageSampleDistance(1.0);
+    mapper_->SetMinimumImageSampleDistance(1.0);
+    mapper_->SetMaximumImageSampleDistance(1.0);
+    mapper_->SetAutoAdjustSampleDistances(0);
+    mapper_->SetLockSampleDistanceToInputSpacing(0);
+    mapper_->SetNumberOfThreads(2);
+    actor_->SetMapper(mapper_);
+    actor_->SetProperty(property_);
+    renderer_->AddVolume(actor_);
+    renderer_->SetBackground(0, 0, 0);
+    vtkCamera* vc = renderer_->GetActiveCamera();
+    vc->SetPosition(cam.position.data());
+    vc->SetFocalPoint(cam.focal_point.data());
+    vc->SetViewUp(cam.view_up.data());
+    vc->SetViewAngle(cam.view_angle_deg);
+    window_->SetOffScreenRendering(1);
+    window_->SetSize(cam.width, cam.height);
+    window_->AddRenderer(renderer_);
+    renderer_->ResetCameraClippingRange();
+    window_->Render();  // warm-up
+  }
+  double frame() {
+    actor_->Modified();
+    const auto t0 = std::chrono::steady_clock::now();
+    window_->Render();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  RgbaImage image() {
+    vtkNew<vtkWindowToImageFilter> grab;
+    grab->SetInput(window_);
+    grab->SetInputBufferTypeToRGB();
+    grab->ReadFrontBufferOff();
+    grab->Update();
+    vtkImageData* img = grab->GetOutput();
+    int dims[3];
+    img->GetDimensions(dims);
+    RgbaImage out(dims[0], dims[1]);
+    const auto* px = static_cast<const unsigned char*>(img->GetScalarPointer());
+    for (int y = 0; y < dims[1]; ++y) {
+      for (int x = 0; x < dims[0]; ++x) {
+        const unsigned char* q = px + 3 * (x + dims[0] * (dims[1] - 1 - y));
+        out.at(x, y) = {q[0] / 255.0f, q[1] / 255.0f, q[2] / 255.0f, 1.0f};
+      }
+    }
+    return out;
+  }
+
+ private:
+  vtkSmartPointer<vtkImageData> data_;
+  vtkNew<vtkColorTransferFunction> colour_;
+  vtkNew<vtkPiecewiseFunction> opacity_;
+  vtkNew<vtkVolumeProperty> property_;
+  vtkNew<vtkFixedPointVolumeRayCastMapper> mapper_;
+  vtkNew<vtkVolume> actor_;
+  vtkNew<vtkRenderer> renderer_;
+  vtkNew<vtkRenderWindow> window_;
 };
 
-VtkResult renderVtk(CtVolume& volume, const TransferFunction& tf, const Camera& cam, double step, bool shaded, int frames) {
-  auto data = asVtkImage(volume);
-  vtkNew<vtkColorTransferFunction> colour;
-  vtkNew<vtkPiecewiseFunction> opacity;
-  for (const TfPoint& p : tf.points()) {
-    const double v = std::clamp(p.value, -32768.0, 32767.0);
-    colour->AddRGBPoint(v, p.r, p.g, p.b);
-    opacity->AddPoint(v, p.opacity);
-  }
-  vtkNew<vtkVolumeProperty> property;
-  property->SetColor(colour);
-  property->SetScalarOpacity(opacity);
-  property->SetScalarOpacityUnitDistance(tf.referenceMm());
-  property->SetInterpolationTypeToLinear();
-  property->SetShade(shaded ? 1 : 0);
-  property->SetAmbient(0.3);
-  property->SetDiffuse(0.7);
-  property->SetSpecular(0.2);
-  property->SetSpecularPower(20.0);
-  vtkNew<vtkFixedPointVolumeRayCastMapper> mapper;
-  mapper->SetInputData(data);
-  mapper->SetSampleDistance(step);
-  mapper->SetInteractiveSampleDistance(step);
-  mapper->SetImageSampleDistance(1.0);
-  mapper->SetMinimumImageSampleDistance(1.0);
-  mapper->SetMaximumImageSampleDistance(1.0);
-  mapper->SetAutoAdjustSampleDistances(0);
-  mapper->SetLockSampleDistanceToInputSpacing(0);
-  mapper->SetNumberOfThreads(2);
-  vtkNew<vtkVolume> actor;
-  actor->SetMapper(mapper);
-  actor->SetProperty(property);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddVolume(actor);
-  renderer->SetBackground(0, 0, 0);
-  vtkCamera* vc = renderer->GetActiveCamera();
-  vc->SetPosition(cam.position.data());
-  vc->SetFocalPoint(cam.focal_point.data());
-  vc->SetViewUp(cam.view_up.data());
-  vc->SetViewAngle(cam.view_angle_deg);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(cam.width, cam.height);
-  window->AddRenderer(renderer);
-  renderer->ResetCameraClippingRange();
-  window->Render();  // warm-up
-  std::vector<double> times;
-  for (int f = 0; f < frames; ++f) {
-    actor->Modified();
-    const auto t0 = std::chrono::steady_clock::now();
-    window->Render();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  vtkImageData* img = grab->GetOutput();
-  int dims[3];
-  img->GetDimensions(dims);
-  VtkResult r;
-  r.ms = median(times);
-  r.image = RgbaImage(dims[0], dims[1]);
-  const auto* px = static_cast<const unsigned char*>(img->GetScalarPointer());
-  for (int y = 0; y < dims[1]; ++y) {
-    for (int x = 0; x < dims[0]; ++x) {
-      const unsigned char* q = px + 3 * (x + dims[0] * (dims[1] - 1 - y));
-      r.image.at(x, y) = {q[0] / 255.0f, q[1] / 255.0f, q[2] / 255.0f, 1.0f};
-    }
-  }
-  return r;
-}
-
-double renderOurs(Renderer& r, const Camera& cam, int frames, RgbaImage* out, RenderOptions options = {}) {
+double renderOurs(Renderer& r, const Camera& cam, int frames, RgbaImage* out,
+                  RenderOptions options = {}) {
   RenderStats st;
   *out = r.render(&cam, &st, options);  // warm-up (prepares the scene once)
   std::vector<double> times;
   for (int f = 0; f < frames; ++f) {
     const auto t0 = std::chrono::steady_clock::now();
     *out = r.render(&cam, &st, options);
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    times.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   return median(times);
 }
@@ -164,10 +169,12 @@ int main(int argc, char** argv) {
   std::string csv = "render-vs-vtk.csv";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--quick") quick = true;
-    if (a == "--csv" && i + 1 < argc) csv = argv[++i];
+    if (a == "--quick")
+      quick = true;
+    if (a == "--csv" && i + 1 < argc)
+      csv = argv[++i];
   }
-  const int frames = quick ? 2 : 5;
+  const int frames = quick ? 3 : 7;
   const fs::path resources = IDV_RESOURCES_DIR;
   std::vector<Row> rows;
 
@@ -184,23 +191,28 @@ int main(int argc, char** argv) {
     spec.spacing_mm = quick ? Vec3{1.36, 1.36, 4.0} : Vec3{0.68, 0.68, 2.0};
     spec.effects = phantoms::EffectSpec::parse("noise");
     auto p = phantoms::makeThorax(spec);
-    cases.push_back({"thorax phantom " + std::to_string(spec.size.x) + "x" + std::to_string(spec.size.y) + "x" +
-                         std::to_string(spec.size.z) + ", opaque body",
-                     std::make_shared<CtVolume>(std::move(p.hu)), std::make_shared<LabelVolume>(std::move(p.nodules)),
-                     "ct-body"});
+    cases.push_back({"thorax phantom " + std::to_string(spec.size.x) + "x" +
+                         std::to_string(spec.size.y) + "x" + std::to_string(spec.size.z) +
+                         ", opaque body",
+                     std::make_shared<CtVolume>(std::move(p.hu)),
+                     std::make_shared<LabelVolume>(std::move(p.nodules)), "ct-body"});
   }
   const fs::path lidc = fs::path(IDV_SHARED_DATA_DIR) / "lidc-idri-0001";
   if (!quick && fs::exists(lidc)) {
     auto l = dicom::loadPath(lidc);
     cases.push_back({"LIDC-IDRI-0001 512x512x133, lung transfer function",
-                     std::make_shared<CtVolume>(std::move(l.int16_phases.front())), nullptr, "ct-lung"});
+                     std::make_shared<CtVolume>(std::move(l.int16_phases.front())), nullptr,
+                     "ct-lung"});
   }
   const int size = 512;
   const double step = 0.68;
   for (Case& c : cases) {
-    const TransferFunction tf = transferFunctionFromJson(nlohmann::json{{"preset", c.tf}}, resources, "bench");
+    const TransferFunction tf =
+        transferFunctionFromJson(nlohmann::json{{"preset", c.tf}}, resources, "bench");
     const Camera cam = Camera::framing(c.volume->geometry(), {0, -1, 0.15}, {0, 0, 1}, size, size);
-    for (bool shaded : {false, true}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      const bool shaded = variant > 0;
+      const bool cell = variant == 2;  // fast_gradients: the trilinear cell's derivative
       Scene s;
       s.volumes.emplace_back(std::shared_ptr<const CtVolume>(c.volume));
       SceneObject o;
@@ -210,14 +222,29 @@ int main(int argc, char** argv) {
       s.objects.push_back(o);
       s.camera = cam;
       s.sample_distance_mm = step;
+      s.effects.fast_gradients = cell;
       Renderer ours(std::move(s));
-      RgbaImage mine;
-      const double oursMs = renderOurs(ours, cam, frames, &mine);
-      const VtkResult vtk = renderVtk(*c.volume, tf, cam, step, shaded, frames);
-      rows.push_back({c.name + (shaded ? ", shaded" : ", unshaded") + ": plain DVR", "vtkFixedPointVolumeRayCastMapper",
-                      oursMs, vtk.ms, psnr(opaque8(mine), vtk.image)});
+      RgbaImage mine = ours.render(&cam);  // warm-up: prepares the scene once
+      VtkPeer vtk(*c.volume, tf, cam, step, shaded);
+      // Frames alternate between the two renderers so both see the same machine state.
+      std::vector<double> oursTimes;
+      std::vector<double> vtkTimes;
+      for (int f = 0; f < frames; ++f) {
+        vtkTimes.push_back(vtk.frame());
+        const auto t0 = std::chrono::steady_clock::now();
+        mine = ours.render(&cam);
+        oursTimes.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+      }
+      const RgbaImage vtkImage = vtk.image();
+      rows.push_back(
+          {c.name + (shaded ? (cell ? ", shaded (cell gradients)" : ", shaded") : ", unshaded") +
+               ": plain DVR",
+           "vtkFixedPointVolumeRayCastMapper", median(oursTimes), median(vtkTimes),
+           psnr(opaque8(mine), vtkImage)});
       writePng(mine, "bench-ours-" + std::to_string(rows.size()) + ".png");
-      writePng(vtk.image, "bench-vtk-" + std::to_string(rows.size()) + ".png");
+      writePng(vtkImage, "bench-vtk-" + std::to_string(rows.size()) + ".png");
     }
     if (c.labels) {
       // Importance modes against our own plain DVR (same frame), and the 256^2 preview.
@@ -229,13 +256,15 @@ int main(int argc, char** argv) {
         SceneObject ctx;
         ctx.name = "chest";
         ctx.importance = 0.1;
-        ctx.tf = transferFunctionFromJson(nlohmann::json{{"preset", "ct-lung"}}, resources, "bench");
+        ctx.tf =
+            transferFunctionFromJson(nlohmann::json{{"preset", "ct-lung"}}, resources, "bench");
         SceneObject focus;
         focus.name = "nodules";
         focus.source.kind = ObjectSource::Kind::Label;
         focus.source.label = 0;
         focus.importance = 1.0;
-        focus.tf = transferFunctionFromJson(nlohmann::json{{"preset", "nodule-red"}}, resources, "bench");
+        focus.tf =
+            transferFunctionFromJson(nlohmann::json{{"preset", "nodule-red"}}, resources, "bench");
         s.objects = {ctx, focus};
         s.compositing = mode;
         s.camera = cam;
@@ -245,23 +274,28 @@ int main(int argc, char** argv) {
       RgbaImage img;
       Renderer dvr(scene(Compositing::None));
       const double base = renderOurs(dvr, cam, frames, &img);
-      for (auto [mode, label] : {std::pair{Compositing::MImPConical, "MImP conical"}, std::pair{Compositing::AImCImage, "AImC image-space"},
+      for (auto [mode, label] : {std::pair{Compositing::MImPConical, "MImP conical"},
+                                 std::pair{Compositing::AImCImage, "AImC image-space"},
                                  std::pair{Compositing::AImCObject, "AImC object-space"}}) {
         Renderer r(scene(mode));
-        rows.push_back({c.name + ": " + label, "idv plain DVR", renderOurs(r, cam, frames, &img), base, 0.0});
+        rows.push_back(
+            {c.name + ": " + label, "idv plain DVR", renderOurs(r, cam, frames, &img), base, 0.0});
       }
       Renderer preview(scene(Compositing::MImPConical));
       Camera small = cam;
       small.width = small.height = 256;
-      rows.push_back({c.name + ": 256x256 preview, MImP conical", "(target 60 ms)", renderOurs(preview, small, frames, &img), 60.0, 0.0});
+      rows.push_back({c.name + ": 256x256 preview, MImP conical", "(target 60 ms)",
+                      renderOurs(preview, small, frames, &img), 60.0, 0.0});
     }
   }
   std::ofstream out(csv);
   out << "case,peer,ours_ms,peer_ms,ratio,psnr_db\n";
   std::printf("%-78s %9s %9s %7s %7s\n", "case", "ours ms", "peer ms", "ratio", "PSNR");
   for (const Row& r : rows) {
-    out << '"' << r.name << "\",\"" << r.peer << "\"," << r.ours << ',' << r.peer_ms << ',' << r.ours / r.peer_ms << ',' << r.psnr << "\n";
-    std::printf("%-78s %9.1f %9.1f %7.2f %7.1f\n", r.name.c_str(), r.ours, r.peer_ms, r.ours / r.peer_ms, r.psnr);
+    out << '"' << r.name << "\",\"" << r.peer << "\"," << r.ours << ',' << r.peer_ms << ','
+        << r.ours / r.peer_ms << ',' << r.psnr << "\n";
+    std::printf("%-78s %9.1f %9.1f %7.2f %7.1f\n", r.name.c_str(), r.ours, r.peer_ms,
+                r.ours / r.peer_ms, r.psnr);
   }
   std::cout << "wrote " << csv << "\n";
   return 0;

@@ -552,8 +552,20 @@ struct KernelPixel {
 
 template <typename T, bool Shaded, KernelMode M, typename PreparedT>
 void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
-                const PreparedT& P, const Vec3& viewDir, bool skip, const KernelPixel& kp,
-                Rgba& acc, Counters& c) {
+                                const PreparedT& P, const Vec3& viewDir, bool skip, bool cellGradient,
+                const KernelPixel& kp, Rgba& acc, Counters& c) {
+  // Local accumulators: writes through the caller's references could alias the tables and
+  // force reloads on every sample.
+  Rgba acc_ = acc;
+  Counters c_{};
+  auto flush = [&] {
+    acc = acc_;
+    c.samples += c_.samples;
+    c.skipped += c_.skipped;
+    c.early += c_.early;
+    c.gradients += c_.gradients;
+    c.cut += c_.cut;
+  };
   const std::int64_t nx = vol.nx, ny = vol.ny, nz = vol.nz;
   const std::size_t sy = static_cast<std::size_t>(nx), sz = static_cast<std::size_t>(nx * ny);
   float covered = r.t0;
@@ -589,11 +601,11 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       if (skip && ((flags & 1) || cutWhole)) {
         t += std::floor(brickLeft / step) * step;
         covered = std::min(t + 0.5f * step, r.t1);
-        ++c.skipped;
+        ++c_.skipped;
         continue;
       }
     }
-    ++c.samples;
+    ++c_.samples;
     const float intervalEnd = std::min(t + 0.5f * step, r.t1);
     const float len = intervalEnd - covered;
     covered = intervalEnd;
@@ -604,7 +616,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     float S = 1.0f;
     if constexpr (M == KernelMode::Cut) {
       if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
-        ++c.cut;
+        ++c_.cut;
         continue;
       }
     } else if constexpr (M == KernelMode::Sparse) {
@@ -645,11 +657,21 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       const float f = a2 / s.a;
       s = {s.r * f, s.g * f, s.b * f, a2};
     }
-    if constexpr (Shaded) {
-      ++c.gradients;
-      const float gx = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
-      const float gy = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
-      const float gz = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
+        if constexpr (Shaded) {
+      ++c_.gradients;
+      float gx = 0.0f, gy = 0.0f, gz = 0.0f;
+      if (cellGradient) {
+        // The trilinear cell's own derivative: the same eight voxels, no neighbours.
+        float g3[3];
+        (void)vol.sample(px, py, pz, g3);
+        gx = g3[0];
+        gy = g3[1];
+        gz = g3[2];
+      } else {
+        gx = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
+        gy = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
+        gz = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
+      }
       const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(gx), static_cast<double>(gy),
                                              static_cast<double>(gz)};
       const double gm = norm(gl);
@@ -666,12 +688,14 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
         s = {s.r * S, s.g * S, s.b * S, s.a * S};
       }
     }
-    compositeBehind(acc, s);
-    if (acc.a >= kEarlyTerminationOpacity) {
-      ++c.early;
+    compositeBehind(acc_, s);
+    if (acc_.a >= kEarlyTerminationOpacity) {
+      ++c_.early;
+      flush();
       return;
     }
   }
+  flush();
 }
 
 }  // namespace
@@ -1046,8 +1070,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   const bool kernelShaded = scene_.objects.front().shaded;
   // The kernel covers DVR-style objects with opacity sparseness; shaded cut-outs (wall
   // normals) and every other style or scheme take the general loop.
-  bool plainDvr =
-      !twoLevel && !fastGradients && !scene_.effects.tone_shading && !(kernelShaded && cutActive);
+    bool plainDvr = !twoLevel && !scene_.effects.tone_shading && !(kernelShaded && cutActive);
   for (const SceneObject& o : scene_.objects) {
     plainDvr = plainDvr && o.style == Style::DVR && o.volume == scene_.objects.front().volume &&
                o.shaded == kernelShaded &&
@@ -1086,7 +1109,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
               d = kernelVolume.f32;
             }
             castDvrRay<T, decltype(shadedTag)::value, decltype(modeTag)::value>(
-                r, step, jit, kernelVolume, d, P, viewDir, skip, kp, acc, c);
+                r, step, jit, kernelVolume, d, P, viewDir, skip, fastGradients, kp, acc, c);
           };
           auto withMode = [&](auto tag, auto shadedTag) {
             switch (mode) {
