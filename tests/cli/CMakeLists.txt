@@ -4,7 +4,7 @@ idv_add_gtest(cli_tests LABELS unit
 add_dependencies(cli_tests idv)
 idv_add_gtest(cli_default_phantom_tests LABELS "phantom;slow"
   SOURCES DefaultPhantomTest.cpp ../support/TestSupport.cpp
-  DEPS idv_dicom)
+  DEPS idv_dicom idv_importance)
 add_dependencies(cli_default_phantom_tests idv)
 idv_add_gtest(render_cli_tests LABELS phantom
   SOURCES RenderCliTest.cpp ../support/TestSupport.cpp

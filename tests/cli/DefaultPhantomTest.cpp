@@ -5,6 +5,7 @@
 #include "TestSupport.h"
 #include "idv/dicom/Scanner.h"
 #include "idv/dicom/SeriesLoader.h"
+#include "idv/importance/Image.h"
 
 namespace idv {
 namespace {
@@ -32,6 +33,29 @@ TEST(DefaultThoraxPhantom, EveryFilePassesDcmdumpAndDciodvfy) {
       &report);
   EXPECT_TRUE(report.empty()) << report.substr(0, 2000);
   EXPECT_EQ(test::run("dcmdump -q" + list + " > /dev/null"), 0);
+}
+
+TEST(Demo, WritesThePhantomAndTheImportanceDrivenView) {
+  test::TempDir dir("demo");
+  std::string out;
+  ASSERT_EQ(test::run(std::string(IDV_CLI) + " demo --out " + (dir / "d").string(), &out), 0)
+      << out;
+  EXPECT_NE(out.find("14 nodules"), std::string::npos) << out;
+  EXPECT_NE(out.find("(mimp-conical): prepare"), std::string::npos) << out;
+  EXPECT_EQ(dicom::filesIn(dir / "d" / "thorax" / "CT").size(), 160u);
+  for (const char* png : {"thorax-importance.png", "thorax-dvr.png"}) {
+    const auto image = importance::readPng(dir / "d" / png);
+    EXPECT_EQ(image.width, 512) << png;
+    EXPECT_EQ(image.height, 512) << png;
+  }
+  // The cut-away changes the picture: the two views differ where the nodules are revealed.
+  const auto cut = importance::readPng(dir / "d" / "thorax-importance.png");
+  const auto dvr = importance::readPng(dir / "d" / "thorax-dvr.png");
+  int differing = 0;
+  for (std::size_t i = 0; i < cut.pixels.size(); ++i) {
+    differing += std::abs(cut.pixels[i].g - dvr.pixels[i].g) > 0.1f ? 1 : 0;
+  }
+  EXPECT_GT(differing, 5000);
 }
 
 }  // namespace
