@@ -106,6 +106,33 @@ TEST(MaskReader, SegFramesStoredOutOfOrderArePlacedByTheirPositions) {
   EXPECT_TRUE(sameLabels(mask.labels, f.labels));
 }
 
+TEST(MaskReader, FractionalSegIsThresholdedAtHalfItsMaximum) {
+  test::TempDir dir("seg-frac");
+  const SegFixture f = writeSeg(dir.path());
+  // Rewrite the binary SEG as a fractional one: 200/255 where set, 100/255 (below half) in a
+  // band around it, 0 elsewhere.
+  test::editFile(dir / "seg.dcm", [](DcmDataset& d) {
+    const Uint8* px = nullptr;
+    unsigned long bytes = 0;
+    d.findAndGetUint8Array(DCM_PixelData, px, &bytes);
+    std::vector<Uint8> frac(bytes * 8);
+    for (std::size_t i = 0; i < frac.size(); ++i) {
+      const bool set = ((px[i / 8] >> (i % 8)) & 1u) != 0;
+      frac[i] = set ? 200 : (i % 3 == 0 ? 100 : 0);
+    }
+    d.putAndInsertString(DCM_SegmentationType, "FRACTIONAL");
+    d.putAndInsertString(DCM_SegmentationFractionalType, "PROBABILITY");
+    d.putAndInsertUint16(DCM_MaximumFractionalValue, 255);
+    d.putAndInsertUint16(DCM_BitsAllocated, 8);
+    d.putAndInsertUint16(DCM_BitsStored, 8);
+    d.putAndInsertUint16(DCM_HighBit, 7);
+    d.putAndInsertUint8Array(DCM_PixelData, frac.data(), static_cast<unsigned long>(frac.size()));
+  });
+  const auto mask = dicom::readSegmentation(dir / "seg.dcm", f.series.volume.geometry(),
+                                            f.series.written.series_uid);
+  EXPECT_TRUE(sameLabels(mask.labels, f.labels));
+}
+
 TEST(MaskReader, SegReferencingAnotherSeriesIsRefused) {
   test::TempDir dir("seg-ref");
   const SegFixture f = writeSeg(dir.path());
