@@ -68,6 +68,14 @@ Vec3 parseSpacing(const std::string& text) {
   return s;
 }
 
+void applySizeOption(const std::string& text, Size3& size, Vec3& spacing) {
+  if (!text.empty()) {
+    const Size3 s = parseSize(text);
+    spacing = spacingForSameFov(s, size, spacing);
+    size = s;
+  }
+}
+
 Vec3 spacingForSameFov(Size3 size, Size3 d, Vec3 ds) {
   return {ds[0] * static_cast<double>(d.x) / static_cast<double>(size.x),
           ds[1] * static_cast<double>(d.y) / static_cast<double>(size.y),
@@ -88,11 +96,7 @@ struct PhantomArgs {
 
 /// --size keeps the default field of view; --spacing overrides the spacing.
 void applyGridOptions(const PhantomArgs& a, Size3& size, Vec3& spacing) {
-  if (!a.size.empty()) {
-    const Size3 s = parseSize(a.size);
-    spacing = spacingForSameFov(s, size, spacing);
-    size = s;
-  }
+  applySizeOption(a.size, size, spacing);
   if (!a.spacing.empty()) {
     spacing = parseSpacing(a.spacing);
   }

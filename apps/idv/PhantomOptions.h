@@ -13,5 +13,7 @@ Size3 parseSize(const std::string& text);
 Vec3 parseSpacing(const std::string& text);
 /// Spacing that keeps the field of view of (defaultSize, defaultSpacing) on a new grid size.
 Vec3 spacingForSameFov(Size3 size, Size3 defaultSize, Vec3 defaultSpacing);
+/// A non-empty "NXxNYxNZ" replaces `size` and scales `spacing` to keep the field of view.
+void applySizeOption(const std::string& text, Size3& size, Vec3& spacing);
 
 }  // namespace idv::cli

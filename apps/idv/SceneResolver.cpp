@@ -36,6 +36,11 @@ std::shared_ptr<const Volume<T>> share(Volume<T>&& v) {
   return std::make_shared<const Volume<T>>(std::move(v));
 }
 
+/// "size": "NXxNYxNZ" keeps the phantom's default field of view.
+void applySize(const json& j, Size3& size, Vec3& spacing) {
+  applySizeOption(j.value("size", std::string()), size, spacing);
+}
+
 Resolved resolveVolume(const json& j, const fs::path& dir) {
   Resolved r;
   if (j.contains("phantom")) {
@@ -46,11 +51,7 @@ Resolved resolveVolume(const json& j, const fs::path& dir) {
       phantoms::ThoraxSpec spec;
       spec.seed = seed;
       spec.effects = effects;
-      if (j.contains("size")) {
-        const Size3 s = parseSize(j["size"].get<std::string>());
-        spec.spacing_mm = spacingForSameFov(s, spec.size, spec.spacing_mm);
-        spec.size = s;
-      }
+      applySize(j, spec.size, spec.spacing_mm);
       auto p = phantoms::makeThorax(spec);
       r.truth = std::make_shared<const LabelVolume>(std::move(p.nodules));
       r.volume = share(std::move(p.hu));
@@ -58,11 +59,7 @@ Resolved resolveVolume(const json& j, const fs::path& dir) {
       phantoms::BreastDceSpec spec;
       spec.seed = seed;
       spec.effects = effects;
-      if (j.contains("size")) {
-        const Size3 s = parseSize(j["size"].get<std::string>());
-        spec.spacing_mm = spacingForSameFov(s, spec.size, spec.spacing_mm);
-        spec.size = s;
-      }
+      applySize(j, spec.size, spec.spacing_mm);
       auto p = phantoms::makeBreastDce(spec);
       const auto phase = static_cast<std::size_t>(j.value("phase", 2));
       if (phase >= p.dce.phaseCount()) {

@@ -552,7 +552,7 @@ struct KernelPixel {
 
 template <typename T, bool Shaded, KernelMode M, typename PreparedT>
 void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
-                                const PreparedT& P, const Vec3& viewDir, bool skip, bool cellGradient,
+                const PreparedT& P, const Vec3& viewDir, bool skip, bool cellGradient,
                 const KernelPixel& kp, Rgba& acc, Counters& c) {
   // Local accumulators: writes through the caller's references could alias the tables and
   // force reloads on every sample.
@@ -657,7 +657,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       const float f = a2 / s.a;
       s = {s.r * f, s.g * f, s.b * f, a2};
     }
-        if constexpr (Shaded) {
+    if constexpr (Shaded) {
       ++c_.gradients;
       float gx = 0.0f, gy = 0.0f, gz = 0.0f;
       if (cellGradient) {
@@ -857,37 +857,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         }
         return;
       }
+      // Without skipping (benchmarks of the skipping itself): every sample.
       for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
-        const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
-        if (skip) {
-          const std::size_t b = P.brickIndex(px, py, pz);
-          const std::uint8_t f = P.brickFlags[b];
-          if ((f & 1) || !(f & 2)) {
-            if (coverage) {
-              cover |= P.brickVisible[b];
-            }
-            const float te = brickExit(r, t);
-            t += std::floor((te - t) / step) * step;
-            continue;
-          }
-        }
-        const int o = P.objectAt(px, py, pz);
-        if (o < 0) {
-          continue;
-        }
-        const auto uo = static_cast<std::size_t>(o);
-        const float v =
-            P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
-        if (P.tables[uo].at(v).a <= 0.0f) {
-          continue;
-        }
-        if (coverage) {
-          cover |= (std::uint64_t{1} << uo);
-        }
-        if (P.focus[uo]) {
-          last = t;
-          imp = std::max(imp, P.importance[uo]);
-        }
+        sampleAt(t);
       }
     };
     // Focus depth at full resolution, only where a focus brick projects (one pixel margin).
@@ -1070,7 +1042,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   const bool kernelShaded = scene_.objects.front().shaded;
   // The kernel covers DVR-style objects with opacity sparseness; shaded cut-outs (wall
   // normals) and every other style or scheme take the general loop.
-    bool plainDvr = !twoLevel && !scene_.effects.tone_shading && !(kernelShaded && cutActive);
+  bool plainDvr = !twoLevel && !scene_.effects.tone_shading && !(kernelShaded && cutActive);
   for (const SceneObject& o : scene_.objects) {
     plainDvr = plainDvr && o.style == Style::DVR && o.volume == scene_.objects.front().volume &&
                o.shaded == kernelShaded &&
