@@ -626,6 +626,21 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
         S = kp.sparse[o];
       }
     }
+    // Prefetch the cell a few samples ahead: rays step across rows and slices, so nearly every
+    // sample touches new cache lines; fetching early overlaps those misses with this work.
+    {
+      const float ahead = t + 3.0f * step;
+      const auto ai = static_cast<std::int64_t>(r.ox + ahead * r.dx);
+      const auto aj = static_cast<std::int64_t>(r.oy + ahead * r.dy);
+      const auto ak = static_cast<std::int64_t>(r.oz + ahead * r.dz);
+      if (ai >= 0 && aj >= 0 && ak >= 0 && ai + 1 < nx && aj + 1 < ny && ak + 1 < nz) {
+        const T* a = data + static_cast<std::size_t>(ai + nx * (aj + ny * ak));
+        __builtin_prefetch(a);
+        __builtin_prefetch(a + sy);
+        __builtin_prefetch(a + sz);
+        __builtin_prefetch(a + sz + sy);
+      }
+    }
     // Trilinear on the native type (interior fast path).
     const float fx = floorFast(px), fy = floorFast(py), fz = floorFast(pz);
     const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy),
