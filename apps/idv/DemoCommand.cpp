@@ -1,4 +1,5 @@
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -73,7 +74,7 @@ void runDemo(const DemoArgs& a) {
     importance::writePng(image, out);
     std::cout << "  rendered " << out.string() << " (" << importance::toString(mode) << "):";
     for (const auto& pass : stats.plan) {
-      std::cout << " " << pass.pass << " " << static_cast<int>(pass.ms + 0.5) << " ms";
+      std::cout << " " << pass.pass << " " << std::lround(pass.ms) << " ms";
     }
     std::cout << "\n";
   }

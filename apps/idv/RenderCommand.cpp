@@ -86,8 +86,7 @@ void runRender(const RenderArgs& a) {
     std::cout << "wrote " << out.string() << " (" << image.width << "x" << image.height << ", "
               << total << " ms: ";
     for (std::size_t i = 0; i < stats.plan.size(); ++i) {
-      std::cout << (i ? ", " : "") << stats.plan[i].pass << " "
-                << static_cast<int>(stats.plan[i].ms + 0.5);
+      std::cout << (i ? ", " : "") << stats.plan[i].pass << " " << std::lround(stats.plan[i].ms);
     }
     std::cout << ")\n";
   }

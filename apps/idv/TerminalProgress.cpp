@@ -1,5 +1,6 @@
 #include "TerminalProgress.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include <unistd.h>
@@ -20,7 +21,7 @@ void TerminalProgress::start(std::string_view task) {
 
 bool TerminalProgress::update(double fraction) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const int percent = static_cast<int>(fraction * 100.0 + 0.5);
+  const auto percent = static_cast<int>(std::lround(fraction * 100.0));
   if (tty_ && percent != lastPercent_) {
     const int filled = percent * 30 / 100;
     std::fprintf(stderr, "\r%-36.36s [%.*s%*s] %3d%%", task_.c_str(), filled,

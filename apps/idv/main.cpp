@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "idv: error: " << e.what() << "\n";
     return 1;
+  } catch (...) {
+    std::cerr << "idv: error: unexpected failure\n";
+    return 1;
   }
   return 0;
 }

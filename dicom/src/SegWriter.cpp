@@ -131,7 +131,7 @@ void writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
     Uint16 segmentNumber = 0;
     auto segment = makeSegment(info, coding);
     check(seg->addSegment(segment.get(), segmentNumber), "SEG add segment");
-    segment.release();  // owned by the segmentation now
+    static_cast<void>(segment.release());  // owned by the segmentation now
     for (std::int64_t k = 0; k < g.size().z; ++k) {
       const auto slice = labels.voxels().slice(k);
       bool any = false;

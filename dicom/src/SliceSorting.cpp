@@ -31,6 +31,7 @@ std::string mm(double v) {
 std::vector<long long> positionSignature(const std::vector<FrameInfo>& frames,
                                          const std::vector<std::size_t>& subset, const Vec3& n) {
   std::vector<long long> sig;
+  sig.reserve(subset.size());
   for (std::size_t i : subset) {
     sig.push_back(std::llround(dot(frames[i].position, n) / kSamePosition));
   }

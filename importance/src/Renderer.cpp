@@ -572,6 +572,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
   std::uint8_t flags = 0, owner = 0;
   float brickEnd = -kInf;  // t where the ray leaves the current brick
   float brickLeft = 0.0f;  // distance from the brick's first sample to its exit
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t is distance along the ray
   for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
     const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
     if (t >= brickEnd) {
@@ -873,6 +874,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         return;
       }
       // Without skipping (benchmarks of the skipping itself): every sample.
+      // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t is distance along the ray
       for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
         sampleAt(t);
       }
@@ -1161,6 +1163,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         // volume, so the first and last carry their true lengths (opacity-corrected below).
         const float jitter = options.jitter ? pixelJitter(x, y) : 0.5f;
         float covered = r.t0;  // the samples' intervals tile [t0, t1] exactly
+        // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t is distance along the ray
         for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
           const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
           const std::size_t brick = P.brickIndex(px, py, pz);

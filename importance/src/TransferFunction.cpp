@@ -85,7 +85,7 @@ TfTable::TfTable(const TransferFunction& tf, double lo, double hi, float step_mm
 float TfTable::maxOpacity(float a, float b) const {
   auto index = [&](float v) {
     const float x = std::clamp((v - lo_) * scale_, 0.0f, static_cast<float>(entries_.size() - 1));
-    return static_cast<std::size_t>(x + 0.5f);
+    return static_cast<std::size_t>(x + 0.5f);  // NOLINT(bugprone-incorrect-roundings): x >= 0
   };
   std::size_t i = index(std::min(a, b));
   std::size_t j = index(std::max(a, b));

@@ -84,7 +84,7 @@ double breastRadius(const Vec3& p, int side, double zc) {
 }
 
 struct Tissue {
-  double baseline;
+  double baseline = 0.0;
   KineticCurve curve;
 };
 

@@ -59,7 +59,6 @@ double materialHu(MaterialId m) {
     case kLung:
       return -850.0;
     case kHeart:
-      return 40.0;
     case kBlood:
       return 40.0;
     case kCortical:

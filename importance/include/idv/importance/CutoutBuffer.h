@@ -31,7 +31,8 @@ struct CutoutBuffer {
       dir_y;  ///< unit image-plane vector from the footprint (x right, y down)
 
   [[nodiscard]] std::size_t index(int x, int y) const {
-    return static_cast<std::size_t>(x + width * y);
+    return static_cast<std::size_t>(x) +
+           static_cast<std::size_t>(width) * static_cast<std::size_t>(y);
   }
 };
 

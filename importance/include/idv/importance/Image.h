@@ -18,10 +18,13 @@ struct RgbaImage {
   RgbaImage() = default;
   RgbaImage(int w, int h)
       : width(w), height(h), pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h)) {}
-  Rgba& at(int x, int y) { return pixels[static_cast<std::size_t>(x + width * y)]; }
-  [[nodiscard]] const Rgba& at(int x, int y) const {
-    return pixels[static_cast<std::size_t>(x + width * y)];
+  /// Pixel index in size_t arithmetic (no int overflow for large images).
+  [[nodiscard]] std::size_t index(int x, int y) const {
+    return static_cast<std::size_t>(x) +
+           static_cast<std::size_t>(width) * static_cast<std::size_t>(y);
   }
+  Rgba& at(int x, int y) { return pixels[index(x, y)]; }
+  [[nodiscard]] const Rgba& at(int x, int y) const { return pixels[index(x, y)]; }
 };
 
 /// Writes `image` over `background` as an 8-bit RGB PNG (atomically); throws InputError.

@@ -49,7 +49,8 @@ class TfTable {
   [[nodiscard]] const Rgba& at(float value) const {
     float x = (value - lo_) * scale_;
     x = std::clamp(x, 0.0f, static_cast<float>(entries_.size() - 1));
-    return entries_[static_cast<std::size_t>(x + 0.5f)];
+    return entries_[static_cast<std::size_t>(
+        x + 0.5f)];  // NOLINT(bugprone-incorrect-roundings): x >= 0
   }
   /// Largest corrected opacity for values in [a, b].
   [[nodiscard]] float maxOpacity(float a, float b) const;

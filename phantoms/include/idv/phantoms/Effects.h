@@ -15,16 +15,16 @@
 namespace idv::phantoms {
 
 struct EffectSpec {
-  bool noise = false;
-  double noise_sigma = 20.0;  ///< HU for CT (Gaussian), MR units for MR (Rician)
-  bool pve = false;
-  double psf_fwhm_mm = 1.0;  ///< isotropic Gaussian point-spread function
-  bool slice_thickness = false;
+  double noise_sigma = 20.0;        ///< HU for CT (Gaussian), MR units for MR (Rician)
+  double psf_fwhm_mm = 1.0;         ///< isotropic Gaussian point-spread function
   double slice_thickness_mm = 2.5;  ///< width of the rectangular slice profile
+  double motion_mm = 1.5;           ///< RMS rigid translation between DCE phases
+  double bias_amplitude = 0.15;     ///< peak relative gain deviation of the MR bias field
+  bool noise = false;
+  bool pve = false;
+  bool slice_thickness = false;
   bool motion = false;
-  double motion_mm = 1.5;  ///< RMS rigid translation between DCE phases
   bool bias_field = false;
-  double bias_amplitude = 0.15;  ///< peak relative gain deviation of the MR bias field
 
   /// Parses "noise,pve,slice-thickness,motion,bias" (also "none"); throws InputError naming
   /// an unknown effect.

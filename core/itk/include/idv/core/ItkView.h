@@ -41,7 +41,7 @@ typename itk::Image<T, 3>::Pointer asItkImage(Volume<T>& v) {
 /// Geometry of an ITK image (throws GeometryError when it is not usable).
 template <typename ImageType>
 Geometry geometryOf(const ImageType* image) {
-  const auto region = image->GetLargestPossibleRegion();
+  const auto& region = image->GetLargestPossibleRegion();
   Size3 size{static_cast<std::int64_t>(region.GetSize()[0]),
              static_cast<std::int64_t>(region.GetSize()[1]),
              static_cast<std::int64_t>(region.GetSize()[2])};
