@@ -183,15 +183,6 @@ struct Renderer::Prepared {
   Mat3 gradientToLps = identity3();                // D * diag(1/s)
   float gradientScale = 1.0f;                      // normalises |grad| for Eq. 3.4
 
-  [[nodiscard]] std::uint8_t brickAt(float x, float y, float z) const {
-    const auto i =
-        std::clamp<std::int64_t>(static_cast<std::int64_t>((x + 0.5f) / kBrick), 0, bx - 1);
-    const auto j =
-        std::clamp<std::int64_t>(static_cast<std::int64_t>((y + 0.5f) / kBrick), 0, by - 1);
-    const auto k =
-        std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
-    return brickFlags[static_cast<std::size_t>(i + bx * (j + by * k))];
-  }
   [[nodiscard]] std::size_t brickIndex(float x, float y, float z) const {
     const auto i =
         std::clamp<std::int64_t>(static_cast<std::int64_t>((x + 0.5f) / kBrick), 0, bx - 1);
@@ -493,6 +484,22 @@ namespace {
 /// Plain single-level DVR (the plan's choice when no importance effect, style or sparseness
 /// is active): the same sampling, classification and compositing as the general loop, without
 /// its per-sample mode branches. Templated on the voxel type and on shading.
+/// Distance along the ray from t to where it leaves the brick containing p(t) (>= 0).
+inline float distanceToBrickExit(const IndexRay& r, float t) {
+  const float p[3] = {r.ox + t * r.dx, r.oy + t * r.dy, r.oz + t * r.dz};
+  const float d[3] = {r.dx, r.dy, r.dz};
+  float te = kInf;
+  for (int a = 0; a < 3; ++a) {
+    const float b = floorFast((p[a] + 0.5f) / kBrick);
+    if (d[a] > 1e-12f) {
+      te = std::min(te, ((b + 1) * kBrick - 0.5f - p[a]) / d[a]);
+    } else if (d[a] < -1e-12f) {
+      te = std::min(te, (b * kBrick - 0.5f - p[a]) / d[a]);
+    }
+  }
+  return std::max(te, 0.0f);
+}
+
 /// Calls fn(x0, x1, y0, y1, farthest) for the pixel rectangle each brick holding a visible
 /// focus object projects to (clipped to the image) and the distance of its farthest corner.
 template <typename PreparedT, typename Fn>
@@ -580,18 +587,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       const std::size_t b = P.brickIndex(px, py, pz);
       flags = P.brickFlags[b];
       owner = P.brickObject[b];
-      float te = kInf;
-      const float pp[3] = {px, py, pz};
-      const float dd[3] = {r.dx, r.dy, r.dz};
-      for (int a = 0; a < 3; ++a) {
-        const float bb = floorFast((pp[a] + 0.5f) / kBrick);
-        if (dd[a] > 1e-12f) {
-          te = std::min(te, ((bb + 1) * kBrick - 0.5f - pp[a]) / dd[a]);
-        } else if (dd[a] < -1e-12f) {
-          te = std::min(te, (bb * kBrick - 0.5f - pp[a]) / dd[a]);
-        }
-      }
-      brickLeft = std::max(te, 0.0f);
+      brickLeft = distanceToBrickExit(r, t);
       brickEnd = t + brickLeft;
       bool cutWhole = false;
       if constexpr (M == KernelMode::Cut) {
@@ -740,20 +736,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   const bool skip = options.skip_empty_space;
 
   // Brick skipping: advance t past the current brick when it is empty (or holds no focus).
-  auto brickExit = [](const IndexRay& r, float t) {
-    const float p[3] = {r.ox + t * r.dx, r.oy + t * r.dy, r.oz + t * r.dz};
-    const float d[3] = {r.dx, r.dy, r.dz};
-    float te = kInf;
-    for (int a = 0; a < 3; ++a) {
-      const float b = std::floor((p[a] + 0.5f) / kBrick);
-      if (d[a] > 1e-12f) {
-        te = std::min(te, ((b + 1) * kBrick - 0.5f - p[a]) / d[a]);
-      } else if (d[a] < -1e-12f) {
-        te = std::min(te, (b * kBrick - 0.5f - p[a]) / d[a]);
-      }
-    }
-    return t + std::max(te, 0.0f);
-  };
+  auto brickExit = [](const IndexRay& r, float t) { return t + distanceToBrickExit(r, t); };
 
   // ---- footprint -------------------------------------------------------------------------
   Footprint fp;
