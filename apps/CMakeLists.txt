@@ -3,13 +3,19 @@ add_executable(idv
   idv/main.cpp
   idv/ConvertCommand.cpp
   idv/DemoCommand.cpp
+  idv/DetectCommand.cpp
   idv/InfoCommand.cpp
   idv/PhantomCommand.cpp
   idv/RenderCommand.cpp
   idv/SceneResolver.cpp
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
-target_link_libraries(idv PRIVATE idv_importance idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_link_libraries(idv PRIVATE idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}"
   IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv)
+
+# idv-fit-nodule-model: fits resources/detection/nodule-model.json on thorax phantoms.
+add_executable(idv-fit-nodule-model fit-nodule-model/FitNoduleModel.cpp)
+target_link_libraries(idv-fit-nodule-model PRIVATE idv_detection idv_phantoms idv_core CLI11::CLI11)
+idv_target_defaults(idv-fit-nodule-model)

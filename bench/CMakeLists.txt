@@ -12,3 +12,9 @@ if(X11_FOUND AND GLEW_FOUND AND VTK_FOUND)
   vtk_module_autoinit(TARGETS idv_bench_render MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
   idv_target_defaults(idv_bench_render)
 endif()
+
+# Detection against ITK's multi-scale Hessian objectness (bench/run-detection-bench.sh).
+add_executable(idv_bench_detection DetectionVsItk.cpp)
+target_link_libraries(idv_bench_detection PRIVATE idv_detection idv_phantoms idv_dicom idv_core_itk)
+target_compile_definitions(idv_bench_detection PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+idv_target_defaults(idv_bench_detection)

@@ -10,7 +10,9 @@ find_package(X11 QUIET)
 find_package(GLEW QUIET)
 find_package(OpenGL QUIET)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage)
-find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM)
+find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM
+             ITKConnectedComponents ITKDistanceMap ITKBinaryMathematicalMorphology
+             ITKImageFeature ITKThresholding ITKSmoothing)
 
 # ITK as an interface target without ITK_USE_FILE's global include directories.
 add_library(idv_itk INTERFACE)

@@ -4,6 +4,7 @@ idv_add_module(importance
   SOURCES
     src/Camera.cpp
     src/CutoutBuffer.cpp
+    src/FindingImportance.cpp
     src/PngIo.cpp
     src/RenderPlan.cpp
     src/Renderer.cpp

@@ -15,5 +15,7 @@ void addInfoCommand(CLI::App& app);
 void addConvertCommand(CLI::App& app);
 /// `idv render SCENE --out image.png [--stats stats.json] [--orbit N]`
 void addRenderCommand(CLI::App& app);
+/// `idv detect PATH [--series UID] --out findings.json [--prob FILE] [--seg FILE] [--scales ...]`
+void addDetectCommand(CLI::App& app);
 
 }  // namespace idv::cli

@@ -1,5 +1,8 @@
 #include "SceneResolver.h"
 
+#include "idv/detection/FindingsJson.h"
+#include "idv/detection/NoduleDetector.h"
+
 #include <cstdlib>
 
 #include "PhantomOptions.h"
@@ -134,6 +137,33 @@ importance::Scene resolveScene(importance::SceneFile file, const fs::path& dir) 
           dicom::readRtStruct(dir / l["rtstruct"].get<std::string>(), g).labels);
     } else {
       throw InputError("labels need one of truth, file, seg, rtstruct");
+    }
+  }
+  if (!file.findings.is_null()) {
+    if (scene.labels) {
+      throw InputError("a scene takes 'labels' or 'findings', not both");
+    }
+    const auto* ct = std::get_if<std::shared_ptr<const CtVolume>>(&scene.volumes.front());
+    std::vector<Finding> findings;
+    LabelVolume regions;
+    if (file.findings.contains("file")) {
+      findings = detection::readFindingsFile(dir / file.findings["file"].get<std::string>());
+    } else {
+      if (ct == nullptr) {
+        throw InputError("findings 'detect' needs a CT volume (HU) as the scene's first volume");
+      }
+      detection::DetectionOptions o;
+      o.model = detection::NoduleModel::readFile(resourceDir() / "detection" / "nodule-model.json");
+      o.probability_volume = false;
+      detection::DetectionResult r = detection::detectNodules(**ct, o);
+      findings = std::move(r.findings);
+      regions = std::move(r.regions);
+    }
+    importance::FindingObjects fo = importance::importanceFromFindings(
+        findings, g, file.finding_params, regions.voxels().empty() ? nullptr : &regions);
+    scene.labels = fo.labels;
+    for (auto& o : fo.objects) {
+      scene.objects.push_back(std::move(o));
     }
   }
   scene.camera =

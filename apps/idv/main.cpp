@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   idv::cli::addInfoCommand(app);
   idv::cli::addConvertCommand(app);
   idv::cli::addRenderCommand(app);
+  idv::cli::addDetectCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -194,11 +194,56 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       out.volumes.push_back(v);
     }
     out.labels = j.value("labels", json());
-    if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty()) {
+    if (j.contains("findings")) {
+      const json& f = j["findings"];
+      const std::string w = where + ": findings";
+      if (!f.is_object() || (!f.value("detect", false) && !f.contains("file"))) {
+        throw InputError(w + " needs \"detect\": true or a \"file\"");
+      }
+      out.findings = f;
+      FindingImportanceParams& p = out.finding_params;
+      if (f.contains("focus_importance")) {
+        const auto v = f["focus_importance"].get<std::vector<double>>();
+        if (v.size() != 2) {
+          throw InputError(w + ": focus_importance needs [min, max]");
+        }
+        p.focus_min = v[0];
+        p.focus_max = v[1];
+      }
+      p.min_probability = number(f, "min_probability", p.min_probability, w);
+      if (f.contains("context_bands_mm")) {
+        p.band_mm = f["context_bands_mm"].get<std::vector<double>>();
+      }
+      if (f.contains("context_importance")) {
+        p.band_importance = f["context_importance"].get<std::vector<double>>();
+      }
+      p.shaded = f.value("shaded", false);
+      p.focus_tf = transferFunctionFromJson(f.value("focus_tf", json{{"preset", "nodule-red"}}),
+                                            resources, w);
+      p.context_tf = transferFunctionFromJson(f.value("context_tf", json{{"preset", "ct-lung"}}),
+                                              resources, w);
+      if (p.band_importance.size() != p.band_mm.size() + 1) {
+        throw InputError(w + ": context_importance needs one value per band and one for the rest");
+      }
+      if (!(p.min_probability >= 0.0 && p.min_probability <= 1.0)) {
+        throw InputError(w + ": min_probability must lie in [0, 1]");
+      }
+      for (const double v : p.band_importance) {
+        if (!(v >= 0.0) || !std::isfinite(v)) {
+          throw InputError(w + ": context importances must be finite and >= 0");
+        }
+      }
+      if (!(p.focus_min >= 0.0) || !(p.focus_max >= p.focus_min) || !std::isfinite(p.focus_max)) {
+        throw InputError(w + ": focus_importance needs 0 <= min <= max");
+      }
+    }
+    const bool hasObjects =
+        j.contains("objects") && j["objects"].is_array() && !j["objects"].empty();
+    if (!hasObjects && out.findings.is_null()) {
       throw InputError(where + ": 'objects' must list at least one object");
     }
     Scene& s = out.scene;
-    for (const json& o : j["objects"]) {
+    for (const json& o : j.value("objects", json::array())) {
       SceneObject obj;
       obj.name = o.value("name", "object " + std::to_string(s.objects.size() + 1));
       const std::string w = where + ": object '" + obj.name + "'";

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "idv/importance/FindingImportance.h"
 #include "idv/importance/Scene.h"
 
 namespace idv::importance {
@@ -20,6 +21,10 @@ struct SceneFile {
   std::vector<nlohmann::json> volumes;  ///< one source description per volume
   nlohmann::json labels;                ///< null when the scene needs no label volume
   nlohmann::json camera;                ///< the camera block (framing needs the grid)
+  /// The "findings" block: where the findings come from ({"detect": true} or {"file": ...});
+  /// null when absent. Its importance mapping is parsed into finding_params.
+  nlohmann::json findings;
+  FindingImportanceParams finding_params;
 };
 
 /// Parses `text` (named `where` in errors).

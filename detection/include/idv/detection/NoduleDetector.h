@@ -1,0 +1,56 @@
+// Lung nodule detection on a chest CT (HU, LPS mm): lung mask -> crop to the lungs' bounding
+// box -> multi-scale Hessian blob response -> candidates merged across scales -> features ->
+// probability from the calibrated model -> findings (sorted by probability, highest first),
+// a probability volume and a label volume of the findings' regions. Progress is reported and
+// the job can be cancelled (idv::Cancelled) through the delegate.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "idv/core/Finding.h"
+#include "idv/core/LabelVolume.h"
+#include "idv/core/Progress.h"
+#include "idv/core/Volume.h"
+#include "idv/detection/CandidateFeatures.h"
+#include "idv/detection/HessianScaleSpace.h"
+#include "idv/detection/LungMask.h"
+#include "idv/detection/NoduleModel.h"
+
+namespace idv::detection {
+
+struct DetectionOptions {
+  LungMaskOptions lung;
+  ScaleSpaceOptions scales;
+  double crop_margin_mm = 10.0;  ///< around the lungs' bounding box
+  double min_response_hu = 8.0;  ///< local maxima below are not candidates
+  std::size_t max_maxima_per_scale = 4000;
+  std::size_t max_candidates = 300;  ///< strongest merged candidates that are measured
+  double report_probability = 0.05;  ///< findings list: candidates at least this probable
+  std::size_t max_findings = 50;
+  std::optional<NoduleModel> model;  ///< without one, probabilities stay 0 and no findings
+  bool probability_volume = true;
+};
+
+struct StageTime {
+  std::string name;
+  double ms = 0.0;
+};
+
+struct DetectionResult {
+  LungMask lungs;
+  std::vector<double> sigmas_mm;              ///< the scales used (after clamping)
+  std::vector<CandidateFeatures> candidates;  ///< every measured candidate, most probable first
+  std::vector<Finding> findings;              ///< the report: ids F01.., labels 1.. in `regions`
+  FloatVolume probability;                    ///< CT grid, [0, 1]; empty unless asked
+  LabelVolume regions;                        ///< CT grid, label n = findings[n - 1]
+  std::vector<StageTime> stages;
+  std::vector<std::string> warnings;
+};
+
+/// Throws InputError for unusable options, Cancelled when the delegate cancels.
+DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& options = {},
+                              ProgressDelegate* progress = nullptr);
+
+}  // namespace idv::detection

@@ -1,0 +1,186 @@
+#include "idv/detection/NoduleDetector.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <unordered_set>
+
+#include "idv/core/Errors.h"
+#include "idv/detection/BlobCandidates.h"
+
+namespace idv::detection {
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+std::string findingId(std::size_t n) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "F%02zu", n);
+  return buf;
+}
+
+}  // namespace
+
+DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
+                              ProgressDelegate* progress) {
+  if (ct.empty()) {
+    throw InputError("detection needs a CT volume");
+  }
+  ProgressScope scope(progress, "Detecting nodules");
+  DetectionResult out;
+  Stopwatch clock;
+  const Geometry& g = ct.geometry();
+
+  out.lungs = segmentLungs(ct, o.lung, nullptr);
+  out.warnings = out.lungs.warnings;
+  out.stages.push_back({"lung_mask", clock.lap()});
+  scope.update(0.15);
+  out.regions = LabelVolume(g);
+  if (o.probability_volume) {
+    out.probability = FloatVolume(g, 0.0F);
+  }
+  out.sigmas_mm = o.scales.sigmas_mm.empty() ? defaultSigmas(g)
+                                             : clampSigmas(o.scales.sigmas_mm, g, out.warnings);
+  if (out.lungs.bbox.empty()) {
+    return out;
+  }
+
+  // Crop: the lungs' bounding box with a margin, HU as float (extremes clamped to the CT
+  // range, so padding values such as -3024 read as air).
+  const Index3 margin{std::lround(o.crop_margin_mm / g.spacing()[0]),
+                      std::lround(o.crop_margin_mm / g.spacing()[1]),
+                      std::lround(o.crop_margin_mm / g.spacing()[2])};
+  const IndexBox box = out.lungs.bbox.grown(margin, g.size());
+  const Geometry cg = box.geometryIn(g);
+  FloatVolume hu(cg);
+  Volume<std::uint8_t> mask(cg);
+  tbb::parallel_for(std::int64_t{0}, cg.size().z, [&](std::int64_t k) {
+    for (std::int64_t j = 0; j < cg.size().y; ++j) {
+      for (std::int64_t i = 0; i < cg.size().x; ++i) {
+        const Index3 v{i + box.lo.i, j + box.lo.j, k + box.lo.k};
+        hu.at(i, j, k) = std::clamp(static_cast<float>(ct.at(v)), -1024.0F, 3071.0F);
+        mask.at(i, j, k) = out.lungs.labels.voxels().at(v) != 0 ? 1 : 0;
+      }
+    }
+  });
+  out.stages.push_back({"crop", clock.lap()});
+
+  std::vector<BlobMaximum> maxima;
+  for (std::size_t s = 0; s < out.sigmas_mm.size(); ++s) {
+    const ScaleLevel level = blobResponse(hu, mask, out.sigmas_mm[s], o.scales.min_level_sigma_vox);
+    std::vector<BlobMaximum> m =
+        localMaxima(level, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
+    maxima.insert(maxima.end(), m.begin(), m.end());
+    char name[48];
+    std::snprintf(name, sizeof name, "hessian_sigma_%.2f", out.sigmas_mm[s]);
+    out.stages.push_back({name, clock.lap()});
+    scope.update(0.15 +
+                 0.7 * static_cast<double>(s + 1) / static_cast<double>(out.sigmas_mm.size()));
+  }
+  hu = FloatVolume();
+  mask = Volume<std::uint8_t>();
+
+  const std::vector<BlobCandidate> blobs =
+      mergeAcrossScales(std::move(maxima), out.sigmas_mm, o.max_candidates);
+  out.stages.push_back({"merge", clock.lap()});
+
+  out.candidates.resize(blobs.size());
+  tbb::parallel_for(std::size_t{0}, blobs.size(), [&](std::size_t n) {
+    out.candidates[n] = measureCandidate(ct, out.lungs.labels, blobs[n]);
+    if (o.model) {
+      out.candidates[n].probability = o.model->probability(out.candidates[n]);
+    }
+  });
+  // A candidate inside a stronger one's region is part of it (a large nodule shows several
+  // maxima at small scales near its surface): dropped when its centre, or most of its region,
+  // lies in a region already kept.
+  {
+    std::vector<std::size_t> order(out.candidates.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return out.candidates[a].blob.response > out.candidates[b].blob.response;
+    });
+    std::unordered_set<std::int64_t> claimed;
+    std::vector<CandidateFeatures> kept;
+    for (const std::size_t n : order) {
+      CandidateFeatures& c = out.candidates[n];
+      Index3 v;
+      const bool centreClaimed =
+          g.nearestVoxel(g.lpsToIndex(c.blob.center_lps), v) &&
+          claimed.count(static_cast<std::int64_t>(ct.offset(v.i, v.j, v.k))) != 0;
+      std::size_t overlap = 0;
+      for (const std::int64_t o2 : c.voxels) {
+        overlap += claimed.count(o2);
+      }
+      if (centreClaimed || 2 * overlap > c.voxels.size()) {
+        continue;
+      }
+      claimed.insert(c.voxels.begin(), c.voxels.end());
+      kept.push_back(std::move(c));
+    }
+    out.candidates = std::move(kept);
+  }
+  if (!o.model) {
+    out.warnings.push_back(
+        "no nodule model: candidates are not scored and no findings are reported");
+  }
+  std::stable_sort(out.candidates.begin(), out.candidates.end(),
+                   [](const CandidateFeatures& a, const CandidateFeatures& b) {
+                     return a.probability > b.probability;
+                   });
+  out.stages.push_back({"features", clock.lap()});
+  scope.update(0.92);
+
+  // Report, regions and probability volume. A voxel claimed by two candidates keeps the more
+  // probable one (candidates are in that order).
+  auto& regions = out.regions.voxels();
+  for (const CandidateFeatures& c : out.candidates) {
+    if (o.probability_volume) {
+      const auto p = static_cast<float>(c.probability);
+      for (const std::int64_t v : c.voxels) {
+        float& q = out.probability.data()[v];
+        q = std::max(q, p);
+      }
+    }
+    if (!o.model || c.probability < o.report_probability || out.findings.size() >= o.max_findings ||
+        c.voxels.empty()) {
+      continue;
+    }
+    Finding f;
+    f.label = static_cast<std::uint16_t>(out.findings.size() + 1);
+    f.id = findingId(f.label);
+    f.center_lps = c.center_lps;
+    f.diameter_mm = c.diameter_mm;
+    f.volume_mm3 = c.volume_mm3;
+    f.probability = c.probability;
+    f.type = c.type;
+    f.side = c.side;
+    for (const std::int64_t v : c.voxels) {
+      std::uint16_t& l = regions.data()[v];
+      if (l == 0) {
+        l = f.label;
+      }
+    }
+    out.regions.setLabel({f.label, f.id, {230, 40, 40}});
+    out.findings.push_back(f);
+  }
+  out.stages.push_back({"report", clock.lap()});
+  return out;
+}
+
+}  // namespace idv::detection

@@ -1,0 +1,154 @@
+// The scale-normalised blob response: a sphere peaks near sigma = r / sqrt(3); the same sphere
+// on an isotropic and on a 0.7 x 0.7 x 2.0 mm grid gives the same peak within 10%; scales
+// below the grid's resolution are clamped with a warning; hard inputs give finite output.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "idv/core/Errors.h"
+#include "idv/detection/HessianScaleSpace.h"
+#include "idv/detection/NoduleDetector.h"
+
+namespace idv::detection {
+namespace {
+
+/// A sphere of radius r mm (+40 HU in -850 HU) with each voxel's value its covered fraction
+/// (8^3 subsamples), so the object is the same whatever the grid.
+FloatVolume sphereVolume(Size3 n, Vec3 spacing, double r) {
+  const Geometry g(n, spacing, {0.0, 0.0, 0.0});
+  FloatVolume v(g, -850.0F);
+  const Vec3 c =
+      g.indexToLps(Vec3{0.5 * static_cast<double>(n.x - 1), 0.5 * static_cast<double>(n.y - 1),
+                        0.5 * static_cast<double>(n.z - 1)});
+  for (std::int64_t k = 0; k < n.z; ++k) {
+    for (std::int64_t j = 0; j < n.y; ++j) {
+      for (std::int64_t i = 0; i < n.x; ++i) {
+        const Vec3 p = g.indexToLps(Index3{i, j, k});
+        if (norm(p - c) > r + norm(spacing)) {
+          continue;
+        }
+        int inside = 0;
+        for (int s = 0; s < 512; ++s) {
+          const Vec3 q{p[0] + spacing[0] * ((s % 8 + 0.5) / 8.0 - 0.5),
+                       p[1] + spacing[1] * ((s / 8 % 8 + 0.5) / 8.0 - 0.5),
+                       p[2] + spacing[2] * ((s / 64 + 0.5) / 8.0 - 0.5)};
+          inside += norm(q - c) <= r ? 1 : 0;
+        }
+        v.at(i, j, k) = static_cast<float>(-850.0 + 890.0 * inside / 512.0);
+      }
+    }
+  }
+  return v;
+}
+
+double peakResponse(const FloatVolume& v, double sigma) {
+  const Volume<std::uint8_t> mask(v.geometry(), 1);
+  const ScaleLevel level = blobResponse(v, mask, sigma, 0.0);
+  const auto r = level.response.voxels();
+  return static_cast<double>(*std::max_element(r.begin(), r.end()));
+}
+
+TEST(ScaleSpace, SpherePeaksNearRadiusOverRootThree) {
+  const double r = 4.0;
+  const FloatVolume v = sphereVolume({40, 40, 40}, {0.7, 0.7, 0.7}, r);
+  double best = 0.0;
+  double bestSigma = 0.0;
+  for (double s = 1.0; s <= 5.0; s *= 1.1) {
+    const double p = peakResponse(v, s);
+    ASSERT_TRUE(std::isfinite(p));
+    if (p > best) {
+      best = p;
+      bestSigma = s;
+    }
+  }
+  EXPECT_NEAR(bestSigma, r / std::sqrt(3.0), 0.25 * r / std::sqrt(3.0));
+  EXPECT_GT(best, 100.0);  // HU: a clear response for a 890 HU contrast
+}
+
+TEST(ScaleSpace, AnisotropicGridGivesTheSamePeakWithinTenPercent) {
+  const double r = 5.0;
+  const double sigma = r / std::sqrt(3.0);
+  const double iso = peakResponse(sphereVolume({40, 40, 40}, {0.7, 0.7, 0.7}, r), sigma);
+  const double aniso = peakResponse(sphereVolume({40, 40, 14}, {0.7, 0.7, 2.0}, r), sigma);
+  EXPECT_NEAR(aniso / iso, 1.0, 0.10) << "iso " << iso << " HU, aniso " << aniso << " HU";
+}
+
+TEST(ScaleSpace, FastPathKeepsThePeakWithinTenPercent) {
+  const double r = 8.0;
+  const double sigma = r / std::sqrt(3.0);
+  const FloatVolume v = sphereVolume({64, 64, 64}, {0.7, 0.7, 0.7}, r);
+  const Volume<std::uint8_t> mask(v.geometry(), 1);
+  const ScaleLevel fast = blobResponse(v, mask, sigma, 1.5);
+  EXPECT_GT(fast.factor.i, 1);
+  const auto rf = fast.response.voxels();
+  const double pf = static_cast<double>(*std::max_element(rf.begin(), rf.end()));
+  EXPECT_NEAR(pf / peakResponse(v, sigma), 1.0, 0.10);
+}
+
+TEST(ScaleSpace, SigmaBelowTheVoxelSizeIsClampedWithAWarning) {
+  const Geometry g({10, 10, 10}, {0.7, 0.7, 2.0}, {0.0, 0.0, 0.0});
+  std::vector<std::string> warnings;
+  const auto s = clampSigmas({0.3, 1.5, 0.6}, g, warnings);
+  ASSERT_EQ(s.size(), 2u);  // 0.3 and 0.6 both clamp to 1.0 and merge
+  EXPECT_DOUBLE_EQ(s[0], 1.0);
+  EXPECT_DOUBLE_EQ(s[1], 1.5);
+  EXPECT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("clamped"), std::string::npos);
+  EXPECT_THROW(clampSigmas({-1.0}, g, warnings), InputError);
+  EXPECT_THROW(clampSigmas({std::nan("")}, g, warnings), InputError);
+}
+
+void expectFinite(const DetectionResult& r) {
+  for (const float p : r.probability.voxels()) {
+    ASSERT_TRUE(std::isfinite(p));
+    ASSERT_GE(p, 0.0F);
+    ASSERT_LE(p, 1.0F);
+  }
+  for (const auto& c : r.candidates) {
+    EXPECT_TRUE(std::isfinite(c.probability));
+    EXPECT_TRUE(std::isfinite(c.diameter_mm));
+  }
+}
+
+DetectionOptions optionsWithModel() {
+  DetectionOptions o;
+  o.model =
+      NoduleModel::readFile(std::string(IDV_SOURCE_DIR) + "/resources/detection/nodule-model.json");
+  return o;
+}
+
+TEST(DetectionHardCases, ConstantVolumesHaveNoLungsAndNoFindings) {
+  for (const std::int16_t value : {std::int16_t{-1000}, std::int16_t{0}, std::int16_t{3071}}) {
+    const CtVolume ct(Geometry({48, 48, 12}, {0.7, 0.7, 2.0}, {0.0, 0.0, 0.0}), value);
+    const DetectionResult r = detectNodules(ct, optionsWithModel());
+    EXPECT_TRUE(r.findings.empty());
+    EXPECT_TRUE(r.lungs.bbox.empty());
+    EXPECT_FALSE(r.warnings.empty());
+    expectFinite(r);
+  }
+}
+
+TEST(DetectionHardCases, ExtremeHuAndASingleSliceGiveFiniteOutput) {
+  // A body of water with a lung of -850 holding a +3071 blob, outside padding -3024 (stored
+  // as int16 by scanners with a -3024 padding value); then the same as a single slice.
+  for (const std::int64_t nz : {std::int64_t{20}, std::int64_t{1}}) {
+    const Geometry g({64, 64, nz}, {0.8, 0.8, 2.0}, {0.0, 0.0, 0.0});
+    CtVolume ct(g, -3024);
+    for (std::int64_t k = 0; k < nz; ++k) {
+      for (std::int64_t j = 4; j < 60; ++j) {
+        for (std::int64_t i = 4; i < 60; ++i) {
+          const double dx = static_cast<double>(i) - 32.0;
+          const double dy = static_cast<double>(j) - 32.0;
+          const double d = std::sqrt(dx * dx + dy * dy);
+          ct.at(i, j, k) = d < 4.0 ? 3071 : d < 20.0 ? -850 : 0;
+        }
+      }
+    }
+    const DetectionResult r = detectNodules(ct, optionsWithModel());
+    expectFinite(r);
+  }
+}
+
+}  // namespace
+}  // namespace idv::detection
