@@ -3,8 +3,10 @@
 idv_add_module(importance
   SOURCES
     src/Camera.cpp
+    src/BestView.cpp
     src/CutoutBuffer.cpp
     src/FindingImportance.cpp
+    src/VisibilityBalance.cpp
     src/PngIo.cpp
     src/RenderPlan.cpp
     src/Renderer.cpp

@@ -7,7 +7,9 @@
 #include "SceneResolver.h"
 #include "idv/core/Errors.h"
 #include "idv/core/StagedPath.h"
+#include "idv/importance/BestView.h"
 #include "idv/importance/Renderer.h"
+#include "idv/importance/VisibilityBalance.h"
 
 namespace idv::cli {
 
@@ -23,6 +25,8 @@ struct RenderArgs {
   int orbit = 0;
   int width = 0;
   int height = 0;
+  bool best_view = false;
+  bool visibility = false;
 };
 
 json statsJson(const importance::RenderStats& s) {
@@ -38,6 +42,39 @@ json statsJson(const importance::RenderStats& s) {
           {"gradient_evaluations", s.gradient_evaluations},
           {"samples_cut", s.samples_cut},
           {"segments", s.segments}};
+}
+
+json objectsJson(const importance::RenderStats& s) {
+  json objects = json::array();
+  for (const auto& o : s.objects) {
+    objects.push_back({{"name", o.name},
+                       {"importance", o.importance},
+                       {"visibility", o.visibility},
+                       {"projected_area", o.projected_area},
+                       {"normalised_visibility", o.normalised_visibility}});
+  }
+  return objects;
+}
+
+json balanceJson(const importance::BalanceReport& r, const importance::Scene& scene) {
+  json objects = json::array();
+  for (std::size_t o = 0; o < r.scales.size(); ++o) {
+    objects.push_back({{"name", scene.objects[o].name},
+                       {"opacity_scale", r.scales[o]},
+                       {"target_share", r.targets.empty() ? 0.0 : r.targets[o]},
+                       {"share", r.shares.empty() ? 0.0 : r.shares[o]}});
+  }
+  return {{"converged", r.converged},
+          {"stop_reason", r.stop_reason},
+          {"iterations", r.iterations},
+          {"scale_up_steps", r.scale_up_steps},
+          {"residual", r.residual},
+          {"epsilon", r.epsilon},
+          {"absolute_sum_balanced", r.absolute_sum_balanced},
+          {"absolute_sum", r.absolute_sum},
+          {"unreachable", r.unreachable},
+          {"ms", r.ms},
+          {"objects", objects}};
 }
 
 fs::path frameName(const fs::path& out, int frame, int frames) {
@@ -59,7 +96,36 @@ void runRender(const RenderArgs& a) {
     file.scene.camera.height = a.height;
   }
   importance::Scene scene = resolveScene(std::move(file), scenePath.parent_path());
+  if (a.visibility) {
+    scene.effects.visibility = true;
+  }
+  json extra = json::object();
+  if (a.best_view) {
+    const Vec3 target = importance::focusCentre(scene);
+    const importance::BestViewResult bv = importance::bestView(scene, target);
+    scene.camera = bv.camera;
+    extra["best_view"] = {
+        {"direction", bv.best.direction}, {"focus_visibility", bv.best.focus_visibility},
+        {"entropy", bv.best.entropy},     {"score", bv.best.score},
+        {"candidates", bv.scored.size()}, {"target_lps", target}};
+    std::cout << "best view: from (" << bv.best.direction[0] << ", " << bv.best.direction[1] << ", "
+              << bv.best.direction[2] << ") of " << bv.scored.size() << " candidates, score "
+              << bv.best.score << "\n";
+  }
   importance::Renderer renderer(std::move(scene));
+  if (renderer.scene().compositing == importance::Compositing::VPImCGlobal) {
+    const importance::BalanceReport r = importance::balanceVisibility(renderer);
+    extra["vpimc"] = balanceJson(r, renderer.scene());
+    std::cout << "global VPImC: " << r.stop_reason << " after " << r.iterations
+              << " renders, residual " << r.residual << " (epsilon " << r.epsilon << ")";
+    if (!r.unreachable.empty()) {
+      std::cout << "; unreachable:";
+      for (const auto& u : r.unreachable) {
+        std::cout << " " << u;
+      }
+    }
+    std::cout << "\n";
+  }
   const int frames = std::max(1, a.orbit);
   json statsOut = json::array();
   for (int f = 0; f < frames; ++f) {
@@ -78,6 +144,16 @@ void runRender(const RenderArgs& a) {
     importance::writePng(image, out, renderer.scene().background);
     json s = statsJson(stats);
     s["image"] = out.string();
+    if (!stats.objects.empty()) {
+      s["objects"] = objectsJson(stats);
+    }
+    if (renderer.plan().has("vpimc_local")) {
+      s["vpimc_local"] = {{"alpha_avg", stats.local_vpimc.alpha_avg},
+                          {"target", stats.local_vpimc.target},
+                          {"scale", stats.local_vpimc.scale},
+                          {"footprint_pixels", stats.local_vpimc.footprint_pixels}};
+    }
+    s.update(extra);
     statsOut.push_back(s);
     double total = 0.0;
     for (const auto& p : stats.plan) {
@@ -111,6 +187,11 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--orbit", args->orbit, "Render N views around the camera's up axis");
   cmd->add_option("--width", args->width, "Override the image width");
   cmd->add_option("--height", args->height, "Override the image height");
+  cmd->add_flag(
+      "--visibility", args->visibility,
+      "Evaluate per-object visibility into the stats (objects: visibility, projected_area, ...)");
+  cmd->add_flag("--best-view", args->best_view,
+                "Move the camera to the best view of the focus (26 directions, refined) first");
   cmd->callback([args] { runRender(*args); });
 }
 

@@ -11,7 +11,9 @@ bool RenderPlan::has(const std::string& pass) const {
 RenderPlan RenderPlan::build(const Scene& scene) {
   RenderPlan plan;
   plan.focus = scene.focusObjects();
-  const bool importanceMode = scene.compositing != Compositing::None && !plan.focus.empty();
+  // Global VPImC balances opacity scales around plain casts (VisibilityBalance.h).
+  const bool importanceMode = scene.compositing != Compositing::None &&
+                              scene.compositing != Compositing::VPImCGlobal && !plan.focus.empty();
   const bool usesStyleLevels =
       importanceMode &&
       std::any_of(scene.objects.begin(), scene.objects.end(),
@@ -28,9 +30,12 @@ RenderPlan RenderPlan::build(const Scene& scene) {
                    first != Style::DVR;
   plan.footprint_all_objects = importanceMode && (scene.compositing == Compositing::AImCImage ||
                                                   scene.compositing == Compositing::AImCObject);
+  const bool localVp = importanceMode && scene.compositing == Compositing::VPImCLocal;
   plan.cut_depth = importanceMode && (scene.compositing == Compositing::MImPCylindrical ||
                                       scene.compositing == Compositing::MImPConical ||
-                                      scene.compositing == Compositing::AImCObject);
+                                      scene.compositing == Compositing::AImCObject || localVp);
+  plan.visibility =
+      scene.effects.visibility || localVp || scene.compositing == Compositing::VPImCGlobal;
   const bool halo = scene.effects.halo && !plan.focus.empty();
   plan.passes.emplace_back("prepare");
   if (importanceMode || halo) {
@@ -44,6 +49,12 @@ RenderPlan RenderPlan::build(const Scene& scene) {
     plan.passes.emplace_back("importance");
   }
   plan.passes.emplace_back("main_cast");
+  if (localVp) {
+    plan.passes.emplace_back("vpimc_local");
+  }
+  if (plan.visibility) {
+    plan.passes.emplace_back("visibility");
+  }
   if (halo) {
     plan.passes.emplace_back("halo");
   }

@@ -15,6 +15,18 @@ namespace idv::importance {
 
 namespace {
 
+/// The transfer function with its opacity multiplied by `scale` (clamped to 1).
+TransferFunction scaledOpacity(const TransferFunction& tf, double scale) {
+  if (scale == 1.0) {
+    return tf;
+  }
+  std::vector<TfPoint> points = tf.points();
+  for (TfPoint& p : points) {
+    p.opacity = std::clamp(p.opacity * scale, 0.0, 1.0);
+  }
+  return {points, tf.referenceMm()};
+}
+
 constexpr int kBrick = 8;
 constexpr int kTile = 16;
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -241,7 +253,7 @@ void Renderer::prepare(RenderStats* stats) {
   for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
     const SceneObject& obj = scene_.objects[o];
     const VolumeView& v = p->views[static_cast<std::size_t>(obj.volume)];
-    p->tables.emplace_back(obj.tf, v.lo, v.hi, p->step);
+    p->tables.emplace_back(scaledOpacity(obj.tf, obj.opacity_scale), v.lo, v.hi, p->step);
     p->importance.push_back(static_cast<float>(obj.importance));
     p->focus.push_back(std::find(focus.begin(), focus.end(), static_cast<int>(o)) != focus.end());
   }
@@ -251,8 +263,16 @@ void Renderer::prepare(RenderStats* stats) {
   for (std::size_t i = 0; i < order.size(); ++i) {
     order[i] = i;
   }
+  // Ties go to the more specific source: an inner organ as important as the body around it
+  // keeps its voxels.
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return scene_.objects[a].importance > scene_.objects[b].importance;
+    const SceneObject& x = scene_.objects[a];
+    const SceneObject& y = scene_.objects[b];
+    if (x.importance != y.importance) {
+      return x.importance > y.importance;
+    }
+    return x.source.kind != ObjectSource::Kind::Everything &&
+           y.source.kind == ObjectSource::Kind::Everything;
   });
   tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
     for (std::int64_t j = 0; j < n.y; ++j) {
@@ -712,6 +732,35 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
 
 }  // namespace
 
+void Renderer::setOpacityScales(const std::vector<double>& scales) {
+  if (scales.size() != scene_.objects.size()) {
+    throw InputError("setOpacityScales: one scale per object (" +
+                     std::to_string(scene_.objects.size()) + "), got " +
+                     std::to_string(scales.size()));
+  }
+  bool crossesZero = false;
+  for (std::size_t o = 0; o < scales.size(); ++o) {
+    if (!(scales[o] >= 0.0) || !std::isfinite(scales[o])) {
+      throw InputError("setOpacityScales: scales must be finite and >= 0");
+    }
+    crossesZero = crossesZero || ((scales[o] == 0.0) != (scene_.objects[o].opacity_scale == 0.0));
+    scene_.objects[o].opacity_scale = scales[o];
+  }
+  if (!prepared_) {
+    return;
+  }
+  if (crossesZero) {
+    prepared_.reset();
+    return;
+  }
+  for (std::size_t o = 0; o < scales.size(); ++o) {
+    const SceneObject& obj = scene_.objects[o];
+    const VolumeView& v = prepared_->views[static_cast<std::size_t>(obj.volume)];
+    prepared_->tables[o] =
+        TfTable(scaledOpacity(obj.tf, obj.opacity_scale), v.lo, v.hi, prepared_->step);
+  }
+}
+
 RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const RenderOptions& options,
                            RenderBuffers* buffers) {
   RenderStats local;
@@ -920,7 +969,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   CutoutBuffer cut;
   if (plan_.has("cutout")) {
     const auto t0 = std::chrono::steady_clock::now();
-    const bool conical = scene_.compositing != Compositing::MImPCylindrical;
+    const bool conical = scene_.compositing != Compositing::MImPCylindrical &&
+                         scene_.compositing != Compositing::VPImCLocal;
     cut = buildCutout(fp.depth, camera, conical, scene_.effects.cutout_slope);
     if (scene_.effects.fast_cutout) {
       // Smooth the blocky brick cut (Sec. 4.4) with a 5 x 5 box over the finite depths.
@@ -1037,12 +1087,24 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       aSeg{0};
   const bool twoLevel = plan_.two_level;
   const bool fastGradients = scene_.effects.fast_gradients;
-  const Compositing mode = plan_.focus.empty() ? Compositing::None : scene_.compositing;
+  const Compositing mode = plan_.focus.empty() || scene_.compositing == Compositing::VPImCGlobal
+                               ? Compositing::None
+                               : scene_.compositing;
+  // Visibility (Sec. 5.1): per pixel and object, the opacity the object adds after what lies
+  // in front. Local VPImC (Eq. 5.1) composites the context in front of the focus separately
+  // (occluder) and rescales it after the cast.
+  const bool wantVisibility = plan_.visibility;
+  const bool localVp = mode == Compositing::VPImCLocal;
+  const std::size_t nPix = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+  std::vector<float> pixelVis(wantVisibility ? nPix * nObj : 0, 0.0f);
+  std::vector<float> occVis(localVp ? nPix * nObj : 0, 0.0f);
+  std::vector<Rgba> occluder(localVp ? nPix : 0);
   // Plain DVR runs the dedicated kernel: one volume, one shading choice, no importance effect.
   const bool kernelShaded = scene_.objects.front().shaded;
   // The kernel covers DVR-style objects with opacity sparseness; shaded cut-outs (wall
   // normals) and every other style or scheme take the general loop.
-  bool plainDvr = !twoLevel && !scene_.effects.tone_shading && !(kernelShaded && cutActive);
+  bool plainDvr = !twoLevel && !scene_.effects.tone_shading && !(kernelShaded && cutActive) &&
+                  !wantVisibility && !localVp;
   for (const SceneObject& o : scene_.objects) {
     plainDvr = plainDvr && o.style == Style::DVR && o.volume == scene_.objects.front().volume &&
                o.shaded == kernelShaded &&
@@ -1097,6 +1159,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
                     std::integral_constant<KernelMode, KernelMode::SparseInFront>{});
                 break;
               case Compositing::None:
+              case Compositing::VPImCLocal:   // never here: local VPImC takes the general loop
+              case Compositing::VPImCGlobal:  // plain casts between opacity updates
                 run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Plain>{});
                 break;
             }
@@ -1137,6 +1201,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             out = fromValue(v, static_cast<float>(so.tf.evaluate(v).opacity));
           } else if (segStyle == Style::Summation && segN > 0) {
             out = fromValue(segSumV / static_cast<float>(segN), 1.0f - std::exp(-segSumTau));
+          }
+          if (wantVisibility) {
+            pixelVis[pix * nObj + static_cast<std::size_t>(segObj)] += (1.0f - acc.a) * out.a;
           }
           compositeBehind(acc, out);
           ++c.segments;
@@ -1192,6 +1259,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           } else if (mode == Compositing::AImCObject) {
             S = inFront ? sparse[pix * nObj + uo] : 1.0f;
           }
+          const bool toOccluder = localVp && inFront;
           Style style = so.style;
           if (so.sparseness == Sparseness::Style && mode != Compositing::None) {
             style = S < 0.5f ? so.sparse_style : so.style;
@@ -1295,9 +1363,22 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             }
             s = {s.r * S, s.g * S, s.b * S, s.a * S};
           }
+          if (toOccluder) {
+            // Local VPImC: the occluding context, composited on its own (DVR) and rescaled
+            // after the cast; it does not stop the ray.
+            if (s.a > 0.0f) {
+              Rgba& occ = occluder[pix];
+              occVis[pix * nObj + uo] += (1.0f - occ.a) * s.a;
+              compositeBehind(occ, s);
+            }
+            continue;
+          }
           if (!twoLevel) {
             if (s.a <= 0.0f) {
               continue;
+            }
+            if (wantVisibility) {
+              pixelVis[pix * nObj + uo] += (1.0f - acc.a) * s.a;
             }
             compositeBehind(acc, s);
             if (acc.a >= kEarlyTerminationOpacity) {
@@ -1366,6 +1447,71 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     aSeg += c.segments;
   });
   st.plan.push_back({"main_cast", msSince(tMain)});
+
+  // ---- local VPImC (Eq. 5.1) ---------------------------------------------------------------
+  if (localVp) {
+    const auto t0 = std::chrono::steady_clock::now();
+    // S_o of Eq. 4.1 for the context in front of the focus: I_c / (I_c + I_f), with the most
+    // important context and focus objects.
+    double focusI = 0.0;
+    double contextI = 0.0;
+    for (std::size_t o = 0; o < nObj; ++o) {
+      (P.focus[o] ? focusI : contextI) =
+          std::max(P.focus[o] ? focusI : contextI, static_cast<double>(P.importance[o]));
+    }
+    LocalVpimcStats& lv = st.local_vpimc;
+    lv.target = focusI + contextI > 0.0 ? contextI / (focusI + contextI) : 1.0;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < nPix; ++i) {
+      if (cut.depth[i] > -kInf) {
+        sum += static_cast<double>(occluder[i].a);
+        ++lv.footprint_pixels;
+      }
+    }
+    lv.alpha_avg = lv.footprint_pixels > 0 ? sum / static_cast<double>(lv.footprint_pixels) : 0.0;
+    // alpha_avg = 0 (a transparent occluder) or no footprint: nothing to rescale.
+    lv.scale = lv.alpha_avg > 0.0 ? lv.target / lv.alpha_avg : 1.0;
+    for (std::size_t i = 0; i < nPix; ++i) {
+      Rgba occ = occluder[i];
+      if (occ.a <= 0.0f) {
+        continue;
+      }
+      const float a2 = std::min(1.0f, static_cast<float>(static_cast<double>(occ.a) * lv.scale));
+      const float f = a2 / occ.a;
+      occ = {occ.r * f, occ.g * f, occ.b * f, a2};
+      if (wantVisibility) {
+        for (std::size_t o = 0; o < nObj; ++o) {
+          pixelVis[i * nObj + o] = f * occVis[i * nObj + o] + (1.0f - a2) * pixelVis[i * nObj + o];
+        }
+      }
+      Rgba out = occ;
+      compositeBehind(out, image.pixels[i]);
+      image.pixels[i] = out;
+    }
+    st.plan.push_back({"vpimc_local", msSince(t0)});
+  }
+
+  // ---- visibility (Sec. 5.1) ---------------------------------------------------------------
+  if (wantVisibility) {
+    const auto t0 = std::chrono::steady_clock::now();
+    st.objects.resize(nObj);
+    for (std::size_t o = 0; o < nObj; ++o) {
+      ObjectVisibility& ov = st.objects[o];
+      ov.name = scene_.objects[o].name;
+      ov.importance = scene_.objects[o].importance;
+      double v = 0.0;
+      std::int64_t area = 0;
+      for (std::size_t i = 0; i < nPix; ++i) {
+        const float pv = pixelVis[i * nObj + o];
+        v += static_cast<double>(pv);
+        area += pv > 0.0f ? 1 : 0;
+      }
+      ov.visibility = v;
+      ov.projected_area = area;
+      ov.normalised_visibility = area > 0 ? v / static_cast<double>(area) : 0.0;
+    }
+    st.plan.push_back({"visibility", msSince(t0)});
+  }
 
   // ---- halo ------------------------------------------------------------------------------
   if (plan_.has("halo")) {

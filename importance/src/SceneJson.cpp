@@ -65,7 +65,9 @@ const std::vector<std::pair<const char*, Compositing>> kModes = {
     {"mimp-cylindrical", Compositing::MImPCylindrical},
     {"mimp-conical", Compositing::MImPConical},
     {"aimc-image", Compositing::AImCImage},
-    {"aimc-object", Compositing::AImCObject}};
+    {"aimc-object", Compositing::AImCObject},
+    {"vpimc-local", Compositing::VPImCLocal},
+    {"vpimc-global", Compositing::VPImCGlobal}};
 const std::vector<std::pair<const char*, Sparseness>> kSparseness = {
     {"opacity", Sparseness::Opacity},
     {"opacity-saturation", Sparseness::OpacitySaturation},
@@ -268,6 +270,10 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       obj.sparse_style = enumFrom(o, "sparse_style", Style::Contour, kStyles, w);
       obj.sparseness = enumFrom(o, "sparseness", Sparseness::Opacity, kSparseness, w);
       obj.shaded = o.value("shaded", false);
+      obj.opacity_scale = number(o, "opacity_scale", 1.0, w);
+      if (!(obj.opacity_scale >= 0.0) || !std::isfinite(obj.opacity_scale)) {
+        throw InputError(w + ": opacity_scale must be finite and >= 0");
+      }
       if (o.contains("contour")) {
         obj.contour_kgc = number(o["contour"], "kgc", obj.contour_kgc, w);
         obj.contour_kgs = number(o["contour"], "kgs", obj.contour_kgs, w);
@@ -291,6 +297,17 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       s.effects.wall_layer_mm = number(e, "wall_layer_mm", s.effects.wall_layer_mm, where);
       s.effects.tone_shading = e.value("tone_shading", false);
       s.effects.fast_gradients = e.value("fast_gradients", false);
+      s.effects.visibility = e.value("visibility", false);
+      s.effects.vpimc_epsilon = number(e, "vpimc_epsilon", s.effects.vpimc_epsilon, where);
+      s.effects.vpimc_max_iterations =
+          e.value("vpimc_max_iterations", s.effects.vpimc_max_iterations);
+      s.effects.vpimc_normalised = e.value("vpimc_normalised", false);
+      s.effects.vpimc_downsample = e.value("vpimc_downsample", s.effects.vpimc_downsample);
+      if (!(s.effects.vpimc_epsilon > 0.0) || s.effects.vpimc_max_iterations < 1 ||
+          s.effects.vpimc_downsample < 1) {
+        throw InputError(
+            where + ": vpimc_epsilon must be > 0, vpimc_max_iterations and vpimc_downsample >= 1");
+      }
     }
     s.sample_distance_mm = number(j, "sample_distance_mm", 0.5, where);
     if (j.contains("background")) {

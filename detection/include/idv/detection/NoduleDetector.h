@@ -27,7 +27,7 @@ struct DetectionOptions {
   double min_response_hu = 8.0;  ///< local maxima below are not candidates
   std::size_t max_maxima_per_scale = 4000;
   std::size_t max_candidates = 300;  ///< strongest merged candidates that are measured
-  double report_probability = 0.05;  ///< findings list: candidates at least this probable
+  double report_probability = 0.25;  ///< findings list: candidates at least this probable
   std::size_t max_findings = 50;
   std::optional<NoduleModel> model;  ///< without one, probabilities stay 0 and no findings
   bool probability_volume = true;

@@ -19,6 +19,7 @@ struct RenderPlan {
   bool two_level = false;              ///< objects differ in local compositing
   bool footprint_all_objects = false;  ///< image-space AImC needs every object's footprint
   bool cut_depth = false;              ///< a cut-out depth buffer is needed
+  bool visibility = false;             ///< per-object visibility is accumulated (Sec. 5.1)
 
   [[nodiscard]] bool has(const std::string& pass) const;
   static RenderPlan build(const Scene& scene);
@@ -29,6 +30,25 @@ struct PassTime {
   double ms = 0.0;
 };
 
+/// Visibility of one object (Sec. 5.1): the sum over pixels of its opacity contributions after
+/// what lies in front; projected_area counts the pixels it contributes to.
+struct ObjectVisibility {
+  std::string name;
+  double importance = 0.0;
+  double visibility = 0.0;
+  std::int64_t projected_area = 0;
+  double normalised_visibility = 0.0;  ///< visibility / projected_area (0 without area)
+};
+
+/// What local VPImC did (Eq. 5.1): the occluding context's average opacity over the focus
+/// footprint, its target S_o and the factor applied.
+struct LocalVpimcStats {
+  double alpha_avg = 0.0;
+  double target = 0.0;
+  double scale = 1.0;  ///< S_o / alpha_avg; 1 when alpha_avg is 0 or the footprint is empty
+  std::int64_t footprint_pixels = 0;
+};
+
 struct RenderStats {
   std::vector<PassTime> plan;
   std::uint64_t samples = 0;  ///< samples classified in the main cast
@@ -36,8 +56,10 @@ struct RenderStats {
   std::uint64_t rays_terminated_early = 0;
   std::uint64_t bricks_skipped = 0;
   std::uint64_t gradient_evaluations = 0;
-  std::uint64_t samples_cut = 0;  ///< context samples removed by a cut-out
-  std::uint64_t segments = 0;     ///< two-level segments composited
+  std::uint64_t samples_cut = 0;          ///< context samples removed by a cut-out
+  std::uint64_t segments = 0;             ///< two-level segments composited
+  std::vector<ObjectVisibility> objects;  ///< when the plan has the visibility pass
+  LocalVpimcStats local_vpimc;            ///< when the plan has the vpimc_local pass
 };
 
 }  // namespace idv::importance

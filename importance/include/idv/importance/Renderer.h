@@ -40,6 +40,10 @@ class Renderer {
   [[nodiscard]] const RenderPlan& plan() const { return plan_; }
   [[nodiscard]] const Scene& scene() const { return scene_; }
 
+  /// New opacity scales, one per object (global VPImC): only the transfer-function tables are
+  /// rebuilt, unless a scale turns 0 or leaves 0 (then the empty-space bricks change too).
+  void setOpacityScales(const std::vector<double>& scales);
+
   /// Renders with `camera` (the scene's camera when null).
   RgbaImage render(const Camera* camera = nullptr, RenderStats* stats = nullptr,
                    const RenderOptions& options = {}, RenderBuffers* buffers = nullptr);

@@ -35,6 +35,8 @@ enum class Compositing {
   MImPConical,      ///< ... widened into a cone by the slope s_c (Eq. 4.2)
   AImCImage,        ///< levels of sparseness S_o = I_o / sum I (Eq. 4.1) per pixel
   AImCObject,       ///< the same, only for context samples in front of the focus
+  VPImCLocal,       ///< context in front of the focus rescaled to an average opacity S_o (Eq. 5.1)
+  VPImCGlobal,      ///< opacity scales per object until visibility follows importance (Eq. 5.2)
 };
 
 /// How a level of sparseness S in [0, 1] (1 = dense) changes a sample (thesis Sec. 4.3).
@@ -66,6 +68,7 @@ struct SceneObject {
   Style sparse_style = Style::Contour;  ///< used by Sparseness::Style
   Sparseness sparseness = Sparseness::Opacity;
   bool shaded = false;
+  double opacity_scale = 1.0;  ///< multiplies the transfer function's opacity (global VPImC)
   // Style parameters.
   double contour_kgc = 0.2, contour_kgs = 1.0,
          contour_kge = 1.0;  ///< Eq. 3.4 (gradient normalised)
@@ -83,6 +86,12 @@ struct Effects {
   bool tone_shading = false;    ///< cool-to-warm instead of Phong
   bool fast_gradients = false;  ///< gradient of the trilinear cell (no extra lookups, faceted)
                                 ///< instead of central differences one voxel apart
+  bool visibility = false;      ///< evaluate per-object visibility (Sec. 5.1) into the stats
+  // Global VPImC (Eq. 5.2).
+  double vpimc_epsilon = 0.01;    ///< permitted deviation of each visibility share
+  int vpimc_max_iterations = 40;  ///< balancing iterations (then a scale-up phase)
+  bool vpimc_normalised = false;  ///< balance visibility per projected pixel
+  int vpimc_downsample = 2;       ///< iterations render at this fraction of the image size
 };
 
 struct Scene {
