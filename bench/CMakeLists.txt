@@ -18,3 +18,23 @@ add_executable(idv_bench_detection DetectionVsItk.cpp)
 target_link_libraries(idv_bench_detection PRIVATE idv_detection idv_phantoms idv_dicom idv_core_itk)
 target_compile_definitions(idv_bench_detection PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv_bench_detection)
+
+# Visibility and VPImC costs (idv_bench_vpimc --out bench/results-vpimc.csv).
+add_executable(idv_bench_vpimc VpimcCost.cpp)
+target_link_libraries(idv_bench_vpimc PRIVATE idv_importance idv_phantoms)
+target_compile_definitions(idv_bench_vpimc PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+idv_target_defaults(idv_bench_vpimc)
+
+# idv-plot: CSV columns -> PNG line chart with Qt Charts, offscreen (the report's plots).
+find_package(Qt6 6.4 QUIET COMPONENTS Widgets Charts)
+if(Qt6_FOUND)
+  add_executable(idv-plot plot/PlotCsv.cpp)
+  target_link_libraries(idv-plot PRIVATE Qt6::Widgets Qt6::Charts)
+  idv_target_defaults(idv-plot)
+endif()
+
+# Detection accuracy against time (scales, working resolution, fast path).
+add_executable(idv_bench_detection_knobs DetectionKnobs.cpp)
+target_link_libraries(idv_bench_detection_knobs PRIVATE idv_detection idv_phantoms)
+target_compile_definitions(idv_bench_detection_knobs PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+idv_target_defaults(idv_bench_detection_knobs)

@@ -127,9 +127,19 @@ BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera, int th
     }
     return sum;
   };
+  // Returns 0 when the shares hold, 1 at the iteration budget, 2 when the residual stopped
+  // improving for 8 renders (the target is out of reach of the opacity scales).
   const auto balance = [&](std::vector<double>& scales, Measured& mm, std::vector<double>& shares,
                            double& residual, int budget) {
-    for (int it = 0; residual > rep.epsilon && it < budget; ++it) {
+    double best = residual;
+    int sinceBest = 0;
+    for (int it = 0; residual > rep.epsilon; ++it) {
+      if (it >= budget) {
+        return 1;
+      }
+      if (sinceBest >= 8) {
+        return 2;
+      }
       for (std::size_t o = 0; o < n; ++o) {
         if (!active[o]) {
           continue;
@@ -142,13 +152,22 @@ BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera, int th
       mm = measure(renderer, camera, opt, norm);
       ++rep.iterations;
       residual = residualOf(mm, rep.targets, active, shares);
+      if (residual < best - 1e-4) {
+        best = residual;
+        sinceBest = 0;
+      } else {
+        ++sinceBest;
+      }
     }
-    return residual <= rep.epsilon;
+    return 0;
   };
-  const bool held = balance(rep.scales, m, rep.shares, rep.residual, e.vpimc_max_iterations - 1);
+  const int held = balance(rep.scales, m, rep.shares, rep.residual, e.vpimc_max_iterations - 1);
   rep.absolute_sum_balanced = rep.absolute_sum = sumOf(m);
-  if (!held) {
+  if (held == 1) {
     return finish("iteration cap");
+  }
+  if (held == 2) {
+    return finish("no progress: the target shares are out of reach of the opacity scales");
   }
   rep.converged = true;
   // Scale-up: all scales by 1.5, re-balanced; kept while the shares hold again and the total
@@ -163,7 +182,7 @@ BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera, int th
     ++rep.iterations;
     std::vector<double> shares;
     double res = residualOf(mu, rep.targets, active, shares);
-    const bool ok = balance(up, mu, shares, res, 10);
+    const bool ok = balance(up, mu, shares, res, 10) == 0;
     const double su = sumOf(mu);
     if (std::getenv("IDV_VPIMC_DEBUG") != nullptr) {
       std::fprintf(stderr,

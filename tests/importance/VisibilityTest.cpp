@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "RenderTestScenes.h"
 #include "idv/core/Errors.h"
@@ -93,13 +94,27 @@ TEST(Visibility, NoPassUnlessAsked) {
                                          "vpimc_local", "visibility"}));
 }
 
+/// The sphere behind a wedge: thickness along y grows with x, from 4 mm at x = -44 to 30 mm at
+/// x = +44 (value 100), so rotated views look through different thicknesses.
+Scene wedgeAndSphere(double opacityPerMm) {
+  Scene s = slabAndSphere(opacityPerMm, 0.0, 0.0);
+  s.volumes.front() = field(96, 96, 48, 1.0, [](const Vec3& p) {
+    if (norm(p) <= 8.0) {
+      return 200.0f;
+    }
+    const double front = -16.0 - 4.0 - 26.0 * (p[0] + 44.0) / 88.0;
+    return p[1] >= front && p[1] <= -12.0 && std::abs(p[0]) < 44.0 && std::abs(p[2]) < 22.0 ? 100.0f : 0.0f;
+  });
+  return s;
+}
+
 std::vector<double> focusVisibilityOverViews(Compositing mode) {
-  Scene s = slabAndSphere(0.1, -30.0, -12.0);
+  Scene s = wedgeAndSphere(0.1);
   s.compositing = mode;
   s.effects.visibility = true;
   Renderer r(s);
   std::vector<double> v;
-  for (const double deg : {0.0, 20.0, 35.0, 45.0}) {
+  for (const double deg : {-40.0, -20.0, 0.0, 20.0, 40.0}) {
     const Camera c = orbit(deg, 96, 24.0);
     RenderStats st;
     r.render(&c, &st, {.jitter = false});
@@ -118,9 +133,11 @@ double relativeSpread(const std::vector<double>& v) {
 }
 
 TEST(LocalVpimc, FocusVisibilityStaysConstantWhateverTheOccludersThickness) {
-  // The slab's path length grows as 1 / cos(angle): 18 mm head-on, 25 mm at 45 degrees.
+  // Views from 0 to 45 degrees look through the wedge where it is thicker and obliquely.
   const std::vector<double> vp = focusVisibilityOverViews(Compositing::VPImCLocal);
   const std::vector<double> aimc = focusVisibilityOverViews(Compositing::AImCImage);
+  std::printf("focus visibility spread over 5 views: local VPImC %.2f%%, AImC %.2f%%\n", 100.0 * relativeSpread(vp),
+              100.0 * relativeSpread(aimc));
   EXPECT_LT(relativeSpread(vp), 0.05) << "local VPImC";
   EXPECT_GT(relativeSpread(aimc), 0.10) << "AImC";
   EXPECT_GT(relativeSpread(aimc), 2.0 * relativeSpread(vp));

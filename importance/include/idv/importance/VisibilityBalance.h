@@ -2,7 +2,8 @@
 // opacity transfer function is scaled until its share of the total visibility equals its share
 // of the importance, V_o / sum V = I_o / sum I within epsilon; then all scales are raised
 // together while the shares hold, for a higher sum of absolute visibilities. Stops on
-// convergence or the iteration cap and says which. Objects that cannot be seen at all (off
+// convergence, the iteration cap, or when the residual stops improving (scales at their
+// bounds, 1e-4..1e4), and says which. Objects that cannot be seen at all (off
 // screen, no samples) are reported as unreachable and left out of the balance; all importances
 // zero leaves the scales unchanged.
 #pragma once
@@ -16,7 +17,7 @@ namespace idv::importance {
 
 struct BalanceReport {
   bool converged = false;
-  std::string stop_reason;  ///< converged | iteration cap | all importances are zero | ...
+  std::string stop_reason;  ///< converged | iteration cap | no progress: ... | all importances are zero
   int iterations = 0;       ///< balancing renders
   int scale_up_steps = 0;   ///< accepted uniform scale-ups
   double residual = 0.0;    ///< max over objects of |share - target| at the end

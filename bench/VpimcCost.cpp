@@ -1,0 +1,125 @@
+// What visibility costs in time: the visibility pass on top of plain DVR, local VPImC against
+// image-space AImC, and global VPImC against its epsilon (iterations, time, residual), on the
+// thorax phantom with its nodules as focus. Medians of interleaved frames; ratios in one run.
+//   idv_bench_vpimc [--quick] --out results.csv
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "idv/importance/Renderer.h"
+#include "idv/importance/SceneJson.h"
+#include "idv/importance/VisibilityBalance.h"
+#include "idv/phantoms/ThoraxPhantom.h"
+
+namespace {
+
+using namespace idv;
+using namespace idv::importance;
+
+Scene thoraxScene(bool quick) {
+  phantoms::ThoraxSpec spec;
+  if (quick) {
+    spec.size = {256, 256, 80};
+    spec.spacing_mm = {1.4, 1.4, 4.0};
+  }
+  spec.effects = phantoms::EffectSpec::parse("noise,pve");
+  phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
+  Scene s;
+  s.volumes.emplace_back(std::make_shared<const CtVolume>(std::move(p.hu)));
+  s.labels = std::make_shared<const LabelVolume>(std::move(p.nodules));
+  const auto preset = [](const char* name) {
+    return transferFunctionFromJson(nlohmann::json{{"preset", name}}, IDV_RESOURCES_DIR, "bench");
+  };
+  SceneObject chest;
+  chest.name = "chest";
+  chest.importance = 0.2;
+  chest.tf = preset("ct-lung");
+  SceneObject nodules;
+  nodules.name = "nodules";
+  nodules.source.kind = ObjectSource::Kind::Label;
+  nodules.importance = 1.0;
+  nodules.tf = preset("nodule-red");
+  s.objects = {chest, nodules};
+  s.sample_distance_mm = 0.7;
+  s.camera = cameraFromJson(nlohmann::json{{"from", "anterior"}}, s.geometry(), 512, 512);
+  return s;
+}
+
+double frameMs(Renderer& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  r.render();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string out = "results-vpimc.csv";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") {
+      quick = true;
+    } else if (a == "--out" && i + 1 < argc) {
+      out = argv[++i];
+    }
+  }
+  const Scene base = thoraxScene(quick);
+  std::ofstream csv(out);
+  csv << "case,peer,ours_ms,peer_ms,ratio,epsilon,iterations,residual,converged\n";
+
+  // Interleaved pairs: each frame of one is followed by a frame of the other.
+  const auto pair = [&](const char* name, Scene a, Scene b, const char* peer) {
+    Renderer ra(std::move(a));
+    Renderer rb(std::move(b));
+    ra.render();
+    rb.render();
+    std::vector<double> ta;
+    std::vector<double> tb;
+    for (int k = 0; k < (quick ? 3 : 7); ++k) {
+      ta.push_back(frameMs(ra));
+      tb.push_back(frameMs(rb));
+    }
+    const double ma = median(ta);
+    const double mb = median(tb);
+    std::printf("%-40s %8.1f ms vs %-22s %8.1f ms  ratio %.2f\n", name, ma, peer, mb, ma / mb);
+    csv << '"' << name << "\"," << peer << ',' << ma << ',' << mb << ',' << ma / mb << ",,,,\n";
+  };
+  Scene dvr = base;
+  Scene vis = base;
+  vis.effects.visibility = true;
+  pair("DVR + visibility pass", vis, dvr, "plain DVR");
+  Scene aimc = base;
+  aimc.compositing = Compositing::AImCImage;
+  Scene local = base;
+  local.compositing = Compositing::VPImCLocal;
+  pair("local VPImC", local, aimc, "AImC image-space");
+  pair("local VPImC ", local, dvr, "plain DVR");
+
+  // Global VPImC against epsilon: accuracy costs iterations.
+  for (const double eps : {0.1, 0.05, 0.02, 0.01, 0.005, 0.002}) {
+    Scene g = base;
+    g.compositing = Compositing::VPImCGlobal;
+    g.effects.vpimc_epsilon = eps;
+    g.effects.vpimc_max_iterations = 60;
+    g.effects.vpimc_normalised = true;  // small nodules, large chest: balance per projected pixel
+    Renderer r(std::move(g));
+    r.render();  // prepare outside the timing
+    const BalanceReport rep = balanceVisibility(r);
+    std::printf("global VPImC epsilon %-6g: %3d renders (%d scale-ups), %8.1f ms, residual %.4f, %s\n", eps,
+                rep.iterations, rep.scale_up_steps, rep.ms, rep.residual, rep.stop_reason.c_str());
+    csv << "\"global VPImC epsilon " << eps << "\",," << rep.ms << ",,," << eps << ',' << rep.iterations << ','
+        << rep.residual
+        << ',' << (rep.converged ? 1 : 0) << '\n';
+  }
+  return 0;
+}
