@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<phantoms::ThoraxPhantom> scans;
-  for (const std::uint64_t seed : quick ? std::vector<std::uint64_t>{201} : std::vector<std::uint64_t>{201, 202, 203}) {
+  for (const std::uint64_t seed :
+       quick ? std::vector<std::uint64_t>{201} : std::vector<std::uint64_t>{201, 202, 203}) {
     phantoms::ThoraxSpec spec;
     spec.seed = seed;
     spec.effects = phantoms::EffectSpec::parse("noise,pve");
@@ -59,11 +60,15 @@ int main(int argc, char** argv) {
       {"7 scales, fast path 1.0", 7, 1.0},           {"7 scales, native resolution", 7, 0.0},
   };
   DetectionOptions base;
-  base.model = NoduleModel::readFile(std::string(IDV_RESOURCES_DIR) + "/detection/nodule-model.json");
+  base.model =
+      NoduleModel::readFile(std::string(IDV_RESOURCES_DIR) + "/detection/nodule-model.json");
   base.probability_volume = false;
   std::ofstream csv(out);
-  csv << "config,scales,min_level_sigma_vox,ms,sensitivity_2fp,fp_per_scan,median_diameter_error_mm\n";
-  const auto solid = [](const TruthLesion& t) { return t.type == FindingType::Solid && t.diameter_mm >= 4.0; };
+  csv << "config,scales,min_level_sigma_vox,ms,sensitivity_2fp,fp_per_scan,median_diameter_error_"
+         "mm\n";
+  const auto solid = [](const TruthLesion& t) {
+    return t.type == FindingType::Solid && t.diameter_mm >= 4.0;
+  };
   for (const Config& c : configs) {
     DetectionOptions o = base;
     o.scales.min_level_sigma_vox = c.min_level_sigma_vox;
@@ -73,7 +78,8 @@ int main(int argc, char** argv) {
       o.scales.sigmas_mm = defaultSigmas(ph.hu.geometry(), c.scales);
       const auto t0 = std::chrono::steady_clock::now();
       const DetectionResult r = detectNodules(ph.hu, o);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       ScanOutcome s;
       for (const auto& l : ph.truth.lesions) {
         s.truth.push_back({l.name, l.center_lps, l.diameter_mm, l.type, l.context});
@@ -85,10 +91,11 @@ int main(int argc, char** argv) {
     }
     const FrocPoint p = operatingPoint(frocCurve(outcomes, solid), 2.0);
     const double err = median(diameterErrors(outcomes, solid, p.threshold));
-    std::printf("%-36s %7.0f ms  sensitivity %.3f (%d/%d) at %.2f FP/scan, diameter error %.2f mm\n", c.name,
-                median(ms), p.sensitivity, p.hits, p.targets, p.fp_per_scan, err);
-    csv << '"' << c.name << "\"," << c.scales << ',' << c.min_level_sigma_vox << ',' << median(ms) << ','
-        << p.sensitivity << ',' << p.fp_per_scan << ',' << err << '\n';
+    std::printf(
+        "%-36s %7.0f ms  sensitivity %.3f (%d/%d) at %.2f FP/scan, diameter error %.2f mm\n",
+        c.name, median(ms), p.sensitivity, p.hits, p.targets, p.fp_per_scan, err);
+    csv << '"' << c.name << "\"," << c.scales << ',' << c.min_level_sigma_vox << ',' << median(ms)
+        << ',' << p.sensitivity << ',' << p.fp_per_scan << ',' << err << '\n';
   }
   return 0;
 }

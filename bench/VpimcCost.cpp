@@ -115,11 +115,11 @@ int main(int argc, char** argv) {
     Renderer r(std::move(g));
     r.render();  // prepare outside the timing
     const BalanceReport rep = balanceVisibility(r);
-    std::printf("global VPImC epsilon %-6g: %3d renders (%d scale-ups), %8.1f ms, residual %.4f, %s\n", eps,
-                rep.iterations, rep.scale_up_steps, rep.ms, rep.residual, rep.stop_reason.c_str());
-    csv << "\"global VPImC epsilon " << eps << "\",," << rep.ms << ",,," << eps << ',' << rep.iterations << ','
-        << rep.residual
-        << ',' << (rep.converged ? 1 : 0) << '\n';
+    std::printf(
+        "global VPImC epsilon %-6g: %3d renders (%d scale-ups), %8.1f ms, residual %.4f, %s\n", eps,
+        rep.iterations, rep.scale_up_steps, rep.ms, rep.residual, rep.stop_reason.c_str());
+    csv << "\"global VPImC epsilon " << eps << "\",," << rep.ms << ",,," << eps << ','
+        << rep.iterations << ',' << rep.residual << ',' << (rep.converged ? 1 : 0) << '\n';
   }
   return 0;
 }

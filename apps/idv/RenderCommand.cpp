@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -27,7 +28,27 @@ struct RenderArgs {
   int height = 0;
   bool best_view = false;
   bool visibility = false;
+  std::string overlay;
 };
+
+/// The focus objects' per-pixel visibility as a grey image (white = fully visible), the
+/// other objects' in blue beneath.
+importance::RgbaImage visibilityOverlay(const importance::RenderBuffers& b,
+                                        const std::vector<int>& focus, int w, int h) {
+  importance::RgbaImage img(w, h);
+  const auto n = static_cast<std::size_t>(b.objects);
+  for (std::size_t p = 0; p < img.pixels.size(); ++p) {
+    float f = 0.0f;
+    float other = 0.0f;
+    for (std::size_t o = 0; o < n; ++o) {
+      const float v = b.visibility[p * n + o];
+      (std::find(focus.begin(), focus.end(), static_cast<int>(o)) != focus.end() ? f : other) += v;
+    }
+    f = std::min(f, 1.0f);
+    img.pixels[p] = {f, f, std::min(1.0f, f + 0.6f * other), 1.0f};
+  }
+  return img;
+}
 
 json statsJson(const importance::RenderStats& s) {
   json plan = json::array();
@@ -96,7 +117,7 @@ void runRender(const RenderArgs& a) {
     file.scene.camera.height = a.height;
   }
   importance::Scene scene = resolveScene(std::move(file), scenePath.parent_path());
-  if (a.visibility) {
+  if (a.visibility || !a.overlay.empty()) {
     scene.effects.visibility = true;
   }
   json extra = json::object();
@@ -139,7 +160,14 @@ void runRender(const RenderArgs& a) {
       cam.position = cam.focal_point + rotated;
     }
     importance::RenderStats stats;
-    const importance::RgbaImage image = renderer.render(&cam, &stats);
+    importance::RenderBuffers buffers;
+    const importance::RgbaImage image = renderer.render(&cam, &stats, {}, &buffers);
+    if (!a.overlay.empty() && !buffers.visibility.empty()) {
+      const fs::path o = frameName(a.overlay, f, frames);
+      importance::writePng(
+          visibilityOverlay(buffers, renderer.plan().focus, image.width, image.height), o);
+      std::cout << "wrote " << o.string() << " (visibility: focus grey, context blue)\n";
+    }
     const fs::path out = frameName(a.out, f, frames);
     importance::writePng(image, out, renderer.scene().background);
     json s = statsJson(stats);
@@ -190,6 +218,9 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_flag(
       "--visibility", args->visibility,
       "Evaluate per-object visibility into the stats (objects: visibility, projected_area, ...)");
+  cmd->add_option("--visibility-overlay", args->overlay,
+                  "Also write the per-pixel visibility as a PNG (focus grey, context blue); "
+                  "implies --visibility");
   cmd->add_flag("--best-view", args->best_view,
                 "Move the camera to the best view of the focus (26 directions, refined) first");
   cmd->callback([args] { runRender(*args); });

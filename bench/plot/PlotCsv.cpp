@@ -47,8 +47,8 @@ int main(int argc, char** argv) {
     qputenv("QT_QPA_PLATFORM", "offscreen");
   }
   QApplication app(argc, argv);
-  std::map<QString, QString> opt{{"--title", ""}, {"--xlabel", ""}, {"--ylabel", ""}, {"--series", ""},
-                                 {"--points", ""}};
+  std::map<QString, QString> opt{
+      {"--title", ""}, {"--xlabel", ""}, {"--ylabel", ""}, {"--series", ""}, {"--points", ""}};
   bool logx = false;
   bool scatter = false;
   const QStringList args = app.arguments();
@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
   for (const char* need : {"--csv", "--x", "--y", "--out"}) {
     if (opt[need].isEmpty()) {
       return fail(QString("missing ") + need +
-                  " (usage: idv-plot --csv F --x COL --y COL [--series COL] [--logx] [--scatter] --out F.png)");
+                  " (usage: idv-plot --csv F --x COL --y COL [--series COL] [--logx] [--scatter] "
+                  "--out F.png)");
     }
   }
   QFile f(opt["--csv"]);
@@ -80,7 +81,10 @@ int main(int argc, char** argv) {
   const int cy = static_cast<int>(header.indexOf(opt["--y"]));
   const int cs = opt["--series"].isEmpty() ? -1 : static_cast<int>(header.indexOf(opt["--series"]));
   if (cx < 0 || cy < 0 || (!opt["--series"].isEmpty() && cs < 0)) {
-    return fail(opt["--csv"] + ": no column " + (cx < 0 ? opt["--x"] : cy < 0 ? opt["--y"] : opt["--series"]));
+    return fail(opt["--csv"] + ": no column " +
+                (cx < 0   ? opt["--x"]
+                 : cy < 0 ? opt["--y"]
+                          : opt["--series"]));
   }
   std::map<QString, QXYSeries*> series;
   auto* chart = new QChart();
@@ -104,7 +108,8 @@ int main(int argc, char** argv) {
     const QString name = cs >= 0 ? row[cs] : opt["--y"];
     QXYSeries*& s = series[name];
     if (s == nullptr) {
-      s = scatter ? static_cast<QXYSeries*>(new QScatterSeries()) : static_cast<QXYSeries*>(new QLineSeries());
+      s = scatter ? static_cast<QXYSeries*>(new QScatterSeries())
+                  : static_cast<QXYSeries*>(new QLineSeries());
       s->setName(name);
       chart->addSeries(s);
     }
@@ -147,6 +152,7 @@ int main(int argc, char** argv) {
   if (!view.grab().save(opt["--out"], "PNG")) {
     return fail(opt["--out"] + ": cannot write the PNG");
   }
-  std::printf("wrote %s (%d points, %zu series)\n", opt["--out"].toLocal8Bit().constData(), rows, series.size());
+  std::printf("wrote %s (%d points, %zu series)\n", opt["--out"].toLocal8Bit().constData(), rows,
+              series.size());
   return 0;
 }

@@ -1511,6 +1511,10 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       ov.normalised_visibility = area > 0 ? v / static_cast<double>(area) : 0.0;
     }
     st.plan.push_back({"visibility", msSince(t0)});
+    if (buffers != nullptr) {
+      buffers->visibility = pixelVis;
+      buffers->objects = static_cast<int>(nObj);
+    }
   }
 
   // ---- halo ------------------------------------------------------------------------------

@@ -92,5 +92,42 @@ TEST(RenderCli, ABadSceneFailsWithTheFileNamedAndWritesNoImage) {
   EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
+TEST(RenderCli, VisibilityBestViewAndGlobalVpimcReachTheStats) {
+  test::TempDir dir("render-vis");
+  std::string out;
+  ASSERT_EQ(
+      test::run(std::string(IDV_CLI) + " render " + (kScenes / "nested-spheres.json").string() +
+                    " --out " + (dir / "n.png").string() + " --stats " + (dir / "n.json").string() +
+                    " --best-view --visibility-overlay " + (dir / "v.png").string(),
+                &out),
+      0)
+      << out;
+  std::ifstream in(dir / "n.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["objects"].size(), 3u);
+  for (const auto& o : j["objects"]) {
+    for (const char* k :
+         {"name", "importance", "visibility", "projected_area", "normalised_visibility"}) {
+      EXPECT_TRUE(o.contains(k)) << k;
+    }
+  }
+  EXPECT_EQ(j["objects"][2]["name"], "cube");
+  EXPECT_GT(j["objects"][2]["normalised_visibility"].get<double>(), 0.5);  // the focus shows
+  EXPECT_EQ(j["best_view"]["candidates"].get<int>(), 26 + 16);
+  EXPECT_TRUE(fs::exists(dir / "v.png"));
+
+  ASSERT_EQ(
+      test::run(std::string(IDV_CLI) + " render " + (kScenes / "body-organ-vpimc.json").string() +
+                    " --out " + (dir / "b.png").string() + " --stats " + (dir / "b.json").string(),
+                &out),
+      0)
+      << out;
+  std::ifstream bin(dir / "b.json");
+  const auto b = nlohmann::json::parse(bin);
+  EXPECT_TRUE(b["vpimc"]["converged"].get<bool>()) << b["vpimc"].dump();
+  EXPECT_LE(b["vpimc"]["residual"].get<double>(), b["vpimc"]["epsilon"].get<double>());
+  EXPECT_NEAR(b["vpimc"]["objects"][0]["share"].get<double>(), 0.5, 0.0101);
+}
+
 }  // namespace
 }  // namespace idv

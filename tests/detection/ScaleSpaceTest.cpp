@@ -152,3 +152,27 @@ TEST(DetectionHardCases, ExtremeHuAndASingleSliceGiveFiniteOutput) {
 
 }  // namespace
 }  // namespace idv::detection
+
+namespace idv::detection {
+namespace {
+
+TEST(DetectionProgress, ReportsProgressAndCancelsThroughTheDelegate) {
+  const Geometry g({64, 64, 12}, {0.8, 0.8, 2.0}, {0.0, 0.0, 0.0});
+  CtVolume ct(g, 0);
+  for (std::int64_t k = 0; k < 12; ++k) {
+    for (std::int64_t j = 8; j < 56; ++j) {
+      for (std::int64_t i = 8; i < 56; ++i) {
+        ct.at(i, j, k) = -850;
+      }
+    }
+  }
+  CancelFlag progress;
+  (void)detectNodules(ct, optionsWithModel(), &progress);
+  EXPECT_GE(progress.last(), 0.9);  // the job reported its way to the end
+  CancelFlag cancel;
+  cancel.cancel();
+  EXPECT_THROW(detectNodules(ct, optionsWithModel(), &cancel), Cancelled);
+}
+
+}  // namespace
+}  // namespace idv::detection

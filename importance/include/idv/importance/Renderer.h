@@ -26,7 +26,8 @@ struct RenderOptions {
 struct RenderBuffers {
   std::vector<float> sparseness;  ///< pixels x objects: S_o of the importance pass (AImC)
   int objects = 0;
-  std::vector<float> cut_depth;  ///< e_i per pixel (cut-out pass)
+  std::vector<float> cut_depth;   ///< e_i per pixel (cut-out pass)
+  std::vector<float> visibility;  ///< pixels x objects: per-pixel visibility (visibility pass)
 };
 
 class Renderer {
