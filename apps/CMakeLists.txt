@@ -1,6 +1,7 @@
 # apps: the idv command-line tool (and, later, the workstation host).
 add_executable(idv
   idv/main.cpp
+  idv/BenchCommand.cpp
   idv/ConvertCommand.cpp
   idv/DemoCommand.cpp
   idv/DetectCommand.cpp

@@ -38,3 +38,11 @@ add_executable(idv_bench_detection_knobs DetectionKnobs.cpp)
 target_link_libraries(idv_bench_detection_knobs PRIVATE idv_detection idv_phantoms)
 target_compile_definitions(idv_bench_detection_knobs PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv_bench_detection_knobs)
+
+# Micro-benchmarks of the inner loops (Google Benchmark).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(idv_micro_bench micro/MicroBench.cpp)
+  target_link_libraries(idv_micro_bench PRIVATE idv_importance idv_detection benchmark::benchmark)
+  idv_target_defaults(idv_micro_bench)
+endif()

@@ -169,9 +169,15 @@ int main(int argc, char** argv) {
   app.add_option("--froc-csv", froc_csv, "write the test FROC curve as CSV");
   app.add_option("--l2", l2, "L2 regularisation of the standardised weights");
   app.add_flag("--verbose", verbose, "print every candidate");
+  double minLevel = -1.0;
+  app.add_option("--min-level-sigma-vox", minLevel,
+                 "working resolution of the scales (0: native; default: the detector's default)");
   CLI11_PARSE(app, argc, argv);
   try {
     DetectionOptions o;
+    if (minLevel >= 0.0) {
+      o.scales.min_level_sigma_vox = minLevel;
+    }
     NoduleModel model;
     if (evaluate.empty()) {
       std::vector<std::vector<double>> x;

@@ -17,5 +17,7 @@ void addConvertCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 /// `idv detect PATH [--series UID] --out findings.json [--prob FILE] [--seg FILE] [--scales ...]`
 void addDetectCommand(CLI::App& app);
+/// `idv bench [--quick] --out DIR`
+void addBenchCommand(CLI::App& app);
 
 }  // namespace idv::cli

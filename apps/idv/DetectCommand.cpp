@@ -29,7 +29,7 @@ struct DetectArgs {
   std::string lungs;
   std::string model;
   std::string scales;
-  bool native = false;
+  bool fast = false;
 };
 
 std::vector<double> parseScales(const std::string& list) {
@@ -66,8 +66,8 @@ void runDetect(const DetectArgs& a) {
   if (!a.scales.empty()) {
     o.scales.sigmas_mm = parseScales(a.scales);
   }
-  if (a.native) {
-    o.scales.min_level_sigma_vox = 0.0;
+  if (a.fast) {
+    o.scales.min_level_sigma_vox = 1.5;
   }
   o.probability_volume = !a.prob.empty();
 
@@ -168,8 +168,8 @@ void addDetectCommand(CLI::App& app) {
   cmd->add_option("--scales", args->scales, "Hessian scales, sigma in mm, e.g. 1,1.5,2.5,4,6,8.7");
   cmd->add_option("--model", args->model,
                   "nodule model JSON (default: resources/detection/nodule-model.json)");
-  cmd->add_flag("--native", args->native,
-                "every scale at native resolution (slower; no subsampling)");
+  cmd->add_flag("--fast", args->fast,
+                "large scales on a subsampled grid (about 1.7x faster, slightly less sensitive)");
   cmd->callback([args] { runDetect(*args); });
 }
 

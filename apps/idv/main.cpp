@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   idv::cli::addConvertCommand(app);
   idv::cli::addRenderCommand(app);
   idv::cli::addDetectCommand(app);
+  idv::cli::addBenchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,7 +4,7 @@ idv_add_gtest(detection_unit_tests LABELS unit
 idv_add_gtest(detection_phantom_tests LABELS phantom
   SOURCES LungMaskTest.cpp
   DEPS idv_detection idv_phantoms)
-# FROC on thorax phantoms of test seeds (about a minute in a release build): slow.
+# FROC on four thorax phantoms of test seeds (about 80 s in a release build): slow.
 idv_add_gtest(detection_froc_tests LABELS slow
   SOURCES FrocPhantomTest.cpp
   DEPS idv_detection idv_phantoms)

@@ -19,7 +19,7 @@ TEST(DetectionFroc, DefaultNoisyPhantomsOfTestSeeds) {
   o.model =
       NoduleModel::readFile(std::string(IDV_SOURCE_DIR) + "/resources/detection/nodule-model.json");
   std::vector<ScanOutcome> scans;
-  for (const std::uint64_t seed : {201u, 202u}) {
+  for (const std::uint64_t seed : {201u, 202u, 203u, 204u}) {
     phantoms::ThoraxSpec spec;
     spec.seed = seed;
     spec.effects = phantoms::EffectSpec::parse("noise,pve");
@@ -45,7 +45,7 @@ TEST(DetectionFroc, DefaultNoisyPhantomsOfTestSeeds) {
   const FrocPoint p = operatingPoint(curve, 2.0);
   std::printf("solid >= 4 mm at <= 2 FP/scan: %d/%d (threshold %.3f, %.2f FP/scan)\n", p.hits,
               p.targets, p.threshold, p.fp_per_scan);
-  EXPECT_EQ(p.targets, 22);
+  EXPECT_EQ(p.targets, 44);
   EXPECT_GE(p.sensitivity, 0.95);
   const FrocPoint gg = operatingPoint(frocCurve(scans, groundGlass), 2.0);
   std::printf("ground-glass at <= 2 FP/scan: %d/%d\n", gg.hits, gg.targets);

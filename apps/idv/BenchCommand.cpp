@@ -1,0 +1,407 @@
+// `idv bench [--quick] --out DIR`: the end-to-end report of what accuracy costs in time, on
+// the thorax phantom and the analytic nested spheres: effect costs against plain DVR (and that
+// unused effects cost nothing), sampling distance and preview resolution against RMSE to a fine
+// reference, scaling with volume size, image size and threads, peak memory per stage, and --
+// when the bench programs are built beside idv -- global VPImC against epsilon and the detection
+// knobs. Writes CSV files, report.md and PNG plots (idv-plot, Qt Charts offscreen).
+// Frames are interleaved and medians reported; ratios are measured in the same run.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+
+#include "Commands.h"
+#include "SceneResolver.h"
+#include "idv/core/Errors.h"
+#include "idv/importance/Renderer.h"
+#include "idv/importance/SceneJson.h"
+#include "idv/importance/VisibilityBalance.h"
+#include "idv/phantoms/AnalyticScenes.h"
+#include "idv/phantoms/ThoraxPhantom.h"
+
+namespace idv::cli {
+
+namespace fs = std::filesystem;
+using importance::Compositing;
+using importance::Renderer;
+using importance::RenderOptions;
+using importance::Scene;
+
+namespace {
+
+struct BenchArgs {
+  std::string out = "idv-bench";
+  bool quick = false;
+};
+
+double peakRssMb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      return std::stod(line.substr(6)) / 1024.0;
+    }
+  }
+  return 0.0;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double frameMs(Renderer& r, const RenderOptions& o = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  r.render(nullptr, nullptr, o);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// RMSE in 8-bit units over RGB between two images of the same size.
+double rmse(const importance::RgbaImage& a, const importance::RgbaImage& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double dr = a.pixels[i].r - b.pixels[i].r;
+    const double dg = a.pixels[i].g - b.pixels[i].g;
+    const double db = a.pixels[i].b - b.pixels[i].b;
+    s += dr * dr + dg * dg + db * db;
+  }
+  return 255.0 * std::sqrt(s / (3.0 * static_cast<double>(a.pixels.size())));
+}
+
+/// Nearest upsampling of a preview to w x h.
+importance::RgbaImage upsample(const importance::RgbaImage& p, int w, int h) {
+  importance::RgbaImage out(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int sx = std::min(p.width - 1, x * p.width / w);
+      const int sy = std::min(p.height - 1, y * p.height / h);
+      out.pixels[static_cast<std::size_t>(x + w * y)] =
+          p.pixels[static_cast<std::size_t>(sx + p.width * sy)];
+    }
+  }
+  return out;
+}
+
+Scene thoraxScene(bool quick, int image) {
+  phantoms::ThoraxSpec spec;
+  if (quick) {
+    spec.size = {256, 256, 80};
+    spec.spacing_mm = {1.4, 1.4, 4.0};
+  }
+  spec.effects = phantoms::EffectSpec::parse("noise,pve");
+  phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
+  Scene s;
+  s.volumes.emplace_back(std::make_shared<const CtVolume>(std::move(p.hu)));
+  s.labels = std::make_shared<const LabelVolume>(std::move(p.nodules));
+  const auto preset = [](const char* name) {
+    return importance::transferFunctionFromJson(nlohmann::json{{"preset", name}}, resourceDir(),
+                                                "bench");
+  };
+  importance::SceneObject chest;
+  chest.name = "chest";
+  chest.importance = 0.2;
+  chest.tf = preset("ct-lung");
+  importance::SceneObject nodules;
+  nodules.name = "nodules";
+  nodules.source.kind = importance::ObjectSource::Kind::Label;
+  nodules.importance = 1.0;
+  nodules.tf = preset("nodule-red");
+  s.objects = {chest, nodules};
+  s.sample_distance_mm = 0.7;
+  s.camera =
+      importance::cameraFromJson(nlohmann::json{{"from", "anterior"}}, s.geometry(), image, image);
+  return s;
+}
+
+struct Report {
+  fs::path dir;
+  std::ostringstream md;
+  std::string plotter;
+  void plot(const std::string& csv, const std::string& x, const std::string& y,
+            const std::string& series, const std::string& title, const std::string& png,
+            bool logx) {
+    if (plotter.empty()) {
+      md << "\n(plot " << png << " not drawn: idv-plot was not built)\n";
+      return;
+    }
+    std::string cmd = "\"" + plotter + "\" --csv \"" + (dir / csv).string() + "\" --x " + x +
+                      " --y " + y + (series.empty() ? "" : " --series " + series) + " --title \"" +
+                      title + "\" --out \"" + (dir / png).string() + "\"" +
+                      (logx ? " --logx" : "") + " > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) {
+      md << "\n![" << title << "](" << png << ")\n";
+    } else {
+      md << "\n(plot " << png << " failed)\n";
+    }
+  }
+};
+
+void runBench(const BenchArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path dir(a.out);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw InputError(a.out + ": cannot create the output folder: " + ec.message());
+  }
+  Report rep;
+  rep.dir = dir;
+  const fs::path self = fs::canonical("/proc/self/exe").parent_path();
+  if (fs::exists(self / "idv-plot")) {
+    rep.plotter = (self / "idv-plot").string();
+  }
+  const int frames = a.quick ? 3 : 7;
+  const int image = a.quick ? 256 : 512;
+  rep.md << "# idv benchmark report" << (a.quick ? " (--quick)" : "") << "\n\nMedians of " << frames
+         << " interleaved frames; ratios from the same run. Thorax phantom "
+         << (a.quick ? "256x256x80 (1.4 x 1.4 x 4 mm)" : "512x512x160 (0.7 x 0.7 x 2 mm)") << ", "
+         << image << "x" << image << " image, 2 threads.\n";
+  std::vector<std::pair<std::string, double>> memory;
+
+  // ---- effect costs ------------------------------------------------------------------------
+  const Scene base = thoraxScene(a.quick, image);
+  memory.emplace_back("phantom", peakRssMb());
+  std::vector<std::pair<std::string, Scene>> variants;
+  variants.emplace_back("plain DVR", base);
+  {
+    Scene s = base;
+    s.effects.halo_width_px = 9;  // parameters of effects that are off
+    s.effects.cutout_slope = 2.0;
+    s.objects[0].sparse_style = importance::Style::MIP;
+    s.objects[1].importance = s.objects[0].importance;  // no focus: MImP has nothing to cut for
+    s.compositing = Compositing::MImPConical;
+    variants.emplace_back("plain DVR, unused effects configured but off", s);
+  }
+  const auto with = [&](const char* name, const std::function<void(Scene&)>& f) {
+    Scene s = base;
+    f(s);
+    variants.emplace_back(name, std::move(s));
+  };
+  with("+ shading", [](Scene& s) { s.objects[0].shaded = s.objects[1].shaded = true; });
+  with("+ MImP cylindrical", [](Scene& s) { s.compositing = Compositing::MImPCylindrical; });
+  with("+ MImP conical", [](Scene& s) { s.compositing = Compositing::MImPConical; });
+  with("+ AImC image-space", [](Scene& s) { s.compositing = Compositing::AImCImage; });
+  with("+ AImC object-space", [](Scene& s) { s.compositing = Compositing::AImCObject; });
+  with("+ local VPImC", [](Scene& s) { s.compositing = Compositing::VPImCLocal; });
+  with("+ halo", [](Scene& s) {
+    s.compositing = Compositing::MImPConical;
+    s.effects.halo = true;
+  });
+  with("+ contours (context)", [](Scene& s) { s.objects[0].style = importance::Style::Contour; });
+  std::vector<std::unique_ptr<Renderer>> renderers;
+  for (auto& [name, s] : variants) {
+    renderers.push_back(std::make_unique<Renderer>(s));
+    renderers.back()->render();  // prepare outside the timing
+  }
+  std::vector<std::vector<double>> times(variants.size());
+  for (int f = 0; f < frames; ++f) {
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      times[v].push_back(frameMs(*renderers[v]));
+    }
+  }
+  const double plain = median(times[0]);
+  {
+    std::ofstream csv(dir / "effects.csv");
+    csv << "case,ours_ms,plain_dvr_ms,ratio\n";
+    rep.md << "\n## Effect costs\n\n| case | ms | x plain DVR |\n|---|---:|---:|\n";
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      const double m = median(times[v]);
+      csv << '"' << variants[v].first << "\"," << m << ',' << plain << ',' << m / plain << '\n';
+      char row[160];
+      std::snprintf(row, sizeof row, "| %s | %.1f | %.2f |\n", variants[v].first.c_str(), m,
+                    m / plain);
+      rep.md << row;
+    }
+    // Global VPImC: one balance (normalised) and the frame after it.
+    Scene g = base;
+    g.compositing = Compositing::VPImCGlobal;
+    g.effects.vpimc_normalised = true;
+    Renderer rg(g);
+    rg.render();
+    const importance::BalanceReport br = importance::balanceVisibility(rg);
+    const double m = br.ms + frameMs(rg);
+    csv << "\"+ global VPImC (balance + frame)\"," << m << ',' << plain << ',' << m / plain << '\n';
+    char row[200];
+    std::snprintf(row, sizeof row,
+                  "| + global VPImC (balance of %d renders + frame, %s) | %.1f | %.2f |\n",
+                  br.iterations, br.stop_reason.c_str(), m, m / plain);
+    rep.md << row;
+  }
+  renderers.clear();
+  memory.emplace_back("effect costs", peakRssMb());
+
+  // ---- sampling distance against RMSE --------------------------------------------------------
+  {
+    const double voxel = std::min(
+        {base.geometry().spacing()[0], base.geometry().spacing()[1], base.geometry().spacing()[2]});
+    RenderOptions fixed;
+    fixed.jitter = false;
+    Scene ref = base;
+    ref.sample_distance_mm = 0.125 * voxel;
+    Renderer rr(ref);
+    const importance::RgbaImage reference = rr.render(nullptr, nullptr, fixed);
+    std::ofstream csv(dir / "sampling.csv");
+    csv << "sample_distance_voxels,ms,rmse\n";
+    rep.md
+        << "\n## Sampling distance against error\n\nReference: 1/8 voxel. RMSE in 8-bit units.\n\n"
+           "| distance (voxels) | ms | RMSE |\n|---:|---:|---:|\n";
+    for (const double d : {0.25, 0.5, 1.0, 2.0, 4.0}) {
+      Scene s = base;
+      s.sample_distance_mm = d * voxel;
+      Renderer r(s);
+      const importance::RgbaImage img = r.render(nullptr, nullptr, fixed);
+      std::vector<double> t;
+      for (int f = 0; f < frames; ++f) {
+        t.push_back(frameMs(r, fixed));
+      }
+      const double e = rmse(img, reference);
+      csv << d << ',' << median(t) << ',' << e << '\n';
+      char row[96];
+      std::snprintf(row, sizeof row, "| %.2f | %.1f | %.2f |\n", d, median(t), e);
+      rep.md << row;
+    }
+    rep.md << "\nVTK's fixed-point mapper at the same settings: `bench/run-render-bench.sh` (PSNR "
+              "per case).\n";
+    rep.plot("sampling.csv", "ms", "rmse", "", "RMSE against time, sampling 0.25-4 voxels",
+             "sampling.png", false);
+
+    // ---- preview resolution ----------------------------------------------------------------
+    Renderer full(base);
+    const importance::RgbaImage fullImg = full.render(nullptr, nullptr, fixed);
+    std::ofstream pcsv(dir / "preview.csv");
+    pcsv << "downsample,ms,rmse\n";
+    rep.md << "\n## Preview resolution\n\n| downsample | ms | RMSE vs full |\n|---:|---:|---:|\n";
+    for (const int ds : {1, 2, 4, 8}) {
+      RenderOptions o = fixed;
+      o.downsample = ds;
+      const importance::RgbaImage img = full.render(nullptr, nullptr, o);
+      std::vector<double> t;
+      for (int f = 0; f < frames; ++f) {
+        t.push_back(frameMs(full, o));
+      }
+      const double e = rmse(upsample(img, fullImg.width, fullImg.height), fullImg);
+      pcsv << ds << ',' << median(t) << ',' << e << '\n';
+      char row[96];
+      std::snprintf(row, sizeof row, "| %d | %.1f | %.2f |\n", ds, median(t), e);
+      rep.md << row;
+    }
+    rep.plot("preview.csv", "ms", "rmse", "", "Preview: RMSE against time (downsample 8, 4, 2, 1)",
+             "preview.png", false);
+  }
+  memory.emplace_back("accuracy", peakRssMb());
+
+  // ---- scaling ----------------------------------------------------------------------------------
+  {
+    std::ofstream csv(dir / "scaling.csv");
+    csv << "kind,size,threads,ms\n";
+    rep.md << "\n## Scaling\n\n| kind | size | 1 thread ms | 2 threads ms | speed-up "
+              "|\n|---|---:|---:|---:|---:|\n";
+    const auto measure = [&](const char* kind, int size, Renderer& r,
+                             const importance::Camera& cam) {
+      double ms[2] = {0.0, 0.0};
+      for (const int threads : {1, 2}) {
+        RenderOptions o;
+        o.threads = threads;
+        r.render(&cam, nullptr, o);
+        std::vector<double> t;
+        for (int f = 0; f < frames; ++f) {
+          const auto t0 = std::chrono::steady_clock::now();
+          r.render(&cam, nullptr, o);
+          t.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count());
+        }
+        ms[threads - 1] = median(t);
+        csv << kind << ',' << size << ',' << threads << ',' << ms[threads - 1] << '\n';
+      }
+      char row[128];
+      std::snprintf(row, sizeof row, "| %s | %d | %.1f | %.1f | %.2f |\n", kind, size, ms[0], ms[1],
+                    ms[0] / ms[1]);
+      rep.md << row;
+    };
+    const std::vector<int> volumes =
+        a.quick ? std::vector<int>{128, 192, 256} : std::vector<int>{128, 256, 384, 512};
+    for (const int n : volumes) {
+      const std::string spec =
+          "{\"volumes\": [{\"analytic\": \"nested-spheres\", \"size\": " + std::to_string(n) +
+          "}], \"labels\": {\"truth\": true}, \"objects\": [{\"source\": {\"label\": \"any\"}, "
+          "\"tf\": {\"preset\": \"analytic-shell\"}}], \"image\": {\"width\": 256, \"height\": "
+          "256}, "
+          "\"camera\": {\"from\": \"anterior\"}, \"sample_distance_mm\": 0.5}";
+      Scene s = resolveScene(importance::parseScene(spec, "bench", resourceDir()), ".");
+      Renderer r(s);
+      measure("volume n^3 (256^2 image)", n, r, r.scene().camera);
+    }
+    Renderer r(base);
+    for (const int px :
+         a.quick ? std::vector<int>{128, 256, 512} : std::vector<int>{128, 256, 512, 1024}) {
+      importance::Camera cam = base.camera;
+      cam.width = cam.height = px;
+      measure("image px^2 (thorax)", px, r, cam);
+    }
+    rep.plot("scaling.csv", "size", "ms", "kind", "Time against volume size and image size",
+             "scaling.png", false);
+  }
+  memory.emplace_back("scaling", peakRssMb());
+
+  // ---- the bench programs, when built
+  // ------------------------------------------------------------
+  const auto sibling = [&](const char* name, const std::string& args, const char* csv) {
+    const fs::path exe = self / name;
+    if (!fs::exists(exe)) {
+      rep.md << "\n(" << name << " not built: configure with IDV_BUILD_BENCH=ON)\n";
+      return false;
+    }
+    const std::string cmd = "\"" + exe.string() + "\" " + args + " --out \"" +
+                            (dir / csv).string() + "\" > \"" +
+                            (dir / (std::string(csv) + ".log")).string() + "\" 2>&1";
+    return std::system(cmd.c_str()) == 0;
+  };
+  const std::string quick = a.quick ? "--quick" : "";
+  if (sibling("idv_bench_vpimc", quick, "vpimc.csv")) {
+    rep.md << "\n## Visibility and VPImC\n\nSee `vpimc.csv`: visibility pass and local VPImC "
+              "against plain DVR "
+              "and AImC; global VPImC renders and time against epsilon.\n";
+    rep.plot("vpimc.csv", "epsilon", "iterations", "", "Global VPImC: renders against epsilon",
+             "vpimc-epsilon.png", true);
+  }
+  if (sibling("idv_bench_detection_knobs", quick, "detection-knobs.csv")) {
+    rep.md << "\n## Detection: accuracy against time\n\nSee `detection-knobs.csv` (scales, working "
+              "resolution; "
+              "sensitivity at <= 2 FP/scan, median diameter error, time per scan).\n";
+    rep.plot("detection-knobs.csv", "ms", "sensitivity_2fp", "config",
+             "Detection sensitivity against time", "detection-knobs.png", false);
+  }
+  rep.md << "\n## Peak memory (process high-water mark after each stage)\n\n| stage | MB "
+            "|\n|---|---:|\n";
+  for (const auto& [stage, mb] : memory) {
+    char row[96];
+    std::snprintf(row, sizeof row, "| %s | %.0f |\n", stage.c_str(), mb);
+    rep.md << row;
+  }
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rep.md << "\nTotal " << std::lround(total) << " s.\n";
+  std::ofstream(dir / "report.md") << rep.md.str();
+  std::cout << rep.md.str() << "\nwrote " << (dir / "report.md").string() << "\n";
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench",
+                                     "Measure what accuracy costs in time: effects, sampling, "
+                                     "preview, scaling (CSV, report.md, plots)");
+  cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
+  cmd->add_flag("--quick", args->quick, "A small phantom and image, fewer frames (a few minutes)");
+  cmd->callback([args] { runBench(*args); });
+}
+
+}  // namespace idv::cli
