@@ -1,3 +1,9 @@
+# Scenes shared by idv bench and the bench/ programs.
+add_library(idv_bench_scenes STATIC common/BenchScenes.cpp)
+target_include_directories(idv_bench_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(idv_bench_scenes PUBLIC idv_importance PRIVATE idv_phantoms)
+idv_target_defaults(idv_bench_scenes)
+
 # apps: the idv command-line tool (and, later, the workstation host).
 add_executable(idv
   idv/main.cpp
@@ -11,7 +17,7 @@ add_executable(idv
   idv/SceneResolver.cpp
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
-target_link_libraries(idv PRIVATE idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_link_libraries(idv PRIVATE idv_bench_scenes idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}"
   IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv)

@@ -21,7 +21,7 @@ idv_target_defaults(idv_bench_detection)
 
 # Visibility and VPImC costs (idv_bench_vpimc --out bench/results-vpimc.csv).
 add_executable(idv_bench_vpimc VpimcCost.cpp)
-target_link_libraries(idv_bench_vpimc PRIVATE idv_importance idv_phantoms)
+target_link_libraries(idv_bench_vpimc PRIVATE idv_bench_scenes idv_importance idv_phantoms)
 target_compile_definitions(idv_bench_vpimc PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv_bench_vpimc)
 

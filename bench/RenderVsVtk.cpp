@@ -53,6 +53,18 @@ double psnr(const RgbaImage& a, const RgbaImage& b) {
 }
 
 /// Our image composited over black and quantised to 8 bits, as VTK's window shows it.
+/// RMSE in 8-bit units over RGB.
+double rmse8(const RgbaImage& a, const RgbaImage& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double dr = a.pixels[i].r - b.pixels[i].r;
+    const double dg = a.pixels[i].g - b.pixels[i].g;
+    const double db = a.pixels[i].b - b.pixels[i].b;
+    s += dr * dr + dg * dg + db * db;
+  }
+  return 255.0 * std::sqrt(s / (3.0 * static_cast<double>(a.pixels.size())));
+}
+
 RgbaImage opaque8(const RgbaImage& in) {
   RgbaImage out = in;
   for (Rgba& p : out.pixels) {
@@ -247,6 +259,41 @@ int main(int argc, char** argv) {
       writePng(vtkImage, "bench-vtk-" + std::to_string(rows.size()) + ".png");
     }
     if (c.labels) {
+      // Accuracy against time: sampling distance 0.25-4 voxels, ours and VTK's fixed-point
+      // mapper, each image's RMSE (8-bit RGB) against our 1/8-voxel reference.
+      Scene rs;
+      rs.volumes.emplace_back(std::shared_ptr<const CtVolume>(c.volume));
+      SceneObject ro;
+      ro.name = "all";
+      ro.tf = tf;
+      rs.objects.push_back(ro);
+      rs.camera = cam;
+      const double voxel =
+          std::min({c.volume->geometry().spacing()[0], c.volume->geometry().spacing()[1],
+                    c.volume->geometry().spacing()[2]});
+      rs.sample_distance_mm = voxel / 8.0;
+      RenderOptions fixed;
+      fixed.jitter = false;
+      const RgbaImage reference = opaque8(Renderer(rs).render(&cam, nullptr, fixed));
+      std::ofstream acc(fs::path(csv).parent_path() / "sampling-vs-vtk.csv");
+      acc << "renderer,sample_distance_voxels,ms,rmse\n";
+      for (const double d : {0.25, 0.5, 1.0, 2.0, 4.0}) {
+        Scene sd = rs;
+        sd.sample_distance_mm = d * voxel;
+        Renderer r(sd);
+        RgbaImage img;
+        const double ms = renderOurs(r, cam, frames, &img, fixed);
+        VtkPeer peer(*c.volume, tf, cam, d * voxel, false);
+        std::vector<double> vt;
+        for (int f = 0; f < frames; ++f) {
+          vt.push_back(peer.frame());
+        }
+        acc << "idv," << d << ',' << ms << ',' << rmse8(opaque8(img), reference) << '\n';
+        acc << "vtkFixedPointVolumeRayCastMapper," << d << ',' << median(vt) << ','
+            << rmse8(peer.image(), reference) << '\n';
+        std::printf("sampling %.2f voxels: idv %.1f ms RMSE %.2f, VTK %.1f ms RMSE %.2f\n", d, ms,
+                    rmse8(opaque8(img), reference), median(vt), rmse8(peer.image(), reference));
+      }
       // Importance modes against our own plain DVR (same frame), and the 256^2 preview.
       auto labels = std::shared_ptr<const LabelVolume>(c.labels);
       auto scene = [&](Compositing mode) {

@@ -10,44 +10,15 @@
 #include <string>
 #include <vector>
 
+#include "BenchScenes.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
 #include "idv/importance/VisibilityBalance.h"
-#include "idv/phantoms/ThoraxPhantom.h"
 
 namespace {
 
 using namespace idv;
 using namespace idv::importance;
-
-Scene thoraxScene(bool quick) {
-  phantoms::ThoraxSpec spec;
-  if (quick) {
-    spec.size = {256, 256, 80};
-    spec.spacing_mm = {1.4, 1.4, 4.0};
-  }
-  spec.effects = phantoms::EffectSpec::parse("noise,pve");
-  phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
-  Scene s;
-  s.volumes.emplace_back(std::make_shared<const CtVolume>(std::move(p.hu)));
-  s.labels = std::make_shared<const LabelVolume>(std::move(p.nodules));
-  const auto preset = [](const char* name) {
-    return transferFunctionFromJson(nlohmann::json{{"preset", name}}, IDV_RESOURCES_DIR, "bench");
-  };
-  SceneObject chest;
-  chest.name = "chest";
-  chest.importance = 0.2;
-  chest.tf = preset("ct-lung");
-  SceneObject nodules;
-  nodules.name = "nodules";
-  nodules.source.kind = ObjectSource::Kind::Label;
-  nodules.importance = 1.0;
-  nodules.tf = preset("nodule-red");
-  s.objects = {chest, nodules};
-  s.sample_distance_mm = 0.7;
-  s.camera = cameraFromJson(nlohmann::json{{"from", "anterior"}}, s.geometry(), 512, 512);
-  return s;
-}
 
 double frameMs(Renderer& r) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -73,7 +44,7 @@ int main(int argc, char** argv) {
       out = argv[++i];
     }
   }
-  const Scene base = thoraxScene(quick);
+  const Scene base = bench::thoraxNodulesScene(quick, 512, IDV_RESOURCES_DIR);
   std::ofstream csv(out);
   csv << "case,peer,ours_ms,peer_ms,ratio,epsilon,iterations,residual,converged\n";
 

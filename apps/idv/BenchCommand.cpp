@@ -16,14 +16,13 @@
 #include <iostream>
 #include <sstream>
 
+#include "BenchScenes.h"
 #include "Commands.h"
 #include "SceneResolver.h"
 #include "idv/core/Errors.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
 #include "idv/importance/VisibilityBalance.h"
-#include "idv/phantoms/AnalyticScenes.h"
-#include "idv/phantoms/ThoraxPhantom.h"
 
 namespace idv::cli {
 
@@ -88,37 +87,6 @@ importance::RgbaImage upsample(const importance::RgbaImage& p, int w, int h) {
   return out;
 }
 
-Scene thoraxScene(bool quick, int image) {
-  phantoms::ThoraxSpec spec;
-  if (quick) {
-    spec.size = {256, 256, 80};
-    spec.spacing_mm = {1.4, 1.4, 4.0};
-  }
-  spec.effects = phantoms::EffectSpec::parse("noise,pve");
-  phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
-  Scene s;
-  s.volumes.emplace_back(std::make_shared<const CtVolume>(std::move(p.hu)));
-  s.labels = std::make_shared<const LabelVolume>(std::move(p.nodules));
-  const auto preset = [](const char* name) {
-    return importance::transferFunctionFromJson(nlohmann::json{{"preset", name}}, resourceDir(),
-                                                "bench");
-  };
-  importance::SceneObject chest;
-  chest.name = "chest";
-  chest.importance = 0.2;
-  chest.tf = preset("ct-lung");
-  importance::SceneObject nodules;
-  nodules.name = "nodules";
-  nodules.source.kind = importance::ObjectSource::Kind::Label;
-  nodules.importance = 1.0;
-  nodules.tf = preset("nodule-red");
-  s.objects = {chest, nodules};
-  s.sample_distance_mm = 0.7;
-  s.camera =
-      importance::cameraFromJson(nlohmann::json{{"from", "anterior"}}, s.geometry(), image, image);
-  return s;
-}
-
 struct Report {
   fs::path dir;
   std::ostringstream md;
@@ -165,7 +133,7 @@ void runBench(const BenchArgs& a) {
   std::vector<std::pair<std::string, double>> memory;
 
   // ---- effect costs ------------------------------------------------------------------------
-  const Scene base = thoraxScene(a.quick, image);
+  const Scene base = bench::thoraxNodulesScene(a.quick, image, resourceDir());
   memory.emplace_back("phantom", peakRssMb());
   std::vector<std::pair<std::string, Scene>> variants;
   variants.emplace_back("plain DVR", base);
@@ -268,6 +236,7 @@ void runBench(const BenchArgs& a) {
     }
     rep.md << "\nVTK's fixed-point mapper at the same settings: `bench/run-render-bench.sh` (PSNR "
               "per case).\n";
+    csv.close();  // flushed before the plotter reads it
     rep.plot("sampling.csv", "ms", "rmse", "", "RMSE against time, sampling 0.25-4 voxels",
              "sampling.png", false);
 
@@ -291,6 +260,7 @@ void runBench(const BenchArgs& a) {
       std::snprintf(row, sizeof row, "| %d | %.1f | %.2f |\n", ds, median(t), e);
       rep.md << row;
     }
+    pcsv.close();  // flushed before the plotter reads it
     rep.plot("preview.csv", "ms", "rmse", "", "Preview: RMSE against time (downsample 8, 4, 2, 1)",
              "preview.png", false);
   }
@@ -345,6 +315,7 @@ void runBench(const BenchArgs& a) {
       cam.width = cam.height = px;
       measure("image px^2 (thorax)", px, r, cam);
     }
+    csv.close();  // flushed before the plotter reads it
     rep.plot("scaling.csv", "size", "ms", "kind", "Time against volume size and image size",
              "scaling.png", false);
   }

@@ -10,3 +10,8 @@ idv_add_gtest(render_cli_tests LABELS phantom
   SOURCES RenderCliTest.cpp ../support/TestSupport.cpp
   DEPS idv_importance nlohmann_json::nlohmann_json)
 add_dependencies(render_cli_tests idv)
+# `idv bench --quick` produces its report (a smoke test: no timing assertions).
+idv_add_gtest(bench_smoke_tests LABELS slow
+  SOURCES BenchSmokeTest.cpp ../support/TestSupport.cpp
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(bench_smoke_tests idv)

@@ -1,0 +1,48 @@
+// `idv bench --quick --out DIR` writes its CSV files and report.md (and the plots when idv-plot
+// is built). A smoke test: the report is produced and holds every section; no timing asserted.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "TestSupport.h"
+
+namespace idv {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(BenchSmoke, QuickReportIsProduced) {
+  test::TempDir dir("bench");
+  std::string out;
+  ASSERT_EQ(test::run(std::string(IDV_CLI) + " bench --quick --out " + (dir / "r").string(), &out),
+            0)
+      << out;
+  for (const char* f : {"effects.csv", "sampling.csv", "preview.csv", "scaling.csv", "report.md"}) {
+    EXPECT_TRUE(fs::exists(dir / "r" / f)) << f;
+  }
+  std::ifstream in(dir / "r" / "report.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string md = ss.str();
+  for (const char* section :
+       {"## Effect costs", "## Sampling distance", "## Preview resolution", "## Scaling",
+        "## Peak memory", "unused effects configured but off", "+ global VPImC"}) {
+    EXPECT_NE(md.find(section), std::string::npos) << section;
+  }
+  // Every effect row has a finite ratio to plain DVR.
+  std::ifstream csv(dir / "r" / "effects.csv");
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const double ratio = std::stod(line.substr(line.rfind(',') + 1));
+    EXPECT_GT(ratio, 0.0) << line;
+    EXPECT_LT(ratio, 1000.0) << line;
+    ++rows;
+  }
+  EXPECT_GE(rows, 11);
+}
+
+}  // namespace
+}  // namespace idv
