@@ -53,17 +53,6 @@ double psnr(const RgbaImage& a, const RgbaImage& b) {
 }
 
 /// Our image composited over black and quantised to 8 bits, as VTK's window shows it.
-/// RMSE in 8-bit units over RGB.
-double rmse8(const RgbaImage& a, const RgbaImage& b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    const double dr = a.pixels[i].r - b.pixels[i].r;
-    const double dg = a.pixels[i].g - b.pixels[i].g;
-    const double db = a.pixels[i].b - b.pixels[i].b;
-    s += dr * dr + dg * dg + db * db;
-  }
-  return 255.0 * std::sqrt(s / (3.0 * static_cast<double>(a.pixels.size())));
-}
 
 RgbaImage opaque8(const RgbaImage& in) {
   RgbaImage out = in;

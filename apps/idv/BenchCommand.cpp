@@ -61,17 +61,6 @@ double frameMs(Renderer& r, const RenderOptions& o = {}) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// RMSE in 8-bit units over RGB between two images of the same size.
-double rmse(const importance::RgbaImage& a, const importance::RgbaImage& b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    const double dr = a.pixels[i].r - b.pixels[i].r;
-    const double dg = a.pixels[i].g - b.pixels[i].g;
-    const double db = a.pixels[i].b - b.pixels[i].b;
-    s += dr * dr + dg * dg + db * db;
-  }
-  return 255.0 * std::sqrt(s / (3.0 * static_cast<double>(a.pixels.size())));
-}
 
 /// Nearest upsampling of a preview to w x h.
 importance::RgbaImage upsample(const importance::RgbaImage& p, int w, int h) {
@@ -228,7 +217,7 @@ void runBench(const BenchArgs& a) {
       for (int f = 0; f < frames; ++f) {
         t.push_back(frameMs(r, fixed));
       }
-      const double e = rmse(img, reference);
+      const double e = importance::rmse8(img, reference);
       csv << d << ',' << median(t) << ',' << e << '\n';
       char row[96];
       std::snprintf(row, sizeof row, "| %.2f | %.1f | %.2f |\n", d, median(t), e);
@@ -254,7 +243,7 @@ void runBench(const BenchArgs& a) {
       for (int f = 0; f < frames; ++f) {
         t.push_back(frameMs(full, o));
       }
-      const double e = rmse(upsample(img, fullImg.width, fullImg.height), fullImg);
+      const double e = importance::rmse8(upsample(img, fullImg.width, fullImg.height), fullImg);
       pcsv << ds << ',' << median(t) << ',' << e << '\n';
       char row[96];
       std::snprintf(row, sizeof row, "| %d | %.1f | %.2f |\n", ds, median(t), e);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <vector>
 
@@ -33,5 +34,17 @@ void writePng(const RgbaImage& image, const std::filesystem::path& file,
 
 /// Reads an 8-bit PNG written by writePng as opaque RGBA (for golden-image tests).
 RgbaImage readPng(const std::filesystem::path& file);
+
+/// Root-mean-square difference over R, G and B in 8-bit units (images of the same size).
+inline double rmse8(const RgbaImage& a, const RgbaImage& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double dr = static_cast<double>(a.pixels[i].r - b.pixels[i].r);
+    const double dg = static_cast<double>(a.pixels[i].g - b.pixels[i].g);
+    const double db = static_cast<double>(a.pixels[i].b - b.pixels[i].b);
+    s += dr * dr + dg * dg + db * db;
+  }
+  return a.pixels.empty() ? 0.0 : 255.0 * std::sqrt(s / (3.0 * static_cast<double>(a.pixels.size())));
+}
 
 }  // namespace idv::importance
