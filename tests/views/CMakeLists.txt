@@ -1,0 +1,3 @@
+idv_add_gtest(views_tests LABELS unit
+  SOURCES SliceCursorTest.cpp
+  DEPS idv_views)
