@@ -9,7 +9,7 @@ find_package(DCMTK REQUIRED CONFIG)
 find_package(X11 QUIET)
 find_package(GLEW QUIET)
 find_package(OpenGL QUIET)
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage ImagingCore)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM
              ITKConnectedComponents ITKDistanceMap ITKBinaryMathematicalMorphology
              ITKImageFeature ITKThresholding ITKSmoothing)

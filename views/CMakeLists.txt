@@ -1,5 +1,7 @@
-# views: the slice viewers and the 3D view of the workstation. This first part is the linked
-# cursor model, free of Qt so tests drive it; the Qt6 widgets build on it (issue #7).
+# views: the slice viewers and the 3D view of the workstation. This first part is Qt-free logic
+# the widgets will paint (issue #7): the linked cursor model and the slice pictures (VTK
+# reslicing, window/level, label overlays).
 idv_add_module(views
-  SOURCES src/SliceCursor.cpp
-  PUBLIC_DEPS idv_core)
+  SOURCES src/SliceCursor.cpp src/SliceImage.cpp
+  PUBLIC_DEPS idv_core
+  PRIVATE_DEPS idv_core_vtk VTK::ImagingCore)

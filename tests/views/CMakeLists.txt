@@ -1,3 +1,3 @@
 idv_add_gtest(views_tests LABELS unit
-  SOURCES SliceCursorTest.cpp
+  SOURCES SliceCursorTest.cpp SliceImageTest.cpp
   DEPS idv_views)

@@ -1,0 +1,45 @@
+// The pictures the slice viewers paint: a volume resliced on a view's plane (VTK
+// vtkImageReslice, trilinear, in the volume's index space so oblique grids come out right),
+// then window/level to 8-bit grey, with an optional label overlay. Values in the volume's units
+// (HU for CT); window centre and width in the same units.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "idv/core/LabelVolume.h"
+#include "idv/core/Volume.h"
+#include "idv/views/SliceCursor.h"
+
+namespace idv::views {
+
+struct WindowLevel {
+  std::string name;
+  double center = 40.0;
+  double width = 400.0;
+};
+
+/// Lung 1500/-600, Mediastinum 350/50, Bone 1800/400, Soft tissue 400/40 (width/centre, HU).
+std::vector<WindowLevel> ctWindowPresets();
+
+/// MR: the window spanning the lo..hi percentiles of the non-zero voxels.
+WindowLevel percentileWindow(const Volume<float>& volume, double lo_pct = 1.0,
+                             double hi_pct = 99.0);
+
+/// Values (volume units) of the view's pixels, row-major; `outside` beyond the volume.
+std::vector<float> resliceValues(const CtVolume& volume, const SliceFrame& frame,
+                                 float outside = -1024.0F);
+std::vector<float> resliceValues(const Volume<float>& volume, const SliceFrame& frame,
+                                 float outside = 0.0F);
+
+/// Nearest-neighbour labels of the view's pixels (0 outside).
+std::vector<std::uint16_t> resliceLabels(const LabelVolume& labels, const SliceFrame& frame);
+
+/// RGB8 pixels: grey from the window, labels blended in their colours with `opacity`.
+std::vector<std::uint8_t> paintSlice(const std::vector<float>& values, const WindowLevel& window,
+                                     const std::vector<std::uint16_t>* labels = nullptr,
+                                     const LabelVolume* label_info = nullptr, double opacity = 0.4);
+
+}  // namespace idv::views
