@@ -1,7 +1,9 @@
-# views: the slice viewers and the 3D view of the workstation. This first part is Qt-free logic
-# the widgets will paint (issue #7): the linked cursor model and the slice pictures (VTK
-# reslicing, window/level, label overlays).
+# views: the workstation's slice viewers and 3D view (Qt6 widgets) and the Qt-free logic they
+# paint: the linked cursor model and the slice pictures (VTK reslicing, window/level, label
+# overlays). Tests drive the logic directly and the widgets offscreen.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
 idv_add_module(views
-  SOURCES src/SliceCursor.cpp src/SliceImage.cpp
-  PUBLIC_DEPS idv_core
+  SOURCES src/SliceCursor.cpp src/SliceImage.cpp src/SliceViewer.cpp include/idv/views/SliceViewer.h
+  PUBLIC_DEPS idv_core Qt6::Widgets
   PRIVATE_DEPS idv_core_vtk VTK::ImagingCore)
+set_target_properties(idv_views PROPERTIES AUTOMOC ON)

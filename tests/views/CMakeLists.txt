@@ -1,3 +1,8 @@
 idv_add_gtest(views_tests LABELS unit
   SOURCES SliceCursorTest.cpp SliceImageTest.cpp
   DEPS idv_views)
+# Widgets offscreen (the test sets QT_QPA_PLATFORM=offscreen when no platform is given).
+find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+idv_add_gtest(views_widget_tests LABELS gui
+  SOURCES SliceViewerTest.cpp
+  DEPS idv_views Qt6::Test)

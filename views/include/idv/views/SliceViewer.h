@@ -1,0 +1,72 @@
+// A slice viewer widget (Qt6): paints the volume resliced on its plane through the shared
+// linked cursor, with orientation labels, the slice position, a scale bar and an optional label
+// overlay. Wheel or Page Up/Down scroll slices, Ctrl+wheel zooms, a left click or drag moves
+// the cursor, a right drag changes window/level, a middle drag pans. The logic it shows lives
+// in SliceCursor and SliceImage; the widget only maps events and paints.
+#pragma once
+
+#include <QImage>
+#include <QPointF>
+#include <QWidget>
+#include <memory>
+
+#include "idv/core/LabelVolume.h"
+#include "idv/core/Volume.h"
+#include "idv/views/SliceCursor.h"
+#include "idv/views/SliceImage.h"
+
+namespace idv::views {
+
+class SliceViewer : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit SliceViewer(SliceOrientation orientation, QWidget* parent = nullptr);
+
+  /// The volume (HU) and the cursor shared with the other views.
+  void setVolume(std::shared_ptr<const CtVolume> volume, std::shared_ptr<SliceCursor> cursor);
+  void setLabels(std::shared_ptr<const LabelVolume> labels, double opacity = 0.4);
+  void setWindow(const WindowLevel& window);
+  [[nodiscard]] const WindowLevel& window() const { return window_; }
+  [[nodiscard]] SliceOrientation orientation() const { return orientation_; }
+  [[nodiscard]] double zoom() const { return zoom_; }
+  /// The slice picture last built (before scaling to the widget), RGB.
+  [[nodiscard]] const QImage& sliceImage() const { return image_; }
+  /// Widget position -> slice picture pixel (u, v), and back.
+  [[nodiscard]] QPointF widgetToSlice(const QPointF& p) const;
+  [[nodiscard]] QPointF sliceToWidget(const QPointF& uv) const;
+
+ signals:
+  /// The cursor moved from this view (click, drag or scroll): the other views refresh.
+  void cursorMoved();
+
+ public slots:
+  /// Rebuilds the picture (the cursor or the data changed elsewhere).
+  void refresh();
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+
+ private:
+  [[nodiscard]] double scale() const;
+  [[nodiscard]] QPointF offset() const;
+  void scroll(int steps);
+
+  SliceOrientation orientation_;
+  std::shared_ptr<const CtVolume> volume_;
+  std::shared_ptr<const LabelVolume> labels_;
+  std::shared_ptr<SliceCursor> cursor_;
+  SliceFrame frame_;
+  WindowLevel window_{"Lung", -600.0, 1500.0};
+  double labelOpacity_ = 0.4;
+  QImage image_;
+  double zoom_ = 1.0;
+  QPointF pan_{0.0, 0.0};
+  QPointF lastMouse_;
+};
+
+}  // namespace idv::views

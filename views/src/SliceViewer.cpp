@@ -1,0 +1,193 @@
+#include "idv/views/SliceViewer.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+namespace idv::views {
+
+SliceViewer::SliceViewer(SliceOrientation orientation, QWidget* parent)
+    : QWidget(parent), orientation_(orientation) {
+  setFocusPolicy(Qt::StrongFocus);
+  setMouseTracking(false);
+  setMinimumSize(128, 128);
+}
+
+void SliceViewer::setVolume(std::shared_ptr<const CtVolume> volume,
+                            std::shared_ptr<SliceCursor> cursor) {
+  volume_ = std::move(volume);
+  cursor_ = std::move(cursor);
+  refresh();
+}
+
+void SliceViewer::setLabels(std::shared_ptr<const LabelVolume> labels, double opacity) {
+  labels_ = std::move(labels);
+  labelOpacity_ = std::clamp(opacity, 0.0, 1.0);
+  refresh();
+}
+
+void SliceViewer::setWindow(const WindowLevel& window) {
+  window_ = window;
+  window_.width = std::max(window_.width, 1.0);
+  refresh();
+}
+
+void SliceViewer::refresh() {
+  if (!volume_ || !cursor_) {
+    image_ = QImage();
+    update();
+    return;
+  }
+  const Vec3& s = volume_->geometry().spacing();
+  frame_ = cursor_->frame(orientation_, std::min({s[0], s[1], s[2]}));
+  const std::vector<float> values = resliceValues(*volume_, frame_);
+  std::vector<std::uint16_t> labels;
+  if (labels_) {
+    labels = resliceLabels(*labels_, frame_);
+  }
+  const std::vector<std::uint8_t> rgb =
+      paintSlice(values, window_, labels_ ? &labels : nullptr, labels_.get(), labelOpacity_);
+  image_ = QImage(frame_.width, frame_.height, QImage::Format_RGB888);
+  for (int y = 0; y < frame_.height; ++y) {
+    std::copy_n(
+        rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(frame_.width),
+        3 * frame_.width, image_.scanLine(y));
+  }
+  update();
+}
+
+double SliceViewer::scale() const {
+  if (image_.isNull()) {
+    return 1.0;
+  }
+  const double fit = std::min(static_cast<double>(width()) / image_.width(),
+                              static_cast<double>(height()) / image_.height());
+  return fit * zoom_;
+}
+
+QPointF SliceViewer::offset() const {
+  const double s = scale();
+  return {0.5 * (width() - s * image_.width()) + pan_.x(),
+          0.5 * (height() - s * image_.height()) + pan_.y()};
+}
+
+QPointF SliceViewer::widgetToSlice(const QPointF& p) const {
+  const double s = scale();
+  const QPointF o = offset();
+  // Pixel centres of the slice picture sit at integer (u, v).
+  return {(p.x() - o.x()) / s - 0.5, (p.y() - o.y()) / s - 0.5};
+}
+
+QPointF SliceViewer::sliceToWidget(const QPointF& uv) const {
+  const double s = scale();
+  const QPointF o = offset();
+  return {o.x() + (uv.x() + 0.5) * s, o.y() + (uv.y() + 0.5) * s};
+}
+
+void SliceViewer::paintEvent(QPaintEvent* /*event*/) {
+  QPainter p(this);
+  p.fillRect(rect(), Qt::black);
+  if (image_.isNull()) {
+    return;
+  }
+  const double s = scale();
+  const QPointF o = offset();
+  p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 2.0);
+  p.drawImage(QRectF(o.x(), o.y(), s * image_.width(), s * image_.height()), image_);
+  // Cursor cross-hair.
+  const auto c = SliceCursor::lpsToPixel(frame_, cursor_->position());
+  const QPointF w = sliceToWidget({c[0], c[1]});
+  p.setPen(QPen(QColor(255, 200, 0, 180), 1));
+  p.drawLine(QPointF(w.x(), 0), QPointF(w.x(), height()));
+  p.drawLine(QPointF(0, w.y()), QPointF(width(), w.y()));
+  // Orientation labels and slice position.
+  const OrientationLabels l = SliceCursor::labels(orientation_);
+  p.setPen(Qt::white);
+  p.drawText(QRectF(4, 0, 20, height()), Qt::AlignVCenter | Qt::AlignLeft,
+             QString::fromStdString(l.left));
+  p.drawText(QRectF(width() - 24, 0, 20, height()), Qt::AlignVCenter | Qt::AlignRight,
+             QString::fromStdString(l.right));
+  p.drawText(QRectF(0, 2, width(), 16), Qt::AlignHCenter | Qt::AlignTop,
+             QString::fromStdString(l.top));
+  p.drawText(QRectF(0, height() - 18, width(), 16), Qt::AlignHCenter | Qt::AlignBottom,
+             QString::fromStdString(l.bottom));
+  const char* axis = orientation_ == SliceOrientation::Axial     ? "S"
+                     : orientation_ == SliceOrientation::Coronal ? "P"
+                                                                 : "L";
+  p.drawText(QPointF(6, 16), QString("%1 %2 mm  %3 %4/%5")
+                                 .arg(axis)
+                                 .arg(cursor_->slicePositionMm(orientation_), 0, 'f', 1)
+                                 .arg(QString::fromStdString(window_.name))
+                                 .arg(window_.width, 0, 'f', 0)
+                                 .arg(window_.center, 0, 'f', 0));
+  // Scale bar: 10 or 50 mm, whichever fits a quarter of the width.
+  const double mmPerPixel = norm(frame_.right) / s;
+  const double bar = 50.0 / mmPerPixel < 0.25 * width() ? 50.0 : 10.0;
+  const double px = bar / mmPerPixel;
+  p.drawLine(QPointF(width() - 10 - px, height() - 24), QPointF(width() - 10, height() - 24));
+  p.drawText(QPointF(width() - 10 - px, height() - 28), QString("%1 mm").arg(bar, 0, 'f', 0));
+}
+
+void SliceViewer::scroll(int steps) {
+  if (!cursor_) {
+    return;
+  }
+  cursor_->scroll(orientation_, steps);
+  refresh();
+  emit cursorMoved();
+}
+
+void SliceViewer::wheelEvent(QWheelEvent* event) {
+  const int steps = event->angleDelta().y() / 120;
+  if (event->modifiers() & Qt::ControlModifier) {
+    zoom_ = std::clamp(zoom_ * std::pow(1.25, steps), 0.25, 16.0);
+    update();
+  } else if (steps != 0) {
+    scroll(steps);
+  }
+  event->accept();
+}
+
+void SliceViewer::keyPressEvent(QKeyEvent* event) {
+  if (event->key() == Qt::Key_PageUp) {
+    scroll(1);
+  } else if (event->key() == Qt::Key_PageDown) {
+    scroll(-1);
+  } else {
+    QWidget::keyPressEvent(event);
+  }
+}
+
+void SliceViewer::mousePressEvent(QMouseEvent* event) {
+  lastMouse_ = event->position();
+  if (event->button() == Qt::LeftButton && cursor_) {
+    const QPointF uv = widgetToSlice(event->position());
+    cursor_->click(frame_, uv.x(), uv.y());
+    refresh();
+    emit cursorMoved();
+  }
+}
+
+void SliceViewer::mouseMoveEvent(QMouseEvent* event) {
+  const QPointF d = event->position() - lastMouse_;
+  lastMouse_ = event->position();
+  if ((event->buttons() & Qt::LeftButton) && cursor_) {
+    const QPointF uv = widgetToSlice(event->position());
+    cursor_->click(frame_, uv.x(), uv.y());
+    refresh();
+    emit cursorMoved();
+  } else if (event->buttons() & Qt::RightButton) {
+    window_.width = std::max(1.0, window_.width + 4.0 * d.x());
+    window_.center += 2.0 * d.y();
+    window_.name = "Custom";
+    refresh();
+  } else if (event->buttons() & Qt::MiddleButton) {
+    pan_ += d;
+    update();
+  }
+}
+
+}  // namespace idv::views
