@@ -3,7 +3,8 @@
 # overlays). Tests drive the logic directly and the widgets offscreen.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
 idv_add_module(views
-  SOURCES src/SliceCursor.cpp src/SliceImage.cpp src/SliceViewer.cpp include/idv/views/SliceViewer.h
-  PUBLIC_DEPS idv_core Qt6::Widgets
+  SOURCES src/SliceCursor.cpp src/SliceImage.cpp src/SliceViewer.cpp src/View3D.cpp
+    include/idv/views/SliceViewer.h include/idv/views/View3D.h
+  PUBLIC_DEPS idv_core idv_importance Qt6::Widgets
   PRIVATE_DEPS idv_core_vtk VTK::ImagingCore)
 set_target_properties(idv_views PROPERTIES AUTOMOC ON)

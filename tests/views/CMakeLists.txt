@@ -6,3 +6,6 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 idv_add_gtest(views_widget_tests LABELS gui
   SOURCES SliceViewerTest.cpp
   DEPS idv_views Qt6::Test)
+idv_add_gtest(view3d_tests LABELS gui
+  SOURCES View3DTest.cpp
+  DEPS idv_views idv_phantoms Qt6::Test)

@@ -1,0 +1,84 @@
+// The importance-driven 3D view (Qt6): renders its scene off the UI thread with progressive
+// refinement -- a coarse frame (1/4 size) at once, the full frame after it -- and cancels a
+// frame as soon as the camera moves again, so the UI never blocks. Left drag rotates about the
+// focal point (trackball), the wheel zooms, a middle drag pans. The renderer keeps its per-scene
+// data between frames; only one frame is rendered at a time.
+#pragma once
+
+#include <QImage>
+#include <QWidget>
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "idv/importance/Renderer.h"
+
+namespace idv::views {
+
+class View3D : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit View3D(QWidget* parent = nullptr);
+  ~View3D() override;
+  View3D(const View3D&) = delete;
+  View3D& operator=(const View3D&) = delete;
+
+  /// Takes the scene (its camera is the starting view) and renders it progressively.
+  void setScene(importance::Scene scene);
+  /// A new camera: the running frame is cancelled, a coarse then a full frame follow.
+  void setCamera(const importance::Camera& camera);
+  [[nodiscard]] importance::Camera camera() const;
+  /// The last frame shown and its downsampling (1: full quality).
+  [[nodiscard]] const QImage& image() const { return image_; }
+  [[nodiscard]] int imageDownsample() const { return imageDownsample_; }
+  /// Serial number of the camera the last frame shows (increments with every setCamera).
+  [[nodiscard]] std::uint64_t imageCameraSerial() const { return imageSerial_; }
+  [[nodiscard]] std::uint64_t cameraSerial() const;
+  [[nodiscard]] int framesCancelled() const { return cancelled_.load(); }
+  /// True while a frame is pending or rendering.
+  [[nodiscard]] bool busy() const;
+
+ signals:
+  void frameShown();
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+
+ private:
+  struct Request {
+    importance::Camera camera;
+    std::uint64_t serial = 0;
+    bool coarseOnly = false;  // while dragging: no full frame until the drag ends
+  };
+  void post(bool coarseOnly);
+  void worker();
+  void show(const QImage& image, int downsample, std::uint64_t serial);
+
+  std::unique_ptr<importance::Renderer> renderer_;
+  importance::Camera camera_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  Request pending_;
+  bool hasPending_ = false;
+  bool rendering_ = false;
+  bool stop_ = false;
+  std::uint64_t serial_ = 0;
+  std::atomic<bool> cancel_{false};
+  std::atomic<int> cancelled_{0};
+  std::thread thread_;
+  QImage image_;
+  int imageDownsample_ = 0;
+  std::uint64_t imageSerial_ = 0;
+  QPointF lastMouse_;
+  bool dragging_ = false;
+};
+
+}  // namespace idv::views
