@@ -1,7 +1,6 @@
 # views: the workstation's slice viewers and 3D view (Qt6 widgets) and the Qt-free logic they
 # paint: the linked cursor model and the slice pictures (VTK reslicing, window/level, label
 # overlays). Tests drive the logic directly and the widgets offscreen.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
 idv_add_module(views
   SOURCES src/SliceCursor.cpp src/SliceImage.cpp src/SliceViewer.cpp src/View3D.cpp
     include/idv/views/SliceViewer.h include/idv/views/View3D.h

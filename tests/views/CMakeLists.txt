@@ -2,10 +2,14 @@ idv_add_gtest(views_tests LABELS unit
   SOURCES SliceCursorTest.cpp SliceImageTest.cpp
   DEPS idv_views)
 # Widgets offscreen (the test sets QT_QPA_PLATFORM=offscreen when no platform is given).
-find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 idv_add_gtest(views_widget_tests LABELS gui
   SOURCES SliceViewerTest.cpp
   DEPS idv_views Qt6::Test)
 idv_add_gtest(view3d_tests LABELS gui
   SOURCES View3DTest.cpp
   DEPS idv_views idv_phantoms Qt6::Test)
+idv_add_gtest(workstation_tests LABELS gui
+  SOURCES WorkstationScreenshotTest.cpp ../support/TestSupport.cpp
+  DEPS Qt6::Gui)
+add_dependencies(workstation_tests idv-workstation)
+target_compile_definitions(workstation_tests PRIVATE IDV_WORKSTATION="$<TARGET_FILE:idv-workstation>")
