@@ -12,3 +12,9 @@ idv_add_module(detection
     src/NoduleModel.cpp
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS idv_core_itk TBB::tbb)
+
+# ITK 5.2's neighborhood iterators (instantiated here by the lung mask's connected components
+# and morphology) offset a null pointer while setting up (itkConstNeighborhoodIterator.hxx:705):
+# third-party code, so that one UBSan check is off for this file only; ASan and every other
+# UBSan check stay on.
+set_source_files_properties(src/LungMask.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=pointer-overflow")
