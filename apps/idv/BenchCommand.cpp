@@ -61,7 +61,6 @@ double frameMs(Renderer& r, const RenderOptions& o = {}) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-
 /// Nearest upsampling of a preview to w x h.
 importance::RgbaImage upsample(const importance::RgbaImage& p, int w, int h) {
   importance::RgbaImage out(w, h);

@@ -103,7 +103,8 @@ Scene wedgeAndSphere(double opacityPerMm) {
       return 200.0f;
     }
     const double front = -16.0 - 4.0 - 26.0 * (p[0] + 44.0) / 88.0;
-    return p[1] >= front && p[1] <= -12.0 && std::abs(p[0]) < 44.0 && std::abs(p[2]) < 22.0 ? 100.0f : 0.0f;
+    return p[1] >= front && p[1] <= -12.0 && std::abs(p[0]) < 44.0 && std::abs(p[2]) < 22.0 ? 100.0f
+                                                                                            : 0.0f;
   });
   return s;
 }
@@ -136,8 +137,8 @@ TEST(LocalVpimc, FocusVisibilityStaysConstantWhateverTheOccludersThickness) {
   // Views from 0 to 45 degrees look through the wedge where it is thicker and obliquely.
   const std::vector<double> vp = focusVisibilityOverViews(Compositing::VPImCLocal);
   const std::vector<double> aimc = focusVisibilityOverViews(Compositing::AImCImage);
-  std::printf("focus visibility spread over 5 views: local VPImC %.2f%%, AImC %.2f%%\n", 100.0 * relativeSpread(vp),
-              100.0 * relativeSpread(aimc));
+  std::printf("focus visibility spread over 5 views: local VPImC %.2f%%, AImC %.2f%%\n",
+              100.0 * relativeSpread(vp), 100.0 * relativeSpread(aimc));
   EXPECT_LT(relativeSpread(vp), 0.05) << "local VPImC";
   EXPECT_GT(relativeSpread(aimc), 0.10) << "AImC";
   EXPECT_GT(relativeSpread(aimc), 2.0 * relativeSpread(vp));

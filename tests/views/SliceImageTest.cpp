@@ -74,7 +74,8 @@ TEST(SliceImage, WindowPresetsPercentilesAndOverlay) {
   info.setLabel({3, "nodule", {0, 255, 0}});
   const std::vector<std::uint16_t> labels{0, 3};
   const auto o = paintSlice({-600.0F, -600.0F}, p[0], &labels, &info, 0.5);
-  EXPECT_EQ(o[3 + 1], static_cast<std::uint8_t>(std::lround(0.5 * 127.5 + 0.5 * 255)));  // green channel
+  EXPECT_EQ(o[3 + 1],
+            static_cast<std::uint8_t>(std::lround(0.5 * 127.5 + 0.5 * 255)));  // green channel
   EXPECT_EQ(o[1], 128);
 }
 

@@ -44,7 +44,8 @@ inline double rmse8(const RgbaImage& a, const RgbaImage& b) {
     const double db = static_cast<double>(a.pixels[i].b - b.pixels[i].b);
     s += dr * dr + dg * dg + db * db;
   }
-  return a.pixels.empty() ? 0.0 : 255.0 * std::sqrt(s / (3.0 * static_cast<double>(a.pixels.size())));
+  return a.pixels.empty() ? 0.0
+                          : 255.0 * std::sqrt(s / (3.0 * static_cast<double>(a.pixels.size())));
 }
 
 }  // namespace idv::importance

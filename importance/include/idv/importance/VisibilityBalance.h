@@ -17,10 +17,11 @@ namespace idv::importance {
 
 struct BalanceReport {
   bool converged = false;
-  std::string stop_reason;  ///< converged | iteration cap | no progress: ... | all importances are zero
-  int iterations = 0;       ///< balancing renders
-  int scale_up_steps = 0;   ///< accepted uniform scale-ups
-  double residual = 0.0;    ///< max over objects of |share - target| at the end
+  std::string
+      stop_reason;     ///< converged | iteration cap | no progress: ... | all importances are zero
+  int iterations = 0;  ///< balancing renders
+  int scale_up_steps = 0;  ///< accepted uniform scale-ups
+  double residual = 0.0;   ///< max over objects of |share - target| at the end
   double epsilon = 0.0;
   double absolute_sum_balanced = 0.0;  ///< sum of visibilities when the shares first held
   double absolute_sum = 0.0;           ///< ... after the scale-up
