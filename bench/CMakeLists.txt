@@ -5,7 +5,7 @@ if(X11_FOUND AND GLEW_FOUND)
 endif()
 if(X11_FOUND AND GLEW_FOUND AND VTK_FOUND)
   add_executable(idv_bench_render RenderVsVtk.cpp)
-  target_link_libraries(idv_bench_render PRIVATE idv_importance idv_phantoms idv_dicom idv_core_vtk
+  target_link_libraries(idv_bench_render PRIVATE idv_bench_scenes idv_importance idv_phantoms idv_dicom idv_core_vtk
     VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
   target_compile_definitions(idv_bench_render PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
     IDV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -15,7 +15,7 @@ endif()
 
 # Detection against ITK's multi-scale Hessian objectness (bench/run-detection-bench.sh).
 add_executable(idv_bench_detection DetectionVsItk.cpp)
-target_link_libraries(idv_bench_detection PRIVATE idv_detection idv_phantoms idv_dicom idv_core_itk)
+target_link_libraries(idv_bench_detection PRIVATE idv_bench_scenes idv_detection idv_phantoms idv_dicom idv_core_itk)
 target_compile_definitions(idv_bench_detection PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv_bench_detection)
 
@@ -35,7 +35,7 @@ endif()
 
 # Detection accuracy against time (scales, working resolution, fast path).
 add_executable(idv_bench_detection_knobs DetectionKnobs.cpp)
-target_link_libraries(idv_bench_detection_knobs PRIVATE idv_detection idv_phantoms)
+target_link_libraries(idv_bench_detection_knobs PRIVATE idv_bench_scenes idv_detection idv_phantoms)
 target_compile_definitions(idv_bench_detection_knobs PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv_bench_detection_knobs)
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "BenchSupport.h"
 #include "idv/detection/Froc.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/phantoms/ThoraxPhantom.h"
@@ -25,27 +26,10 @@ struct Config {
   double min_level_sigma_vox;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) {
-    return 0.0;
-  }
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
-  std::string out = "results-detection-knobs.csv";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--quick") {
-      quick = true;
-    } else if (a == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    }
-  }
+  const auto [quick, out] = bench::parseQuickOut(argc, argv, "results-detection-knobs.csv");
   std::vector<phantoms::ThoraxPhantom> scans;
   for (const std::uint64_t seed :
        quick ? std::vector<std::uint64_t>{201} : std::vector<std::uint64_t>{201, 202, 203}) {
@@ -93,12 +77,12 @@ int main(int argc, char** argv) {
       outcomes.push_back(std::move(s));
     }
     const FrocPoint p = operatingPoint(frocCurve(outcomes, solid), 2.0);
-    const double err = median(diameterErrors(outcomes, solid, p.threshold));
+    const double err = bench::median(diameterErrors(outcomes, solid, p.threshold));
     std::printf(
         "%-36s %7.0f ms  sensitivity %.3f (%d/%d) at %.2f FP/scan, diameter error %.2f mm\n",
-        c.name, median(ms), p.sensitivity, p.hits, p.targets, p.fp_per_scan, err);
-    csv << '"' << c.name << "\"," << c.scales << ',' << c.min_level_sigma_vox << ',' << median(ms)
-        << ',' << p.sensitivity << ',' << p.fp_per_scan << ',' << err << '\n';
+        c.name, bench::median(ms), p.sensitivity, p.hits, p.targets, p.fp_per_scan, err);
+    csv << '"' << c.name << "\"," << c.scales << ',' << c.min_level_sigma_vox << ','
+        << bench::median(ms) << ',' << p.sensitivity << ',' << p.fp_per_scan << ',' << err << '\n';
   }
   return 0;
 }

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "BenchSupport.h"
 #include "idv/core/ItkView.h"
 #include "idv/detection/BlobCandidates.h"
 #include "idv/detection/Froc.h"
@@ -180,10 +181,6 @@ int summarise(const std::string& outFile, const std::vector<std::string>& files)
   const auto solid = [](const TruthLesion& t) {
     return t.type == FindingType::Solid && t.diameter_mm >= 4.0;
   };
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
   std::ofstream csv(outFile);
   csv << "comparison,peer,scans,ours_ms,peer_ms,ratio,ours_peak_mb,peer_peak_mb,ours_sens_2fp,peer_"
          "sens_2fp\n";
@@ -194,17 +191,18 @@ int summarise(const std::string& outFile, const std::vector<std::string>& files)
   const Method& ours = methods["ours"];
   const FrocPoint po = operatingPoint(frocCurve(ours.scans, solid), 2.0);
   std::printf("ours: median %.1f s, peak %.0f MB, sensitivity %.3f (%d/%d) at <= 2 FP/scan\n",
-              median(ours.ms) / 1000.0, ours.peak, po.sensitivity, po.hits, po.targets);
+              bench::median(ours.ms) / 1000.0, ours.peak, po.sensitivity, po.hits, po.targets);
   for (const auto& [name, m] : methods) {
     if (name == "ours") {
       continue;
     }
     const FrocPoint pp = operatingPoint(frocCurve(m.scans, solid), 2.0);
     std::printf("%s: median %.1f s, peak %.0f MB, sensitivity %.3f (%d/%d) at <= 2 FP/scan\n",
-                name.c_str(), median(m.ms) / 1000.0, m.peak, pp.sensitivity, pp.hits, pp.targets);
-    csv << "detection," << name << ',' << m.scans.size() << ',' << median(ours.ms) << ','
-        << median(m.ms) << ',' << median(ours.ms) / median(m.ms) << ',' << ours.peak << ','
-        << m.peak << ',' << po.sensitivity << ',' << pp.sensitivity << '\n';
+                name.c_str(), bench::median(m.ms) / 1000.0, m.peak, pp.sensitivity, pp.hits,
+                pp.targets);
+    csv << "detection," << name << ',' << m.scans.size() << ',' << bench::median(ours.ms) << ','
+        << bench::median(m.ms) << ',' << bench::median(ours.ms) / bench::median(m.ms) << ','
+        << ours.peak << ',' << m.peak << ',' << po.sensitivity << ',' << pp.sensitivity << '\n';
   }
   return 0;
 }

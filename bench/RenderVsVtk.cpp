@@ -24,6 +24,7 @@
 #include <vtkVolumeProperty.h>
 #include <vtkWindowToImageFilter.h>
 
+#include "BenchSupport.h"
 #include "idv/core/VtkView.h"
 #include "idv/dicom/SeriesLoader.h"
 #include "idv/importance/Renderer.h"
@@ -35,11 +36,6 @@ using namespace idv::importance;
 namespace fs = std::filesystem;
 
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 double psnr(const RgbaImage& a, const RgbaImage& b) {
   double se = 0.0;
@@ -155,7 +151,7 @@ double renderOurs(Renderer& r, const Camera& cam, int frames, RgbaImage* out,
     times.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  return median(times);
+  return bench::median(times);
 }
 
 struct Row {
@@ -242,7 +238,7 @@ int main(int argc, char** argv) {
       rows.push_back(
           {c.name + (shaded ? (cell ? ", shaded (cell gradients)" : ", shaded") : ", unshaded") +
                ": plain DVR",
-           "vtkFixedPointVolumeRayCastMapper", median(oursTimes), median(vtkTimes),
+           "vtkFixedPointVolumeRayCastMapper", bench::median(oursTimes), bench::median(vtkTimes),
            psnr(opaque8(mine), vtkImage)});
       writePng(mine, "bench-ours-" + std::to_string(rows.size()) + ".png");
       writePng(vtkImage, "bench-vtk-" + std::to_string(rows.size()) + ".png");
@@ -278,10 +274,11 @@ int main(int argc, char** argv) {
           vt.push_back(peer.frame());
         }
         acc << "idv," << d << ',' << ms << ',' << rmse8(opaque8(img), reference) << '\n';
-        acc << "vtkFixedPointVolumeRayCastMapper," << d << ',' << median(vt) << ','
+        acc << "vtkFixedPointVolumeRayCastMapper," << d << ',' << bench::median(vt) << ','
             << rmse8(peer.image(), reference) << '\n';
         std::printf("sampling %.2f voxels: idv %.1f ms RMSE %.2f, VTK %.1f ms RMSE %.2f\n", d, ms,
-                    rmse8(opaque8(img), reference), median(vt), rmse8(peer.image(), reference));
+                    rmse8(opaque8(img), reference), bench::median(vt),
+                    rmse8(peer.image(), reference));
       }
       // Importance modes against our own plain DVR (same frame), and the 256^2 preview.
       auto labels = std::shared_ptr<const LabelVolume>(c.labels);

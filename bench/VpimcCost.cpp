@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "BenchScenes.h"
+#include "BenchSupport.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
 #include "idv/importance/VisibilityBalance.h"
@@ -26,24 +27,10 @@ double frameMs(Renderer& r) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
-  std::string out = "results-vpimc.csv";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--quick") {
-      quick = true;
-    } else if (a == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    }
-  }
+  const auto [quick, out] = bench::parseQuickOut(argc, argv, "results-vpimc.csv");
   const Scene base = bench::thoraxNodulesScene(quick, 512, IDV_RESOURCES_DIR);
   std::ofstream csv(out);
   csv << "case,peer,ours_ms,peer_ms,ratio,epsilon,iterations,residual,converged\n";
@@ -60,8 +47,8 @@ int main(int argc, char** argv) {
       ta.push_back(frameMs(ra));
       tb.push_back(frameMs(rb));
     }
-    const double ma = median(ta);
-    const double mb = median(tb);
+    const double ma = bench::median(ta);
+    const double mb = bench::median(tb);
     std::printf("%-40s %8.1f ms vs %-22s %8.1f ms  ratio %.2f\n", name, ma, peer, mb, ma / mb);
     csv << '"' << name << "\"," << peer << ',' << ma << ',' << mb << ',' << ma / mb << ",,,,\n";
   };

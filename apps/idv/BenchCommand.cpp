@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "BenchScenes.h"
+#include "BenchSupport.h"
 #include "Commands.h"
 #include "SceneResolver.h"
 #include "idv/core/Errors.h"
@@ -48,11 +49,6 @@ double peakRssMb() {
     }
   }
   return 0.0;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 double frameMs(Renderer& r, const RenderOptions& o = {}) {
@@ -161,13 +157,13 @@ void runBench(const BenchArgs& a) {
       times[v].push_back(frameMs(*renderers[v]));
     }
   }
-  const double plain = median(times[0]);
+  const double plain = bench::median(times[0]);
   {
     std::ofstream csv(dir / "effects.csv");
     csv << "case,ours_ms,plain_dvr_ms,ratio\n";
     rep.md << "\n## Effect costs\n\n| case | ms | x plain DVR |\n|---|---:|---:|\n";
     for (std::size_t v = 0; v < variants.size(); ++v) {
-      const double m = median(times[v]);
+      const double m = bench::median(times[v]);
       csv << '"' << variants[v].first << "\"," << m << ',' << plain << ',' << m / plain << '\n';
       char row[160];
       std::snprintf(row, sizeof row, "| %s | %.1f | %.2f |\n", variants[v].first.c_str(), m,
@@ -217,9 +213,9 @@ void runBench(const BenchArgs& a) {
         t.push_back(frameMs(r, fixed));
       }
       const double e = importance::rmse8(img, reference);
-      csv << d << ',' << median(t) << ',' << e << '\n';
+      csv << d << ',' << bench::median(t) << ',' << e << '\n';
       char row[96];
-      std::snprintf(row, sizeof row, "| %.2f | %.1f | %.2f |\n", d, median(t), e);
+      std::snprintf(row, sizeof row, "| %.2f | %.1f | %.2f |\n", d, bench::median(t), e);
       rep.md << row;
     }
     rep.md << "\nVTK's fixed-point mapper at the same settings: `bench/run-render-bench.sh` (PSNR "
@@ -243,9 +239,9 @@ void runBench(const BenchArgs& a) {
         t.push_back(frameMs(full, o));
       }
       const double e = importance::rmse8(upsample(img, fullImg.width, fullImg.height), fullImg);
-      pcsv << ds << ',' << median(t) << ',' << e << '\n';
+      pcsv << ds << ',' << bench::median(t) << ',' << e << '\n';
       char row[96];
-      std::snprintf(row, sizeof row, "| %d | %.1f | %.2f |\n", ds, median(t), e);
+      std::snprintf(row, sizeof row, "| %d | %.1f | %.2f |\n", ds, bench::median(t), e);
       rep.md << row;
     }
     pcsv.close();  // flushed before the plotter reads it
@@ -275,7 +271,7 @@ void runBench(const BenchArgs& a) {
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                   .count());
         }
-        ms[threads - 1] = median(t);
+        ms[threads - 1] = bench::median(t);
         csv << kind << ',' << size << ',' << threads << ',' << ms[threads - 1] << '\n';
       }
       char row[128];

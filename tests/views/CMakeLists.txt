@@ -1,12 +1,12 @@
 idv_add_gtest(views_tests LABELS unit
   SOURCES SliceCursorTest.cpp SliceImageTest.cpp
   DEPS idv_views)
-# Widgets offscreen (the test sets QT_QPA_PLATFORM=offscreen when no platform is given).
+# Widgets offscreen (QtTestMain sets QT_QPA_PLATFORM=offscreen when no platform is given).
 idv_add_gtest(views_widget_tests LABELS gui
-  SOURCES SliceViewerTest.cpp
+  SOURCES SliceViewerTest.cpp ../support/QtTestMain.cpp
   DEPS idv_views Qt6::Test)
 idv_add_gtest(view3d_tests LABELS gui
-  SOURCES View3DTest.cpp
+  SOURCES View3DTest.cpp ../support/QtTestMain.cpp
   DEPS idv_views idv_phantoms Qt6::Test)
 idv_add_gtest(workstation_tests LABELS gui
   SOURCES WorkstationScreenshotTest.cpp ../support/TestSupport.cpp

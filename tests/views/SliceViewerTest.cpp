@@ -99,12 +99,3 @@ TEST(SliceViewer, WindowPresetsAndLabelsReachThePicture) {
 
 }  // namespace
 }  // namespace idv::views
-
-int main(int argc, char** argv) {
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
-    qputenv("QT_QPA_PLATFORM", "offscreen");
-  }
-  QApplication app(argc, argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}
