@@ -17,7 +17,7 @@ add_executable(idv
   idv/SceneResolver.cpp
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
-target_link_libraries(idv PRIVATE idv_bench_scenes idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_link_libraries(idv PRIVATE idv_bench_scenes idv_views_logic idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}"
   IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv)
@@ -27,9 +27,8 @@ add_executable(idv-fit-nodule-model fit-nodule-model/FitNoduleModel.cpp)
 target_link_libraries(idv-fit-nodule-model PRIVATE idv_detection idv_phantoms idv_core CLI11::CLI11)
 idv_target_defaults(idv-fit-nodule-model)
 
-# idv-workstation: the Qt6 host (2x2 layout of the 3D view and the slice viewers).
-add_executable(idv-workstation workstation/main.cpp workstation/WorkstationWindow.cpp workstation/WorkstationWindow.h)
-set_target_properties(idv-workstation PROPERTIES AUTOMOC ON)
-target_link_libraries(idv-workstation PRIVATE idv_views idv_importance idv_phantoms idv_dicom Qt6::Widgets)
-target_compile_definitions(idv-workstation PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+# idv-workstation: the Qt6 host; its plugins are built in plugin/.
+add_executable(idv-workstation workstation/main.cpp)
+target_link_libraries(idv-workstation PRIVATE idv_plugin_host Qt6::Widgets)
+add_dependencies(idv-workstation idv-importance idv-slices)
 idv_target_defaults(idv-workstation)

@@ -1,6 +1,9 @@
+#include <unistd.h>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
@@ -15,6 +18,8 @@
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
 #include "idv/phantoms/PhantomWriter.h"
+#include "idv/views/SliceCursor.h"
+#include "idv/views/SliceImage.h"
 
 namespace idv::cli {
 
@@ -23,7 +28,44 @@ namespace {
 struct DemoArgs {
   std::string out = "idv-demo";
   std::uint64_t seed = 1;
+  bool headless = false;
 };
+
+bool haveDisplay() {
+  for (const char* var : {"DISPLAY", "WAYLAND_DISPLAY"}) {
+    const char* v = std::getenv(var);
+    if (v != nullptr && *v != '\0') {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The axial, coronal and sagittal slices through `centre` (Lung window, the findings' regions
+/// overlaid) as PNG, as the workstation's slice viewers show them.
+void writeSlices(const CtVolume& ct, const LabelVolume& regions, const Vec3& centre,
+                 const std::filesystem::path& out) {
+  views::SliceCursor cursor(ct.geometry());
+  cursor.setPosition(centre);
+  const Vec3& s = ct.geometry().spacing();
+  const views::WindowLevel lung = views::ctWindowPresets().front();
+  for (const auto& [o, name] : {std::pair{views::SliceOrientation::Axial, "axial"},
+                                std::pair{views::SliceOrientation::Coronal, "coronal"},
+                                std::pair{views::SliceOrientation::Sagittal, "sagittal"}}) {
+    const views::SliceFrame f = cursor.frame(o, std::min({s[0], s[1], s[2]}));
+    const std::vector<std::uint16_t> labels = views::resliceLabels(regions, f);
+    const std::vector<std::uint8_t> rgb =
+        views::paintSlice(views::resliceValues(ct, f), lung, &labels, &regions, 0.4);
+    importance::RgbaImage img(f.width, f.height);
+    for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+      img.pixels[i] = {rgb[3 * i] / 255.0F, rgb[3 * i + 1] / 255.0F, rgb[3 * i + 2] / 255.0F, 1.0F};
+    }
+    const std::filesystem::path file = out / ("thorax-" + std::string(name) + ".png");
+    importance::writePng(img, file);
+    std::cout << "  wrote " << file.string() << " (" << lung.name
+              << " window, findings overlaid)\n";
+  }
+}
 
 void runDemo(const DemoArgs& a) {
   namespace fs = std::filesystem;
@@ -35,6 +77,8 @@ void runDemo(const DemoArgs& a) {
   spec.seed = a.seed;
   spec.effects = phantoms::EffectSpec::parse("noise,pve");
   phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
+  const Vec3 volumeCentre = p.hu.geometry().indexToLps(
+      Vec3{0.5 * (p.hu.size().x - 1), 0.5 * (p.hu.size().y - 1), 0.5 * (p.hu.size().z - 1)});
   const phantoms::WrittenPhantom w = phantoms::writeThorax(p, dataDir);
   printThoraxSummary(
       std::cout, p, w,
@@ -69,7 +113,8 @@ void runDemo(const DemoArgs& a) {
   }
 
   importance::Scene scene;
-  scene.volumes.emplace_back(std::make_shared<const CtVolume>(std::move(p.hu)));
+  const auto ct = std::make_shared<const CtVolume>(std::move(p.hu));
+  scene.volumes.emplace_back(ct);
   auto preset = [](const char* name) {
     return importance::transferFunctionFromJson(nlohmann::json{{"preset", name}}, resourceDir(),
                                                 "demo");
@@ -104,6 +149,21 @@ void runDemo(const DemoArgs& a) {
     }
     std::cout << "\n";
   }
+  const Vec3 centre = found.findings.empty() ? volumeCentre : found.findings.front().center_lps;
+  writeSlices(*ct, found.regions, centre, a.out);
+  if (a.headless || !haveDisplay()) {
+    return;
+  }
+  // With a display: the workstation on the same data, detection done there again and the first
+  // finding focused. exec replaces this process; on failure the files are still written.
+  const fs::path workstation = fs::canonical("/proc/self/exe").parent_path() / "idv-workstation";
+  const std::string dicom = (dataDir / "CT").string();
+  std::cout << "  opening the workstation on " << dicom << " (--headless: files only)\n"
+            << std::flush;
+  execl(workstation.c_str(), workstation.c_str(), "--open", dicom.c_str(),
+        static_cast<char*>(nullptr));
+  std::cerr << "idv demo: cannot start " << workstation.string() << ": " << std::strerror(errno)
+            << "; the files above are written\n";
 }
 
 }  // namespace
@@ -113,10 +173,13 @@ void addDemoCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "demo",
       "Run the demo: make the default thorax phantom, detect its nodules, write the findings "
-      "report and render the importance-driven view (conical cut-away to the findings) and plain "
-      "DVR as PNG");
+      "report, render the importance-driven view (conical cut-away to the findings) and plain "
+      "DVR and the axial, coronal and sagittal slices through the first finding as PNG; with a "
+      "display, then open the workstation on the phantom");
   cmd->add_option("--out", args->out, "Output folder for the demo's files")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Phantom seed")->capture_default_str();
+  cmd->add_flag("--headless", args->headless,
+                "Only write the files, even with a display (without one this is the default)");
   cmd->callback([args] { runDemo(*args); });
 }
 

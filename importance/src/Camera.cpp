@@ -51,6 +51,29 @@ Ray Camera::ray(double px, double py) const {
   return {position, normalized(d + (x * h * aspect) * right + (y * h) * up)};
 }
 
+std::optional<std::array<double, 2>> Camera::project(const Vec3& p) const {
+  Vec3 right;
+  Vec3 up;
+  basis(right, up);
+  const Vec3 v = p - position;
+  const double aspect = static_cast<double>(width) / height;
+  double x = 0.0;
+  double y = 0.0;
+  if (parallel) {
+    x = dot(v, right) / (parallel_scale_mm * aspect);
+    y = dot(v, up) / parallel_scale_mm;
+  } else {
+    const double z = dot(v, viewDirection());
+    if (z <= 1e-9) {
+      return std::nullopt;
+    }
+    const double h = std::tan(0.5 * view_angle_deg * std::numbers::pi / 180.0);
+    x = dot(v, right) / (z * h * aspect);
+    y = dot(v, up) / (z * h);
+  }
+  return std::array<double, 2>{0.5 * (x + 1.0) * width - 0.5, 0.5 * (1.0 - y) * height - 0.5};
+}
+
 double Camera::pixelSizeAt(double t_mm) const {
   if (parallel) {
     return 2.0 * parallel_scale_mm / height;

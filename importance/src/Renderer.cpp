@@ -694,6 +694,39 @@ void Renderer::setOpacityScales(const std::vector<double>& scales) {
   }
 }
 
+std::optional<PickResult> Renderer::pick(const Camera& camera, double x, double y,
+                                         float min_alpha) {
+  if (!prepared_) {
+    prepare(nullptr);
+  }
+  const Prepared& P = *prepared_;
+  const Geometry& g = scene_.geometry();
+  const Ray ray = camera.ray(x, y);
+  const IndexRay r = toIndexRay(g, ray);
+  if (!r.hit) {
+    return std::nullopt;
+  }
+  std::optional<PickResult> best;
+  float bestImportance = -1.0f;
+  for (float t = r.t0; t < r.t1; t += P.step) {
+    const float ix = r.ox + t * r.dx;
+    const float iy = r.oy + t * r.dy;
+    const float iz = r.oz + t * r.dz;
+    const int o = P.objectAt(ix, iy, iz);
+    if (o < 0 || P.importance[static_cast<std::size_t>(o)] <= bestImportance) {
+      continue;
+    }
+    const SceneObject& so = scene_.objects[static_cast<std::size_t>(o)];
+    const float v = P.views[static_cast<std::size_t>(so.volume)].sample(ix, iy, iz);
+    if (P.tables[static_cast<std::size_t>(o)].at(v).a < min_alpha) {
+      continue;
+    }
+    bestImportance = P.importance[static_cast<std::size_t>(o)];
+    best = PickResult{g.indexToLps(Vec3{ix, iy, iz}), o, static_cast<double>(t)};
+  }
+  return best;
+}
+
 RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const RenderOptions& options,
                            RenderBuffers* buffers) {
   RenderStats local;

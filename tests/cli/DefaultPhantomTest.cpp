@@ -38,7 +38,8 @@ TEST(DefaultThoraxPhantom, EveryFilePassesDcmdumpAndDciodvfy) {
 TEST(Demo, WritesThePhantomAndTheImportanceDrivenView) {
   test::TempDir dir("demo");
   std::string out;
-  ASSERT_EQ(test::run(std::string(IDV_CLI) + " demo --out " + (dir / "d").string(), &out), 0)
+  ASSERT_EQ(
+      test::run(std::string(IDV_CLI) + " demo --headless --out " + (dir / "d").string(), &out), 0)
       << out;
   EXPECT_NE(out.find("14 nodules"), std::string::npos) << out;
   EXPECT_NE(out.find("(mimp-conical): prepare"), std::string::npos) << out;
@@ -47,6 +48,16 @@ TEST(Demo, WritesThePhantomAndTheImportanceDrivenView) {
     const auto image = importance::readPng(dir / "d" / png);
     EXPECT_EQ(image.width, 512) << png;
     EXPECT_EQ(image.height, 512) << png;
+  }
+  // The three slice views through the first finding, its region overlaid (orange over grey).
+  for (const char* png : {"thorax-axial.png", "thorax-coronal.png", "thorax-sagittal.png"}) {
+    const auto image = importance::readPng(dir / "d" / png);
+    EXPECT_GT(image.width, 100) << png;
+    int overlay = 0;
+    for (const auto& px : image.pixels) {
+      overlay += px.r > px.b + 0.2f ? 1 : 0;
+    }
+    EXPECT_GT(overlay, 10) << png << ": the finding is not overlaid";
   }
   // The cut-away changes the picture: the two views differ where the nodules are revealed.
   const auto cut = importance::readPng(dir / "d" / "thorax-importance.png");

@@ -1,6 +1,6 @@
 idv_add_gtest(views_tests LABELS unit
   SOURCES SliceCursorTest.cpp SliceImageTest.cpp
-  DEPS idv_views)
+  DEPS idv_views_logic)
 # Widgets offscreen (QtTestMain sets QT_QPA_PLATFORM=offscreen when no platform is given).
 idv_add_gtest(views_widget_tests LABELS gui
   SOURCES SliceViewerTest.cpp ../support/QtTestMain.cpp
@@ -11,5 +11,5 @@ idv_add_gtest(view3d_tests LABELS gui
 idv_add_gtest(workstation_tests LABELS gui
   SOURCES WorkstationScreenshotTest.cpp ../support/TestSupport.cpp
   DEPS Qt6::Gui)
-add_dependencies(workstation_tests idv-workstation)
+add_dependencies(workstation_tests idv-workstation idv)
 target_compile_definitions(workstation_tests PRIVATE IDV_WORKSTATION="$<TARGET_FILE:idv-workstation>")

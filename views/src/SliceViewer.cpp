@@ -29,6 +29,14 @@ void SliceViewer::setLabels(std::shared_ptr<const LabelVolume> labels, double op
   refresh();
 }
 
+void SliceViewer::setProbability(std::shared_ptr<const FloatVolume> probability, double opacity,
+                                 double threshold) {
+  probability_ = std::move(probability);
+  probabilityOpacity_ = std::clamp(opacity, 0.0, 1.0);
+  probabilityThreshold_ = threshold;
+  refresh();
+}
+
 void SliceViewer::setWindow(const WindowLevel& window) {
   window_ = window;
   window_.width = std::max(window_.width, 1.0);
@@ -48,8 +56,24 @@ void SliceViewer::refresh() {
   if (labels_) {
     labels = resliceLabels(*labels_, frame_);
   }
-  const std::vector<std::uint8_t> rgb =
+  std::vector<std::uint8_t> rgb =
       paintSlice(values, window_, labels_ ? &labels : nullptr, labels_.get(), labelOpacity_);
+  if (probability_) {
+    // Heat colours (red -> yellow with p), alpha = opacity x p above the threshold.
+    const std::vector<float> p = resliceValues(*probability_, frame_, 0.0F);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double v = std::clamp(static_cast<double>(p[i]), 0.0, 1.0);
+      if (v <= probabilityThreshold_) {
+        continue;
+      }
+      const double a = probabilityOpacity_ * v;
+      const double heat[3] = {255.0, 255.0 * v, 0.0};
+      for (std::size_t c = 0; c < 3; ++c) {
+        rgb[3 * i + c] =
+            static_cast<std::uint8_t>(std::lround((1.0 - a) * rgb[3 * i + c] + a * heat[c]));
+      }
+    }
+  }
   image_ = QImage(frame_.width, frame_.height, QImage::Format_RGB888);
   for (int y = 0; y < frame_.height; ++y) {
     std::copy_n(
@@ -156,6 +180,9 @@ void SliceViewer::keyPressEvent(QKeyEvent* event) {
     scroll(1);
   } else if (event->key() == Qt::Key_PageDown) {
     scroll(-1);
+  } else if (event->key() >= Qt::Key_1 && event->key() <= Qt::Key_4) {
+    // 1 Lung, 2 Mediastinum, 3 Bone, 4 Soft tissue.
+    setWindow(ctWindowPresets()[static_cast<std::size_t>(event->key() - Qt::Key_1)]);
   } else {
     QWidget::keyPressEvent(event);
   }

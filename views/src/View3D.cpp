@@ -3,6 +3,7 @@
 #include <QMetaObject>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPen>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -85,7 +86,42 @@ std::uint64_t View3D::cameraSerial() const {
 
 bool View3D::busy() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return hasPending_ || rendering_;
+  return hasPending_ || hasPick_ || rendering_;
+}
+
+void View3D::requestPick(const QPointF& widgetPos) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!renderer_) {
+      return;
+    }
+    pickCamera_ = camera_;
+    pickCamera_.width = std::max(16, width());
+    pickCamera_.height = std::max(16, height());
+    pickPixel_ = {widgetPos.x() * pickCamera_.width / std::max(1, width()) - 0.5,
+                  widgetPos.y() * pickCamera_.height / std::max(1, height()) - 0.5};
+    hasPick_ = true;
+  }
+  wake_.notify_all();
+}
+
+void View3D::setMarker(const Vec3& lps) {
+  marker_ = lps;
+  update();
+}
+
+std::optional<QPointF> View3D::markerPosition() const {
+  if (!marker_) {
+    return std::nullopt;
+  }
+  importance::Camera c = camera();
+  c.width = std::max(16, width());
+  c.height = std::max(16, height());
+  const auto px = c.project(*marker_);
+  if (!px || (*px)[0] < 0 || (*px)[1] < 0 || (*px)[0] > width() || (*px)[1] > height()) {
+    return std::nullopt;
+  }
+  return QPointF((*px)[0] + 0.5, (*px)[1] + 0.5);
 }
 
 void View3D::post(bool coarseOnly) {
@@ -108,9 +144,38 @@ void View3D::post(bool coarseOnly) {
 void View3D::worker() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
-    wake_.wait(lock, [this] { return stop_ || hasPending_; });
+    wake_.wait(lock, [this] { return stop_ || hasPending_ || hasPick_; });
     if (stop_) {
       return;
+    }
+    if (hasPick_) {
+      // Between frames, on this thread: the renderer is never used by two threads at once.
+      hasPick_ = false;
+      rendering_ = true;
+      importance::Renderer* renderer = renderer_.get();
+      const importance::Camera cam = pickCamera_;
+      const QPointF px = pickPixel_;
+      lock.unlock();
+      std::optional<importance::PickResult> hit;
+      try {
+        hit = renderer->pick(cam, px.x(), px.y());
+      } catch (const std::exception&) {
+        hit.reset();
+      }
+      QMetaObject::invokeMethod(
+          this,
+          [this, hit] {
+            if (hit) {
+              emit picked(hit->lps[0], hit->lps[1], hit->lps[2], hit->object);
+            } else {
+              emit pickMissed();
+            }
+          },
+          Qt::QueuedConnection);
+      lock.lock();
+      rendering_ = false;
+      wake_.notify_all();
+      continue;
     }
     const Request r = pending_;
     hasPending_ = false;
@@ -162,6 +227,14 @@ void View3D::paintEvent(QPaintEvent* /*event*/) {
     p.setRenderHint(QPainter::SmoothPixmapTransform, true);
     p.drawImage(rect(), image_);
   }
+  if (const auto m = markerPosition()) {
+    p.setPen(QPen(QColor(255, 220, 0), 1.5));
+    const double r = 8.0;
+    p.drawLine(QPointF(m->x() - r, m->y()), QPointF(m->x() - 2, m->y()));
+    p.drawLine(QPointF(m->x() + 2, m->y()), QPointF(m->x() + r, m->y()));
+    p.drawLine(QPointF(m->x(), m->y() - r), QPointF(m->x(), m->y() - 2));
+    p.drawLine(QPointF(m->x(), m->y() + 2), QPointF(m->x(), m->y() + r));
+  }
 }
 
 void View3D::resizeEvent(QResizeEvent* /*event*/) {
@@ -170,12 +243,17 @@ void View3D::resizeEvent(QResizeEvent* /*event*/) {
 
 void View3D::mousePressEvent(QMouseEvent* event) {
   lastMouse_ = event->position();
+  pressMouse_ = event->position();
   dragging_ = true;
 }
 
 void View3D::mouseMoveEvent(QMouseEvent* event) {
   if (!dragging_) {
     return;
+  }
+  const QPointF fromPress = event->position() - pressMouse_;
+  if (std::abs(fromPress.x()) + std::abs(fromPress.y()) < 3.0 && lastMouse_ == pressMouse_) {
+    return;  // still a click: the camera moves once the pointer leaves a 3-pixel radius
   }
   const QPointF d = event->position() - lastMouse_;
   lastMouse_ = event->position();
@@ -204,8 +282,13 @@ void View3D::mouseMoveEvent(QMouseEvent* event) {
   post(true);
 }
 
-void View3D::mouseReleaseEvent(QMouseEvent* /*event*/) {
+void View3D::mouseReleaseEvent(QMouseEvent* event) {
   dragging_ = false;
+  const QPointF moved = event->position() - pressMouse_;
+  if (event->button() == Qt::LeftButton && std::abs(moved.x()) + std::abs(moved.y()) < 3.0) {
+    requestPick(event->position());  // a click, not a drag: the camera did not move
+    return;
+  }
   post(false);  // full quality when still
 }
 

@@ -3,6 +3,9 @@
 // or from the image plane through the eye (orthographic).
 #pragma once
 
+#include <array>
+#include <optional>
+
 #include "idv/core/Geometry.h"
 
 namespace idv::importance {
@@ -28,6 +31,9 @@ struct Camera {
   [[nodiscard]] Vec3 viewDirection() const { return normalized(focal_point - position); }
   /// Right and up unit vectors of the image plane.
   void basis(Vec3& right, Vec3& up) const;
+  /// Pixel coordinates (x, y; pixel centres at integers, as ray() takes them) of an LPS point;
+  /// nullopt for a point at or behind the eye (perspective). The inverse of ray().
+  [[nodiscard]] std::optional<std::array<double, 2>> project(const Vec3& p) const;
   /// Size in mm of one pixel at distance t from the eye.
   [[nodiscard]] double pixelSizeAt(double t_mm) const;
 

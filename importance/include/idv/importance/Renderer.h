@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 
 #include "idv/importance/Image.h"
 #include "idv/importance/RenderPlan.h"
@@ -30,6 +31,14 @@ struct RenderBuffers {
   std::vector<float> visibility;  ///< pixels x objects: per-pixel visibility (visibility pass)
 };
 
+/// What a click in the 3D view hits: the first visible sample of the most important object
+/// on the pixel's ray.
+struct PickResult {
+  Vec3 lps{};           ///< mm
+  int object = -1;      ///< index into Scene::objects
+  double depth_mm = 0;  ///< distance along the ray from the camera
+};
+
 class Renderer {
  public:
   /// Validates the scene (InputError) and builds its plan.
@@ -44,6 +53,12 @@ class Renderer {
   /// New opacity scales, one per object (global VPImC): only the transfer-function tables are
   /// rebuilt, unless a scale turns 0 or leaves 0 (then the empty-space bricks change too).
   void setOpacityScales(const std::vector<double>& scales);
+
+  /// Walks the ray through pixel (x, y) of `camera` (pixel centres at integers) and returns
+  /// the first sample, with corrected opacity >= `min_alpha`, of the most important object the
+  /// ray meets; nullopt when the ray meets nothing visible.
+  [[nodiscard]] std::optional<PickResult> pick(const Camera& camera, double x, double y,
+                                               float min_alpha = 0.02f);
 
   /// Renders with `camera` (the scene's camera when null).
   RgbaImage render(const Camera* camera = nullptr, RenderStats* stats = nullptr,

@@ -1,7 +1,9 @@
 // A slice viewer widget (Qt6): paints the volume resliced on its plane through the shared
 // linked cursor, with orientation labels, the slice position, a scale bar and an optional label
-// overlay. Wheel or Page Up/Down scroll slices, Ctrl+wheel zooms, a left click or drag moves
-// the cursor, a right drag changes window/level, a middle drag pans. The logic it shows lives
+// overlay. Keys 1-4 choose the CT window presets (Lung, Mediastinum, Bone, Soft tissue).
+// Wheel or Page Up/Down scroll slices, Ctrl+wheel zooms, a left click or drag moves
+// the cursor, a right drag changes window/level, a middle drag pans. A probability volume can
+// be overlaid in heat colours. The logic it shows lives
 // in SliceCursor and SliceImage; the widget only maps events and paints.
 #pragma once
 
@@ -26,6 +28,11 @@ class SliceViewer : public QWidget {
   /// The volume (HU) and the cursor shared with the other views.
   void setVolume(std::shared_ptr<const CtVolume> volume, std::shared_ptr<SliceCursor> cursor);
   void setLabels(std::shared_ptr<const LabelVolume> labels, double opacity = 0.4);
+  /// A probability overlay in [0, 1] (e.g. nodule probability), drawn in heat colours above
+  /// `threshold` with `opacity` x probability; null removes it.
+  void setProbability(std::shared_ptr<const FloatVolume> probability, double opacity = 0.5,
+                      double threshold = 0.1);
+  [[nodiscard]] double labelOpacity() const { return labelOpacity_; }
   void setWindow(const WindowLevel& window);
   [[nodiscard]] const WindowLevel& window() const { return window_; }
   [[nodiscard]] SliceOrientation orientation() const { return orientation_; }
@@ -59,6 +66,9 @@ class SliceViewer : public QWidget {
   SliceOrientation orientation_;
   std::shared_ptr<const CtVolume> volume_;
   std::shared_ptr<const LabelVolume> labels_;
+  std::shared_ptr<const FloatVolume> probability_;
+  double probabilityOpacity_ = 0.5;
+  double probabilityThreshold_ = 0.1;
   std::shared_ptr<SliceCursor> cursor_;
   SliceFrame frame_;
   WindowLevel window_{"Lung", -600.0, 1500.0};

@@ -2,7 +2,9 @@
 // refinement -- a coarse frame (1/4 size) at once, the full frame after it -- and cancels a
 // frame as soon as the camera moves again, so the UI never blocks. Left drag rotates about the
 // focal point (trackball), the wheel zooms, a middle drag pans. The renderer keeps its per-scene
-// data between frames; only one frame is rendered at a time.
+// data between frames; only one frame is rendered at a time. A left click (no drag) picks, on
+// the render thread, the first visible sample of the most important object under the pointer
+// (signal picked, LPS mm); setMarker() shows the linked cursor as a cross.
 #pragma once
 
 #include <QImage>
@@ -11,6 +13,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "idv/importance/Renderer.h"
@@ -38,11 +41,21 @@ class View3D : public QWidget {
   [[nodiscard]] std::uint64_t imageCameraSerial() const { return imageSerial_; }
   [[nodiscard]] std::uint64_t cameraSerial() const;
   [[nodiscard]] int framesCancelled() const { return cancelled_.load(); }
-  /// True while a frame is pending or rendering.
+  /// True while a frame or a pick is pending or running.
   [[nodiscard]] bool busy() const;
+  /// Picks at a widget position (answer: picked(), after the running frame).
+  void requestPick(const QPointF& widgetPos);
+  /// The linked cursor (LPS mm) drawn as a cross where it projects; hidden when unset.
+  void setMarker(const Vec3& lps);
+  /// Widget position of the marker, when it projects inside the view.
+  [[nodiscard]] std::optional<QPointF> markerPosition() const;
 
  signals:
   void frameShown();
+  /// A pick hit object `object` (index into the scene's objects) at LPS (x, y, z) mm.
+  void picked(double x, double y, double z, int object);
+  /// A pick met nothing visible.
+  void pickMissed();
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -68,6 +81,9 @@ class View3D : public QWidget {
   std::condition_variable wake_;
   Request pending_;
   bool hasPending_ = false;
+  bool hasPick_ = false;
+  importance::Camera pickCamera_;
+  QPointF pickPixel_;
   bool rendering_ = false;
   bool stop_ = false;
   std::uint64_t serial_ = 0;
@@ -78,7 +94,9 @@ class View3D : public QWidget {
   int imageDownsample_ = 0;
   std::uint64_t imageSerial_ = 0;
   QPointF lastMouse_;
+  QPointF pressMouse_;
   bool dragging_ = false;
+  std::optional<Vec3> marker_;
 };
 
 }  // namespace idv::views

@@ -1,0 +1,29 @@
+// What the workstation has open, as plain data shared with every plugin: the volume phases on
+// one grid (CT: HU; MR: scanner units), their acquisition times, an optional mask (a tumour
+// SEG or a phantom's ground truth) and a title for display. No patient name or ID is kept here:
+// views, logs and default file names take the title, which carries none.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "idv/core/LabelVolume.h"
+#include "idv/core/Volume.h"
+
+namespace idv::plugin {
+
+struct Dataset {
+  std::string title;     ///< e.g. "CT thorax phantom 256x256x80" (no PHI)
+  std::string modality;  ///< CT | MR
+  std::vector<std::shared_ptr<const CtVolume>> phases;  ///< >= 1, one grid
+  std::vector<double> phase_times_s;                    ///< one per phase (3D: {0})
+  std::shared_ptr<const LabelVolume> mask;              ///< optional, same grid
+  std::string mask_name;                                ///< e.g. "tumour"
+  std::vector<std::string> warnings;                    ///< from loading, for the status bar
+
+  [[nodiscard]] const Geometry& geometry() const { return phases.front()->geometry(); }
+  [[nodiscard]] bool isDce() const { return phases.size() > 1; }
+};
+
+}  // namespace idv::plugin

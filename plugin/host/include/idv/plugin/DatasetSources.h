@@ -1,0 +1,23 @@
+// Where the workstation's datasets come from: a loaded DICOM series (CT in HU, MR in scanner
+// units, DCE phases), or the built-in demo phantoms (thorax CT with nodules, breast DCE-MRI with
+// its tumour mask). Titles carry modality, description and size, never the patient's name or ID.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "idv/dicom/SeriesLoader.h"
+#include "idv/plugin/Dataset.h"
+
+namespace idv::plugin {
+
+/// Takes the series' volumes. Float data (rare: values that do not fit int16) is rounded and
+/// clamped to int16 with a warning. Throws InputError for a modality other than CT or MR.
+std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series);
+
+/// The demo thorax CT (256 x 256 x 80, 1.4 x 1.4 x 4 mm, noise and partial-volume blur).
+std::shared_ptr<Dataset> thoraxDemo(std::uint64_t seed = 1);
+/// The demo breast DCE-MRI (6 phases, two tumours as the mask).
+std::shared_ptr<Dataset> breastDemo(std::uint64_t seed = 1);
+
+}  // namespace idv::plugin

@@ -1,0 +1,98 @@
+#include "idv/plugin/DatasetSources.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "idv/core/Errors.h"
+#include "idv/phantoms/BreastPhantom.h"
+#include "idv/phantoms/ThoraxPhantom.h"
+
+namespace idv::plugin {
+namespace {
+
+std::string sizeText(const Geometry& g) {
+  return std::to_string(g.size().x) + "x" + std::to_string(g.size().y) + "x" +
+         std::to_string(g.size().z);
+}
+
+}  // namespace
+
+std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series) {
+  if (series.modality != "CT" && series.modality != "MR") {
+    throw InputError("workstation: series " + series.series_uid + " is " + series.modality +
+                     "; the workstation opens CT and MR series");
+  }
+  auto d = std::make_shared<Dataset>();
+  d->modality = series.modality;
+  d->phase_times_s = series.phase_times_s;
+  d->warnings = series.warnings;
+  if (series.isFloat()) {
+    std::size_t clamped = 0;
+    for (const Volume<float>& f : series.float_phases) {
+      auto v = std::make_shared<CtVolume>(f.geometry());
+      auto out = v->voxels().begin();
+      for (const float x : f.voxels()) {
+        const double r = std::round(static_cast<double>(x));
+        const double c = std::clamp(r, -32768.0, 32767.0);
+        clamped += c != r ? 1 : 0;
+        *out++ = static_cast<std::int16_t>(c);
+      }
+      d->phases.push_back(std::move(v));
+    }
+    d->warnings.push_back(
+        "values rounded to integers for display" +
+        (clamped > 0 ? "; " + std::to_string(clamped) + " clamped to int16" : std::string()));
+  } else {
+    for (Volume<std::int16_t>& v : series.int16_phases) {
+      d->phases.push_back(std::make_shared<const CtVolume>(std::move(v)));
+    }
+  }
+  if (d->phases.empty()) {
+    throw InputError("workstation: series " + series.series_uid + " has no image data");
+  }
+  d->phase_times_s.resize(d->phases.size(), 0.0);
+  d->title = series.modality + " " + (series.description.empty() ? "series" : series.description) +
+             " " + sizeText(d->geometry()) +
+             (d->phases.size() > 1 ? ", " + std::to_string(d->phases.size()) + " phases" : "");
+  return d;
+}
+
+std::shared_ptr<Dataset> thoraxDemo(std::uint64_t seed) {
+  phantoms::ThoraxSpec spec;
+  spec.size = {256, 256, 80};
+  spec.spacing_mm = {1.4, 1.4, 4.0};
+  spec.seed = seed;
+  spec.effects = phantoms::EffectSpec::parse("noise,pve");
+  phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
+  auto d = std::make_shared<Dataset>();
+  d->modality = "CT";
+  d->phases.push_back(std::make_shared<const CtVolume>(std::move(p.hu)));
+  d->phase_times_s = {0.0};
+  d->title = "CT thorax phantom " + sizeText(d->geometry());
+  return d;
+}
+
+std::shared_ptr<Dataset> breastDemo(std::uint64_t seed) {
+  phantoms::BreastDceSpec spec;
+  spec.seed = seed;
+  spec.effects = phantoms::EffectSpec::parse("noise");
+  phantoms::BreastPhantom p = phantoms::makeBreastDce(spec);
+  auto d = std::make_shared<Dataset>();
+  d->modality = "MR";
+  for (std::size_t t = 0; t < p.dce.phaseCount(); ++t) {
+    const MrVolume& mr = p.dce.phase(t).volume;
+    auto v = std::make_shared<CtVolume>(mr.geometry());
+    std::transform(
+        mr.voxels().begin(), mr.voxels().end(), v->voxels().begin(),
+        [](std::uint16_t x) { return static_cast<std::int16_t>(std::min<int>(x, 32767)); });
+    d->phases.push_back(std::move(v));
+  }
+  d->phase_times_s = p.dce.times();
+  d->mask = std::make_shared<const LabelVolume>(std::move(p.tumours));
+  d->mask_name = "tumour";
+  d->title = "MR breast DCE phantom " + sizeText(d->geometry()) + ", " +
+             std::to_string(d->phases.size()) + " phases";
+  return d;
+}
+
+}  // namespace idv::plugin

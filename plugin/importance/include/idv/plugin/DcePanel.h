@@ -1,0 +1,58 @@
+// The breast DCE-MRI panel: a phase slider for the 4D dataset, the enhancement curve (Qt Charts,
+// relative enhancement in % against seconds) at the cursor or over the tumour mask with its
+// type (persistent / plateau / washout), and the surgical measurements of the tumour (volume,
+// largest diameter, distance to the skin and to the chest wall) with an STL export button.
+#pragma once
+
+#include <QWidget>
+#include <memory>
+
+#include "idv/plugin/Dataset.h"
+#include "idv/plugin/TumourAnalysis.h"
+
+class QChartView;
+class QComboBox;
+class QLabel;
+class QLineSeries;
+class QPushButton;
+class QSlider;
+class QValueAxis;
+
+namespace idv::plugin {
+
+class DcePanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit DcePanel(QWidget* parent = nullptr);
+
+  void setDataset(const std::shared_ptr<const Dataset>& dataset, std::size_t phase);
+  void showCurve(const EnhancementCurve& curve, const QString& where);
+  void showMeasures(const TumourMeasures& m);
+  [[nodiscard]] bool curveOverMask() const;
+  [[nodiscard]] int phase() const;
+  /// The curve's type as shown ("washout", ...; "" when unknown).
+  [[nodiscard]] QString curveType() const { return curveType_; }
+  [[nodiscard]] int curvePoints() const;
+
+ signals:
+  void phaseChanged(int phase);
+  void curveSourceChanged();
+  void exportStlRequested();
+
+ private:
+  QSlider* phase_ = nullptr;
+  QLabel* phaseLabel_ = nullptr;
+  QComboBox* source_ = nullptr;
+  QChartView* chart_ = nullptr;
+  QLineSeries* series_ = nullptr;
+  QValueAxis* axisX_ = nullptr;
+  QValueAxis* axisY_ = nullptr;
+  QLabel* type_ = nullptr;
+  QLabel* measures_ = nullptr;
+  QPushButton* export_ = nullptr;
+  std::vector<double> times_;
+  QString curveType_;
+};
+
+}  // namespace idv::plugin

@@ -1,0 +1,44 @@
+// The findings panel: the sortable table of suspicious regions, multi-selection (the selected
+// findings become the focus), "next finding" (selects the next row in the table's order) and
+// "go to finding" (asks to move the slices and turn the 3D view to the best view).
+#pragma once
+
+#include <QWidget>
+#include <vector>
+
+#include "idv/plugin/FindingsModel.h"
+
+class QLabel;
+class QSortFilterProxyModel;
+class QTableView;
+
+namespace idv::plugin {
+
+class FindingsPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit FindingsPanel(QWidget* parent = nullptr);
+
+  void setFindings(std::vector<Finding> findings, const QString& status);
+  /// Selected findings (indices into the findings), in table order.
+  [[nodiscard]] std::vector<int> selected() const;
+  /// Selects exactly these findings (indices into the findings).
+  void select(const std::vector<int>& indices);
+  /// Selects the row after the current one (wraps), and asks to go there.
+  void nextFinding();
+  [[nodiscard]] QTableView* table() const { return table_; }
+  [[nodiscard]] const FindingsModel& model() const { return *model_; }
+
+ signals:
+  void selectionChanged(const std::vector<int>& indices);
+  void goToRequested(int index);
+
+ private:
+  FindingsModel* model_ = nullptr;
+  QSortFilterProxyModel* proxy_ = nullptr;
+  QTableView* table_ = nullptr;
+  QLabel* status_ = nullptr;
+};
+
+}  // namespace idv::plugin

@@ -1,0 +1,103 @@
+// The importance-driven plugin's main view: the 3D importance-driven view (top left) and the
+// axial, coronal and sagittal slice viewers, on the host's shared cursor. It owns what the 3D
+// view shows -- the phase, the focus (selected findings or the mask) and the render settings --
+// and rebuilds the scene (WorkstationScene.h) when one changes, keeping the camera. A
+// double-click on a view maximises it (again: back to 2x2). A click in the 3D view picks and
+// moves the cursor there.
+#pragma once
+
+#include <QWidget>
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "idv/plugin/Dataset.h"
+#include "idv/plugin/WorkstationScene.h"
+#include "idv/views/SliceViewer.h"
+#include "idv/views/View3D.h"
+
+class QGridLayout;
+
+namespace idv::plugin {
+
+class ImportanceWorkspace : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ImportanceWorkspace(std::filesystem::path resources, QWidget* parent = nullptr);
+
+  void setDataset(std::shared_ptr<const Dataset> dataset,
+                  std::shared_ptr<views::SliceCursor> cursor);
+  /// Findings (CT detection) with their regions and probability volume (both optional).
+  void setFindings(std::vector<Finding> findings, std::shared_ptr<const LabelVolume> regions,
+                   std::shared_ptr<const FloatVolume> probability);
+  /// The findings (indices into the findings) that are the focus; empty: none.
+  void setFocusFindings(const std::vector<int>& indices);
+  /// The dataset's mask as focus (MR tumour).
+  void setMaskFocus(bool on);
+  void setSettings(const RenderSettings& settings);
+  void setPhase(std::size_t phase);
+  void setOverlayOpacity(double mask_opacity, double probability_opacity);
+  /// The slice viewers' window: a CT preset (index into views::ctWindowPresets()) or, for -1,
+  /// the current phase's 1st-99th percentile window.
+  void setSliceWindow(int preset);
+  /// The cursor moved elsewhere: slices and the 3D marker follow.
+  void cursorChanged();
+  /// Moves the cursor to `lps` (mm) and refreshes every view.
+  void moveCursorTo(const Vec3& lps);
+
+  /// The scene the 3D view shows (after the last change), for best view and VPImC jobs.
+  [[nodiscard]] const std::optional<importance::Scene>& scene() const { return scene_; }
+  /// Replaces the 3D view's scene as is (e.g. with balanced opacity scales).
+  void showScene(importance::Scene scene);
+  [[nodiscard]] const RenderSettings& settings() const { return settings_; }
+  [[nodiscard]] const std::vector<Finding>& findings() const { return findings_; }
+  [[nodiscard]] const std::vector<int>& focusFindings() const { return focus_; }
+  [[nodiscard]] std::size_t phase() const { return phase_; }
+  [[nodiscard]] const std::shared_ptr<const Dataset>& dataset() const { return dataset_; }
+
+  [[nodiscard]] views::View3D& view3d() { return *view3d_; }
+  [[nodiscard]] const views::View3D& view3d() const { return *view3d_; }
+  [[nodiscard]] views::SliceViewer& slice(views::SliceOrientation o) {
+    return *slices_[static_cast<std::size_t>(o)];
+  }
+  /// The maximised view, or null in the 2x2 layout.
+  [[nodiscard]] QWidget* maximised() const { return maximised_; }
+  void toggleMaximised(QWidget* view);
+
+ signals:
+  /// The cursor moved from one of these views (the host tells the other plugins).
+  void cursorMovedHere();
+  /// The scene was rebuilt (compositing, focus, phase or settings changed).
+  void sceneChanged();
+  void sceneFailed(const QString& message);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  void rebuild();
+  void layoutViews();
+
+  std::filesystem::path resources_;
+  std::shared_ptr<const Dataset> dataset_;
+  std::shared_ptr<views::SliceCursor> cursor_;
+  std::vector<Finding> findings_;
+  std::shared_ptr<const LabelVolume> regions_;
+  std::shared_ptr<const FloatVolume> probability_;
+  std::vector<int> focus_;
+  bool maskFocus_ = false;
+  RenderSettings settings_;
+  std::size_t phase_ = 0;
+  std::optional<importance::Scene> scene_;
+  double maskOpacity_ = 0.4;
+  double probabilityOpacity_ = 0.5;
+
+  QGridLayout* grid_ = nullptr;
+  views::View3D* view3d_ = nullptr;
+  std::array<views::SliceViewer*, 3> slices_{};
+  QWidget* maximised_ = nullptr;
+};
+
+}  // namespace idv::plugin

@@ -1,0 +1,56 @@
+// The rendering panel: compositing mode (DVR, MImP cylindrical / conical with its slope, AImC
+// image / object space, VPImC local / global), levels-of-sparseness scheme, style of the
+// context, halo, shading and the context's transfer-function preset. Every change is emitted at
+// once as the whole RenderSettings. Below, the slice viewers' window (CT presets, or the MR
+// percentile window) and the opacity of the mask and probability overlays.
+#pragma once
+
+#include <QWidget>
+
+#include "idv/plugin/WorkstationScene.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QSlider;
+
+namespace idv::plugin {
+
+class RenderingPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit RenderingPanel(QWidget* parent = nullptr);
+
+  [[nodiscard]] RenderSettings settings() const;
+  /// Shows `s` without emitting.
+  void setSettings(const RenderSettings& s);
+  /// The context presets offered (file names in resources/tf without .json).
+  void setPresets(const QStringList& presets);
+  /// Offers the CT window presets (CT) or only the percentile window (MR).
+  void setModality(const QString& modality);
+
+ signals:
+  void settingsChanged(const idv::plugin::RenderSettings& settings);
+  /// Index into views::ctWindowPresets(), or -1 for the percentile window (MR).
+  void sliceWindowChanged(int preset);
+  /// Opacity in [0, 1] of the mask (or findings' regions) and of the probability overlay.
+  void overlayChanged(double mask, double probability);
+
+ private:
+  void emitChange();
+
+  QComboBox* mode_ = nullptr;
+  QDoubleSpinBox* slope_ = nullptr;
+  QComboBox* sparseness_ = nullptr;
+  QComboBox* style_ = nullptr;
+  QCheckBox* halo_ = nullptr;
+  QCheckBox* shaded_ = nullptr;
+  QComboBox* preset_ = nullptr;
+  QComboBox* window_ = nullptr;
+  QSlider* maskOpacity_ = nullptr;
+  QSlider* probabilityOpacity_ = nullptr;
+  bool quiet_ = false;
+};
+
+}  // namespace idv::plugin

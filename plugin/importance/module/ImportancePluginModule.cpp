@@ -1,0 +1,34 @@
+// The importance-driven plugin as a Qt plugin module: metadata (importance-plugin.json) and the
+// entry object the host loads; the work is done by ImportancePlugin.
+#include <QObject>
+#include <cstdlib>
+
+#include "idv/plugin/ImportancePlugin.h"
+
+namespace idv::plugin {
+
+class ImportancePluginModule : public QObject, public WorkstationPlugin {
+  Q_OBJECT
+  Q_PLUGIN_METADATA(IID IDV_PLUGIN_IID FILE "importance-plugin.json")
+  Q_INTERFACES(idv::plugin::WorkstationPlugin)
+
+ public:
+  ImportancePluginModule() : plugin_(resources(), this) {}
+  void attach(PluginHost& host) override { plugin_.attach(host); }
+  void datasetChanged() override { plugin_.datasetChanged(); }
+  void cursorChanged(const void* source) override { plugin_.cursorChanged(source); }
+  [[nodiscard]] bool busy() const override { return plugin_.busy(); }
+
+ private:
+  static std::filesystem::path resources() {
+    if (const char* env = std::getenv("IDV_RESOURCES")) {
+      return env;
+    }
+    return IDV_RESOURCES_DIR;
+  }
+  ImportancePlugin plugin_;
+};
+
+}  // namespace idv::plugin
+
+#include "ImportancePluginModule.moc"

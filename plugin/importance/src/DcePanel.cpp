@@ -1,0 +1,122 @@
+#include "idv/plugin/DcePanel.h"
+
+#include <QComboBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSlider>
+#include <QVBoxLayout>
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
+#include <algorithm>
+
+namespace idv::plugin {
+
+DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
+  setObjectName("dcePanel");
+  phase_ = new QSlider(Qt::Horizontal, this);
+  phase_->setObjectName("phaseSlider");
+  phase_->setRange(0, 0);
+  phaseLabel_ = new QLabel(this);
+  source_ = new QComboBox(this);
+  source_->setObjectName("curveSource");
+  source_->addItems({tr("Curve over the tumour mask"), tr("Curve at the cursor (3x3x3)")});
+  series_ = new QLineSeries;
+  auto* chart = new QChart;
+  chart->addSeries(series_);
+  chart->legend()->hide();
+  axisX_ = new QValueAxis;
+  axisX_->setTitleText(tr("time (s)"));
+  axisY_ = new QValueAxis;
+  axisY_->setTitleText(tr("enhancement (%)"));
+  chart->addAxis(axisX_, Qt::AlignBottom);
+  chart->addAxis(axisY_, Qt::AlignLeft);
+  series_->attachAxis(axisX_);
+  series_->attachAxis(axisY_);
+  chart_ = new QChartView(chart, this);
+  chart_->setObjectName("enhancementChart");
+  chart_->setMinimumHeight(180);
+  type_ = new QLabel(this);
+  type_->setObjectName("curveType");
+  measures_ = new QLabel(this);
+  measures_->setObjectName("tumourMeasures");
+  measures_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  export_ = new QPushButton(tr("Export tumour surface (STL)..."), this);
+  export_->setObjectName("exportStl");
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(phaseLabel_);
+  layout->addWidget(phase_);
+  layout->addWidget(source_);
+  layout->addWidget(chart_);
+  layout->addWidget(type_);
+  layout->addWidget(measures_);
+  layout->addWidget(export_);
+  connect(phase_, &QSlider::valueChanged, this, [this](int p) {
+    const double t = p >= 0 && static_cast<std::size_t>(p) < times_.size()
+                         ? times_[static_cast<std::size_t>(p)]
+                         : 0.0;
+    phaseLabel_->setText(tr("Phase %1 of %2 (%3 s)").arg(p + 1).arg(phase_->maximum() + 1).arg(t));
+    emit phaseChanged(p);
+  });
+  connect(source_, &QComboBox::currentIndexChanged, this, [this] { emit curveSourceChanged(); });
+  connect(export_, &QPushButton::clicked, this, [this] { emit exportStlRequested(); });
+}
+
+void DcePanel::setDataset(const std::shared_ptr<const Dataset>& dataset, std::size_t phase) {
+  const QSignalBlocker block(phase_);
+  const int n = dataset ? static_cast<int>(dataset->phases.size()) : 1;
+  times_ = dataset ? dataset->phase_times_s : std::vector<double>{};
+  phase_->setRange(0, std::max(0, n - 1));
+  phase_->setValue(static_cast<int>(phase));
+  phaseLabel_->setText(tr("Phase %1 of %2").arg(phase + 1).arg(n));
+  const bool mask = dataset && dataset->mask;
+  source_->setCurrentIndex(mask ? 0 : 1);
+  export_->setEnabled(mask);
+  measures_->setText(mask ? tr("measuring...") : tr("no tumour mask"));
+}
+
+bool DcePanel::curveOverMask() const {
+  return source_->currentIndex() == 0;
+}
+
+int DcePanel::phase() const {
+  return phase_->value();
+}
+
+int DcePanel::curvePoints() const {
+  return static_cast<int>(series_->count());
+}
+
+void DcePanel::showCurve(const EnhancementCurve& curve, const QString& where) {
+  QList<QPointF> points;
+  double lo = 0.0;
+  double hi = 10.0;
+  for (std::size_t p = 0; p < curve.relative.size(); ++p) {
+    const double pct = 100.0 * curve.relative[p];
+    points.append(QPointF(curve.times_s[p], pct));
+    lo = std::min(lo, pct);
+    hi = std::max(hi, pct);
+  }
+  series_->replace(points);
+  axisX_->setRange(0.0, curve.times_s.empty() ? 1.0 : std::max(1.0, curve.times_s.back()));
+  axisY_->setRange(lo - 5.0, hi + 5.0);
+  curveType_ = QString::fromStdString(curve.type);
+  type_->setText(curve.type.empty()
+                     ? tr("%1: type unknown (needs 3 phases and a baseline signal)").arg(where)
+                     : tr("%1: %2 (%3 voxels)").arg(where, curveType_).arg(curve.voxels));
+}
+
+void DcePanel::showMeasures(const TumourMeasures& m) {
+  QString text = tr("Volume %1 mL, largest diameter %2 mm")
+                     .arg(m.volume_mm3 / 1000.0, 0, 'f', 2)
+                     .arg(m.largest_diameter_mm, 0, 'f', 1);
+  text += "\n" + (m.skin_distance_mm ? tr("to the skin %1 mm").arg(*m.skin_distance_mm, 0, 'f', 1)
+                                     : tr("to the skin: not found"));
+  text += "\n" + (m.chest_wall_distance_mm
+                      ? tr("to the chest wall %1 mm").arg(*m.chest_wall_distance_mm, 0, 'f', 1)
+                      : tr("chest wall %1").arg(QString::fromStdString(m.chest_wall_note)));
+  measures_->setText(text);
+}
+
+}  // namespace idv::plugin

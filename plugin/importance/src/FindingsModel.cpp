@@ -1,0 +1,101 @@
+#include "idv/plugin/FindingsModel.h"
+
+namespace idv::plugin {
+
+FindingsModel::FindingsModel(QObject* parent) : QAbstractTableModel(parent) {}
+
+void FindingsModel::setFindings(std::vector<Finding> findings) {
+  beginResetModel();
+  findings_ = std::move(findings);
+  endResetModel();
+}
+
+int FindingsModel::rowCount(const QModelIndex& parent) const {
+  return parent.isValid() ? 0 : static_cast<int>(findings_.size());
+}
+
+int FindingsModel::columnCount(const QModelIndex& parent) const {
+  return parent.isValid() ? 0 : ColumnCount;
+}
+
+QVariant FindingsModel::data(const QModelIndex& index, int role) const {
+  if (!index.isValid() || index.row() >= rowCount()) {
+    return {};
+  }
+  const Finding& f = findings_[static_cast<std::size_t>(index.row())];
+  if (role == Qt::UserRole) {
+    switch (index.column()) {
+      case Id:
+        return index.row();
+      case Probability:
+        return f.probability;
+      case Diameter:
+        return f.diameter_mm;
+      case Volume:
+        return f.volume_mm3;
+      case Type:
+        return QString::fromUtf8(toString(f.type).data());
+      case Side:
+        return QString::fromUtf8(toString(f.side).data());
+      case Position:
+        return f.center_lps[2];
+      default:
+        return {};
+    }
+  }
+  if (role == Qt::TextAlignmentRole) {
+    return index.column() == Type || index.column() == Side || index.column() == Id
+               ? QVariant(Qt::AlignLeft | Qt::AlignVCenter)
+               : QVariant(Qt::AlignRight | Qt::AlignVCenter);
+  }
+  if (role != Qt::DisplayRole) {
+    return {};
+  }
+  switch (index.column()) {
+    case Id:
+      return QString::fromStdString(f.id);
+    case Probability:
+      return QString::number(f.probability, 'f', 2);
+    case Diameter:
+      return QString::number(f.diameter_mm, 'f', 1);
+    case Volume:
+      return QString::number(f.volume_mm3, 'f', 0);
+    case Type:
+      return QString::fromUtf8(toString(f.type).data());
+    case Side:
+      return QString::fromUtf8(toString(f.side).data());
+    case Position:
+      return QStringLiteral("%1, %2, %3")
+          .arg(f.center_lps[0], 0, 'f', 1)
+          .arg(f.center_lps[1], 0, 'f', 1)
+          .arg(f.center_lps[2], 0, 'f', 1);
+    default:
+      return {};
+  }
+}
+
+QVariant FindingsModel::headerData(int section, Qt::Orientation orientation, int role) const {
+  if (role != Qt::DisplayRole || orientation != Qt::Horizontal) {
+    return {};
+  }
+  switch (section) {
+    case Id:
+      return QStringLiteral("ID");
+    case Probability:
+      return QStringLiteral("p");
+    case Diameter:
+      return QStringLiteral("Diameter (mm)");
+    case Volume:
+      return QStringLiteral("Volume (mm³)");
+    case Type:
+      return QStringLiteral("Type");
+    case Side:
+      return QStringLiteral("Side");
+    case Position:
+      return QStringLiteral("Centre L, P, S (mm)");
+    default:
+      return {};
+  }
+}
+
+}  // namespace idv::plugin

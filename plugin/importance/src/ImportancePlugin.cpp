@@ -1,0 +1,284 @@
+#include "idv/plugin/ImportancePlugin.h"
+
+#include <QAction>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+
+#include "idv/core/Errors.h"
+#include "idv/detection/NoduleDetector.h"
+#include "idv/importance/BestView.h"
+#include "idv/importance/Renderer.h"
+#include "idv/importance/VisibilityBalance.h"
+#include "idv/plugin/SurfaceExport.h"
+
+namespace idv::plugin {
+namespace {
+
+QDockWidget* dock(const QString& title, const char* name, QWidget* content) {
+  auto* d = new QDockWidget(title);
+  d->setObjectName(name);
+  d->setWidget(content);
+  return d;
+}
+
+}  // namespace
+
+ImportancePlugin::ImportancePlugin(std::filesystem::path resources, QObject* parent)
+    : QObject(parent), resources_(std::move(resources)) {}
+
+void ImportancePlugin::attach(PluginHost& host) {
+  host_ = &host;
+  workspace_ = new ImportanceWorkspace(resources_);
+  findings_ = new FindingsPanel;
+  rendering_ = new RenderingPanel;
+  dce_ = new DcePanel;
+  QStringList presets;
+  for (const QString& f : QDir(QString::fromStdString((resources_ / "tf").string()))
+                              .entryList({"*.json"}, QDir::Files, QDir::Name)) {
+    presets << f.chopped(5);
+  }
+  rendering_->setPresets(presets);
+  host.addView(workspace_, tr("Importance-driven"));
+  findingsDock_ = dock(tr("Findings"), "findingsDock", findings_);
+  host.addDock(findingsDock_);
+  host.addDock(dock(tr("Rendering"), "renderingDock", rendering_));
+  dceDock_ = dock(tr("DCE-MRI and tumour"), "dceDock", dce_);
+  host.addDock(dceDock_);
+
+  auto* detectAction = new QAction(tr("Detect nodules"), workspace_);
+  detectAction->setShortcut(QKeySequence(tr("Ctrl+D")));
+  connect(detectAction, &QAction::triggered, this, &ImportancePlugin::detect);
+  host.addAction(tr("Findings"), detectAction);
+  auto* nextAction = new QAction(tr("Next finding"), workspace_);
+  nextAction->setShortcut(QKeySequence(Qt::Key_N));
+  connect(nextAction, &QAction::triggered, findings_, &FindingsPanel::nextFinding);
+  host.addAction(tr("Findings"), nextAction);
+  auto* goAction = new QAction(tr("Go to finding"), workspace_);
+  goAction->setShortcut(QKeySequence(Qt::Key_G));
+  connect(goAction, &QAction::triggered, this, [this] {
+    const std::vector<int> s = findings_->selected();
+    if (!s.empty()) {
+      goToFinding(s.front());
+    }
+  });
+  host.addAction(tr("Findings"), goAction);
+
+  connect(findings_, &FindingsPanel::selectionChanged, workspace_,
+          &ImportanceWorkspace::setFocusFindings);
+  connect(findings_, &FindingsPanel::goToRequested, this, &ImportancePlugin::goToFinding);
+  connect(rendering_, &RenderingPanel::settingsChanged, workspace_,
+          &ImportanceWorkspace::setSettings);
+  connect(rendering_, &RenderingPanel::sliceWindowChanged, workspace_,
+          &ImportanceWorkspace::setSliceWindow);
+  connect(rendering_, &RenderingPanel::overlayChanged, workspace_,
+          &ImportanceWorkspace::setOverlayOpacity);
+  connect(workspace_, &ImportanceWorkspace::sceneChanged, this, &ImportancePlugin::balanceIfGlobal);
+  connect(workspace_, &ImportanceWorkspace::sceneFailed, this,
+          [this](const QString& m) { host_->showStatus(tr("3D view: %1").arg(m)); });
+  connect(workspace_, &ImportanceWorkspace::cursorMovedHere, this, [this] {
+    host_->cursorMoved(this);
+    if (!dce_->curveOverMask()) {
+      updateCurve();
+    }
+  });
+  connect(dce_, &DcePanel::phaseChanged, workspace_,
+          [this](int p) { workspace_->setPhase(static_cast<std::size_t>(p)); });
+  connect(dce_, &DcePanel::curveSourceChanged, this, &ImportancePlugin::updateCurve);
+  connect(dce_, &DcePanel::exportStlRequested, this, [this] {
+    const QString file = QFileDialog::getSaveFileName(workspace_, tr("Export tumour surface"),
+                                                      QDir::home().filePath("tumour-surface.stl"),
+                                                      tr("STL meshes (*.stl)"));
+    if (!file.isEmpty()) {
+      exportSurface(file.toStdString());
+    }
+  });
+}
+
+void ImportancePlugin::datasetChanged() {
+  ++generation_;
+  const std::shared_ptr<const Dataset> d = host_->dataset();
+  workspace_->setDataset(d, host_->cursor());
+  findings_->setFindings({}, d && d->modality == "CT" ? tr("not yet detected") : tr("(CT only)"));
+  const bool mr = d && d->modality == "MR";
+  rendering_->setModality(mr ? "MR" : "CT");
+  dce_->setDataset(d, workspace_->phase());
+  dceDock_->setVisible(mr);
+  findingsDock_->setVisible(!mr);
+  if (!d) {
+    return;
+  }
+  if (d->modality == "CT" && autoDetect_) {
+    detect();
+  }
+  if (mr) {
+    updateCurve();
+  }
+  if (d->mask) {
+    const std::uint64_t gen = generation_;
+    auto measures = std::make_shared<TumourMeasures>();
+    host_->runJob(Job{"Measuring the tumour",
+                      [d, measures](ProgressDelegate&) {
+                        *measures = measureTumour(*d->phases.front(), *d->mask);
+                      },
+                      [this, gen, measures] {
+                        if (gen == generation_) {
+                          dce_->showMeasures(*measures);
+                          emit measuresShown();
+                        }
+                      },
+                      {}});
+  }
+}
+
+void ImportancePlugin::cursorChanged(const void* source) {
+  if (source != this) {
+    workspace_->cursorChanged();
+    if (dce_ && !dce_->curveOverMask()) {
+      updateCurve();
+    }
+  }
+}
+
+bool ImportancePlugin::busy() const {
+  if (!workspace_ || !workspace_->scene()) {
+    return false;
+  }
+  const views::View3D& v = workspace_->view3d();
+  return v.busy() || v.imageDownsample() != 1 || v.imageCameraSerial() != v.cameraSerial();
+}
+
+void ImportancePlugin::detect() {
+  const std::shared_ptr<const Dataset> d = host_->dataset();
+  if (!d || d->modality != "CT") {
+    host_->showStatus(tr("Nodule detection needs a CT dataset"));
+    return;
+  }
+  const std::uint64_t gen = generation_;
+  auto result = std::make_shared<detection::DetectionResult>();
+  const std::filesystem::path model = resources_ / "detection" / "nodule-model.json";
+  findings_->setFindings({}, tr("detecting..."));
+  host_->runJob(
+      Job{"Detecting nodules",
+          [d, result, model](ProgressDelegate& progress) {
+            detection::DetectionOptions options;
+            options.model = detection::NoduleModel::readFile(model);
+            options.probability_volume = true;
+            *result = detection::detectNodules(*d->phases.front(), options, &progress);
+          },
+          [this, gen, result] {
+            if (gen != generation_) {
+              return;  // the dataset changed while detecting
+            }
+            auto regions = std::make_shared<const LabelVolume>(std::move(result->regions));
+            auto probability = std::make_shared<const FloatVolume>(std::move(result->probability));
+            workspace_->setFindings(result->findings, regions, probability);
+            findings_->setFindings(result->findings,
+                                   tr("%1 findings (p >= 0.25)").arg(result->findings.size()));
+            if (!result->findings.empty()) {
+              findings_->select({0});
+              goToFinding(0);
+            }
+            emit detectionFinished(static_cast<int>(result->findings.size()));
+          },
+          [this](const std::string& why) {
+            findings_->setFindings({}, tr("detection: %1").arg(QString::fromStdString(why)));
+          }});
+}
+
+void ImportancePlugin::goToFinding(int index) {
+  const std::vector<Finding>& all = workspace_->findings();
+  if (index < 0 || static_cast<std::size_t>(index) >= all.size()) {
+    return;
+  }
+  const Finding f = all[static_cast<std::size_t>(index)];
+  workspace_->moveCursorTo(f.center_lps);
+  host_->cursorMoved(this);
+  const std::vector<int> focus = workspace_->focusFindings();
+  if (std::find(focus.begin(), focus.end(), index) == focus.end()) {
+    findings_->select({index});  // makes it the focus, rebuilding the scene
+  }
+  if (!workspace_->scene()) {
+    return;
+  }
+  const importance::Scene scene = *workspace_->scene();
+  const std::uint64_t gen = generation_;
+  auto camera = std::make_shared<importance::Camera>();
+  host_->runJob(Job{"Finding the best view",
+                    [scene, f, camera](ProgressDelegate&) {
+                      importance::BestViewOptions o;
+                      o.size = 64;
+                      *camera = importance::bestView(scene, f.center_lps, o).camera;
+                    },
+                    [this, gen, camera, index] {
+                      if (gen == generation_) {
+                        workspace_->view3d().setCamera(*camera);
+                        emit bestViewApplied(index);
+                      }
+                    },
+                    {}});
+}
+
+void ImportancePlugin::balanceIfGlobal() {
+  const auto& scene = workspace_->scene();
+  if (!scene || scene->compositing != importance::Compositing::VPImCGlobal) {
+    return;
+  }
+  const importance::Scene s = *scene;
+  const importance::Camera camera = workspace_->view3d().camera();
+  auto scales = std::make_shared<std::vector<double>>();
+  const std::uint64_t gen = generation_;
+  host_->runJob(Job{"Balancing visibility (global VPImC)",
+                    [s, camera, scales](ProgressDelegate&) {
+                      importance::Renderer r(s);
+                      *scales = importance::balanceVisibility(r, &camera).scales;
+                    },
+                    [this, gen, s, scales] {
+                      const auto& now = workspace_->scene();
+                      if (gen != generation_ || !now ||
+                          now->compositing != importance::Compositing::VPImCGlobal ||
+                          scales->size() != s.objects.size()) {
+                        return;  // the scene changed meanwhile
+                      }
+                      importance::Scene balanced = *now;
+                      for (std::size_t o = 0; o < balanced.objects.size(); ++o) {
+                        balanced.objects[o].opacity_scale = (*scales)[o];
+                      }
+                      workspace_->showScene(std::move(balanced));
+                    },
+                    {}});
+}
+
+void ImportancePlugin::updateCurve() {
+  const std::shared_ptr<const Dataset> d = host_->dataset();
+  if (!d || !d->isDce()) {
+    return;
+  }
+  if (dce_->curveOverMask() && d->mask) {
+    dce_->showCurve(curveOverMask(*d, *d->mask), tr("Tumour mask"));
+  } else {
+    dce_->showCurve(curveAtVoxel(*d, host_->cursor()->voxel()), tr("At the cursor"));
+  }
+}
+
+void ImportancePlugin::exportSurface(const std::filesystem::path& file) {
+  const std::shared_ptr<const Dataset> d = host_->dataset();
+  if (!d || !d->mask) {
+    host_->showStatus(tr("No mask to export"));
+    return;
+  }
+  auto stats = std::make_shared<SurfaceStats>();
+  host_->runJob(Job{
+      "Exporting the tumour surface",
+      [d, file, stats](ProgressDelegate&) { *stats = exportSurfaceStl(*d->mask, 0, file); },
+      [this, file, stats] {
+        host_->showStatus(tr("Wrote %1: %2 triangles, %3 mL")
+                              .arg(QString::fromStdString(file.string()))
+                              .arg(stats->triangles)
+                              .arg(stats->enclosed_volume_mm3 / 1000.0, 0, 'f', 2));
+        emit surfaceExported(QString::fromStdString(file.string()));
+      },
+      [this, file](const std::string& why) { host_->showStatus(QString::fromStdString(why)); }});
+}
+
+}  // namespace idv::plugin

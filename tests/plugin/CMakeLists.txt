@@ -1,0 +1,34 @@
+# The workstation's plugin layer: the importance plugin's logic (unit), the host's plugin
+# discovery and job runner with deliberately bad plugins, and the plugin in the real host
+# window (gui, offscreen).
+idv_add_gtest(plugin_logic_tests LABELS unit
+  SOURCES WorkstationSceneTest.cpp TumourAnalysisTest.cpp SurfaceExportTest.cpp
+    ../support/TestSupport.cpp
+  DEPS idv_importance_plugin_ui idv_phantoms)
+
+set(IDV_BAD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/bad-plugins)
+foreach(bad wrong-iid wrong-version needs-more)
+  string(REPLACE "-" ";" parts ${bad})
+  set(src "")
+  foreach(p ${parts})
+    string(SUBSTRING ${p} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${p} 1 -1 rest)
+    string(APPEND src "${first}${rest}")
+  endforeach()
+  idv_add_plugin(idv-test-${bad} SOURCES bad/${src}Plugin.cpp DEPS idv_plugin_api
+    OUTPUT_DIR ${IDV_BAD_PLUGIN_DIR})
+endforeach()
+
+idv_add_gtest(plugin_host_tests LABELS gui
+  SOURCES PluginHostTest.cpp HostWindowTest.cpp ../support/TestSupport.cpp
+    ../support/QtTestMain.cpp
+  DEPS idv_plugin_host Qt6::Test)
+add_dependencies(plugin_host_tests idv idv-importance idv-slices idv-test-wrong-iid
+  idv-test-wrong-version idv-test-needs-more)
+target_compile_definitions(plugin_host_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGIN_DIR}"
+  IDV_BAD_PLUGIN_DIR="${IDV_BAD_PLUGIN_DIR}")
+
+idv_add_gtest(importance_plugin_tests LABELS gui
+  SOURCES ImportancePluginTest.cpp ../support/TestSupport.cpp ../support/QtTestMain.cpp
+  DEPS idv_importance_plugin_ui idv_plugin_host Qt6::Test)
