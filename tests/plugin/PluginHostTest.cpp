@@ -4,8 +4,10 @@
 // progress, end on the UI thread, cancel, and fail with the exception's text.
 #include <gtest/gtest.h>
 
+#include <QDockWidget>
 #include <QFile>
 #include <QFileInfo>
+#include <QTabWidget>
 #include <atomic>
 #include <filesystem>
 #include <thread>
@@ -13,6 +15,8 @@
 #include "QtWait.h"
 #include "TestSupport.h"
 #include "idv/core/Errors.h"
+#include "idv/plugin/DatasetSources.h"
+#include "idv/plugin/HostWindow.h"
 #include "idv/plugin/JobRunner.h"
 #include "idv/plugin/PluginRegistry.h"
 
@@ -20,6 +24,7 @@ namespace {
 
 using namespace idv;
 using namespace idv::plugin;
+using test::waitFor;
 namespace fs = std::filesystem;
 
 const PluginRecord* byFile(const std::vector<PluginRecord>& r, const std::string& name) {
@@ -44,6 +49,42 @@ TEST(PluginRegistry, BuiltPluginsLoadFromThePluginFolder) {
   EXPECT_EQ(sl->name, "slices");
   EXPECT_NE(imp->plugin, nullptr);
   EXPECT_TRUE(imp->requirements.contains("jobs"));
+}
+
+TEST(PluginRegistry, LoadedPluginsAttachToTheHostAndShareTheCursor) {
+  PluginRegistry registry;
+  HostWindow w;
+  for (const PluginRecord& r : registry.discover({IDV_PLUGIN_DIR})) {
+    ASSERT_TRUE(r.loaded) << r.reason.toStdString();
+    w.addPlugin(r.plugin);
+  }
+  w.resize(1100, 800);
+  w.show();
+  // Each plugin put up its view; the importance-driven one its docks and menu.
+  QStringList tabs;
+  for (int i = 0; i < w.viewTabs()->count(); ++i) {
+    tabs << w.viewTabs()->tabText(i);
+  }
+  EXPECT_EQ(tabs, (QStringList{"Importance-driven", "Slices"}));
+  EXPECT_NE(w.findChild<QDockWidget*>("findingsDock"), nullptr);
+  EXPECT_NE(w.findChild<QDockWidget*>("dceDock"), nullptr);
+  w.setDataset(breastDemo());
+  ASSERT_TRUE(waitFor([&] { return !w.busy(); }));
+  // The slices plugin shows the dataset and follows the cursor moved elsewhere.
+  w.viewTabs()->setCurrentIndex(1);
+  auto* viewer = w.findChild<QWidget*>("slicesViewer");
+  ASSERT_NE(viewer, nullptr);
+  const QImage before = viewer->grab().toImage();
+  int lit = 0;
+  for (int y = 0; y < before.height(); y += 4) {
+    for (int x = 0; x < before.width(); x += 4) {
+      lit += qGray(before.pixel(x, y)) > 30 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(lit, 200);
+  w.cursor()->scroll(views::SliceOrientation::Axial, 10);
+  w.cursorMoved(nullptr);
+  EXPECT_NE(viewer->grab().toImage(), before);
 }
 
 TEST(PluginRegistry, DefaultFoldersAreTheInstallFolderAndTheEnvironmentOnly) {
@@ -132,8 +173,6 @@ TEST(PluginRegistry, NonPluginLibraryAndTextFilesAreHandled) {
   EXPECT_FALSE(r[0].loaded);
   EXPECT_EQ(r[0].reason.toStdString(), "not a Qt plugin (no plugin metadata)");
 }
-
-using test::waitFor;
 
 TEST(JobRunner, ProgressThenDoneOnTheUiThreadInOrder) {
   JobRunner runner;
