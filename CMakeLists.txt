@@ -14,6 +14,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(IDV_WERROR "Treat warnings as errors in idv's own targets" OFF)
 option(IDV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(IDV_BUILD_BENCH "Build the benchmarks" ON)
+option(IDV_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -36,6 +37,10 @@ endforeach()
 
 if(IDV_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(IDV_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(IDV_BUILD_TESTS)

@@ -21,6 +21,9 @@ target_link_libraries(idv PRIVATE idv_bench_scenes idv_views_logic idv_importanc
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}"
   IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv)
+# CLI11 and nlohmann-json are header-only and heavy; every command file includes both.
+target_precompile_headers(idv PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <iostream>
+  <string> <vector>)
 
 # idv-fit-nodule-model: fits resources/detection/nodule-model.json on thorax phantoms.
 add_executable(idv-fit-nodule-model fit-nodule-model/FitNoduleModel.cpp)

@@ -12,6 +12,10 @@ function(idv_add_gtest name)
     IDV_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
     IDV_CLI="$<TARGET_FILE:idv>")
   idv_target_defaults(${name})
+  # The sanitizer preset builds only the suites it runs (unit and phantom, not slow).
+  if(("unit" IN_LIST ARG_LABELS OR "phantom" IN_LIST ARG_LABELS) AND NOT "slow" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY IDV_SANITIZER_SUITES ${name})
+  endif()
   gtest_discover_tests(${name}
     PROPERTIES LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
@@ -25,3 +29,10 @@ add_subdirectory(importance)
 add_subdirectory(detection)
 add_subdirectory(views)
 add_subdirectory(plugin)
+
+add_subdirectory(fuzz)
+
+# `unit_phantom_tests`: every unit and phantom suite (what the asan preset builds and runs).
+get_property(suites GLOBAL PROPERTY IDV_SANITIZER_SUITES)
+add_custom_target(unit_phantom_tests)
+add_dependencies(unit_phantom_tests ${suites})

@@ -333,6 +333,117 @@ void runBench(const BenchArgs& a) {
     rep.plot("detection-knobs.csv", "ms", "sensitivity_2fp", "config",
              "Detection sensitivity against time", "detection-knobs.png", false);
   }
+  // ---- peers in the same run: VTK's fixed-point ray caster (under a virtual display) and
+  // ITK's Hessian objectness, on the same inputs; then the micro-benchmarks.
+  const auto run = [&](const std::string& cmd, const std::string& log) {
+    return std::system((cmd + " > \"" + (dir / log).string() + "\" 2>&1").c_str()) == 0;
+  };
+  std::vector<std::vector<std::string>> peerRows;  // peer, case, ours_ms, peer_ms, ratio
+  const auto readCsv = [](const fs::path& f) {
+    std::vector<std::vector<std::string>> rows;
+    std::ifstream in(f);
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::string cell;
+      bool quoted = false;
+      for (const char ch : line) {
+        if (ch == '"') {
+          quoted = !quoted;
+        } else if (ch == ',' && !quoted) {
+          cells.push_back(cell);
+          cell.clear();
+        } else {
+          cell += ch;
+        }
+      }
+      cells.push_back(cell);
+      rows.push_back(cells);
+    }
+    return rows;
+  };
+  const bool xvfb = std::system("command -v xvfb-run > /dev/null 2>&1") == 0;
+  if (fs::exists(self / "idv_bench_render") && xvfb) {
+    const fs::path csv = dir / "peer-render-vs-vtk.csv";
+    if (run("xvfb-run -a -s '-screen 0 1024x768x24' \"" + (self / "idv_bench_render").string() +
+                "\" " + quick + " --csv \"" + csv.string() + "\"",
+            "peer-render-vs-vtk.log")) {
+      for (const auto& r : readCsv(csv)) {
+        if (r.size() >= 5 && r[1] == "vtkFixedPointVolumeRayCastMapper") {
+          peerRows.push_back({"VTK " + r[1], r[0], r[2], r[3], r[4]});
+        }
+      }
+    }
+  } else {
+    rep.md << "\n(VTK peer skipped: idv_bench_render not built or xvfb-run missing)\n";
+  }
+  memory.emplace_back("VTK peer (child process)", peakRssMb());
+  if (fs::exists(self / "idv_bench_detection")) {
+    // One scan in --quick (256x256x100), two otherwise (512x512x198), seeds not used to fit.
+    const int scans = a.quick ? 1 : 2;
+    std::string files;
+    bool ok = true;
+    for (int n = 1; n <= scans && ok; ++n) {
+      const std::string seed = std::to_string(200 + n);
+      const fs::path ct = dir / ("peer-thorax-" + seed);
+      ok = run("\"" + (self / "idv").string() + "\" phantom thorax --seed " + seed +
+                   (a.quick ? " --size 256x256x100 --spacing 1.36,1.36,4.0"
+                            : " --size 512x512x198 --spacing 0.68,0.68,2.0") +
+                   " --effects noise,pve --out \"" + ct.string() + "\"",
+               "peer-phantom.log");
+      for (const char* method : {"ours", "itk"}) {
+        const fs::path out = dir / ("peer-" + std::string(method) + "-" + seed + ".json");
+        ok = ok && run("\"" + (self / "idv_bench_detection").string() + "\" run --method " +
+                           method + " --ct \"" + (ct / "CT").string() + "\" --truth \"" +
+                           (ct / "truth.json").string() + "\" --out \"" + out.string() + "\"",
+                       std::string("peer-detection-") + method + ".log");
+        files += " \"" + out.string() + "\"";
+      }
+      fs::remove_all(ct, ec);
+    }
+    const fs::path csv = dir / "peer-detection-vs-itk.csv";
+    if (ok && run("\"" + (self / "idv_bench_detection").string() + "\" summarise --out \"" +
+                      csv.string() + "\"" + files,
+                  "peer-detection-summary.log")) {
+      for (const auto& r : readCsv(csv)) {
+        if (r.size() >= 10 && r[1] == "itk") {
+          peerRows.push_back(
+              {"ITK Hessian objectness", "detection, " + r[2] + " scan(s)", r[3], r[4], r[5]});
+          rep.md << "\nDetection against ITK (" << r[2] << " scan(s)): peak memory " << r[6]
+                 << " MB (ours) against " << r[7] << " MB (ITK); sensitivity at <= 2 FP/scan "
+                 << r[8] << " against " << r[9] << ".\n";
+        }
+      }
+    }
+  }
+  rep.md << "\n## Peers (same input and settings, same run)\n\n| peer | case | ours ms | peer ms | "
+            "ratio |\n|---|---|---:|---:|---:|\n";
+  {
+    std::ofstream csv(dir / "peers.csv");
+    csv << "peer,case,ours_ms,peer_ms,ratio\n";
+    for (const auto& r : peerRows) {
+      rep.md << "| " << r[0] << " | " << r[1] << " | " << r[2] << " | " << r[3] << " | " << r[4]
+             << " |\n";
+      csv << '"' << r[0] << "\",\"" << r[1] << "\"," << r[2] << ',' << r[3] << ',' << r[4] << '\n';
+    }
+  }
+  if (fs::exists(self / "idv_micro_bench")) {
+    const fs::path csv = dir / "micro.csv";
+    if (run("\"" + (self / "idv_micro_bench").string() + "\" --benchmark_format=csv" +
+                (a.quick ? " --benchmark_min_time=0.05" : "") + " --benchmark_out_format=csv" +
+                " --benchmark_out=\"" + csv.string() + "\"",
+            "micro.log")) {
+      rep.md << "\n## Micro-benchmarks (Google Benchmark, `micro.csv`)\n\n| benchmark | time | "
+                "unit |\n|---|---:|---|\n";
+      for (const auto& r : readCsv(csv)) {
+        if (r.size() >= 5 && r[0] != "name" && !r[0].empty() &&
+            r[0].find(' ') == std::string::npos) {
+          rep.md << "| " << r[0] << " | " << r[2] << " | " << r[4] << " |\n";
+        }
+      }
+    }
+  }
+
   rep.md << "\n## Peak memory (process high-water mark after each stage)\n\n| stage | MB "
             "|\n|---|---:|\n";
   for (const auto& [stage, mb] : memory) {

@@ -294,6 +294,9 @@ ScanResult scanFiles(const std::vector<fs::path>& files, const ScanOptions& opti
     }
     if (!headers[i]) {
       ++result.non_dicom_skipped;
+      if (result.non_dicom_examples.size() < 3) {
+        result.non_dicom_examples.push_back(files[i]);
+      }
       continue;
     }
     ++result.dicom_files;

@@ -495,13 +495,23 @@ LoadedSeries loadFromScan(const ScanResult& scanned, const fs::path& path, const
   const SeriesInfo* s = uid.empty() ? scanned.largestImageSeries() : scanned.findSeries(uid);
   if (s == nullptr) {
     std::string what;
+    std::string why;  // the files that are not images, each named, so the user can find them
     for (const SeriesInfo* other : scanned.allSeries()) {
       what += (what.empty() ? "" : ", ") + other->modality;
+      for (const ImageHeader& h : other->others) {
+        if (why.size() < 400) {
+          why += "; " + h.file.string() + ": " + h.modality + " object that is not an image" +
+                 (h.has_pixel_data ? " (no usable Rows/Columns)" : " (no PixelData)");
+        }
+      }
+    }
+    for (const fs::path& f : scanned.non_dicom_examples) {
+      why += "; " + f.string() + ": not a DICOM file (no DICM preamble or readable dataset)";
     }
     throw InputError(
         path.string() + (uid.empty() ? ": no image series found" : ": no series " + uid) + " (" +
         std::to_string(scanned.dicom_files) + " DICOM objects" + (what.empty() ? "" : ": " + what) +
-        ")" + (scanned.warnings.empty() ? "" : "; " + scanned.warnings.front()));
+        ")" + (scanned.warnings.empty() ? "" : "; " + scanned.warnings.front()) + why);
   }
   LoadedSeries out = loadSeries(*s, 0, options, progress);
   out.warnings.insert(out.warnings.begin(), scanned.warnings.begin(), scanned.warnings.end());

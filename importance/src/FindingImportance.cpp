@@ -1,12 +1,11 @@
 #include "idv/importance/FindingImportance.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 
 namespace idv::importance {
 
@@ -74,7 +73,7 @@ FindingObjects importanceFromFindings(const std::vector<Finding>& findings, cons
     const Index3 hi{std::min(n.x, static_cast<std::int64_t>(std::ceil(c[0] + reach / s[0])) + 1),
                     std::min(n.y, static_cast<std::int64_t>(std::ceil(c[1] + reach / s[1])) + 1),
                     std::min(n.z, static_cast<std::int64_t>(std::ceil(c[2] + reach / s[2])) + 1)};
-    tbb::parallel_for(lo.k, std::max(lo.k, hi.k), [&](std::int64_t k) {
+    parallelFor(lo.k, std::max(lo.k, hi.k), [&](std::int64_t k) {
       for (std::int64_t j = lo.j; j < hi.j; ++j) {
         for (std::int64_t ii = lo.i; ii < hi.i; ++ii) {
           std::uint16_t& l = lv.at(ii, j, k);

@@ -5,11 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "VolumeView.h"
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 #include "idv/importance/CutoutBuffer.h"
 
 namespace idv::importance {
@@ -207,7 +205,7 @@ void Renderer::prepare(RenderStats* stats) {
     return x.source.kind != ObjectSource::Kind::Everything &&
            y.source.kind == ObjectSource::Kind::Everything;
   });
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
+  parallelFor(std::int64_t{0}, n.z, [&](std::int64_t k) {
     for (std::int64_t j = 0; j < n.y; ++j) {
       for (std::int64_t i = 0; i < n.x; ++i) {
         Vec3 lps{};
@@ -263,7 +261,7 @@ void Renderer::prepare(RenderStats* stats) {
   p->brickFlags.assign(static_cast<std::size_t>(p->bx * p->by * p->bz), 0);
   p->brickVisible.assign(p->brickFlags.size(), 0);
   const std::size_t nObj = scene_.objects.size();
-  tbb::parallel_for(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
+  parallelFor(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
     std::vector<float> lo(p->views.size());
     std::vector<float> hi(p->views.size());
     std::vector<bool> present(nObj);
@@ -314,7 +312,7 @@ void Renderer::prepare(RenderStats* stats) {
   });
   // Which object owns each brick (its own voxels: a sample's nearest voxel lies in its brick).
   p->brickObject.assign(p->brickFlags.size(), 0);
-  tbb::parallel_for(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
+  parallelFor(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
     for (std::int64_t jb = 0; jb < p->by; ++jb) {
       for (std::int64_t ib = 0; ib < p->bx; ++ib) {
         int owner = -2;
@@ -414,17 +412,17 @@ template <typename Fn>
 void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn fn) {
   const int tx = (w + kTile - 1) / kTile;
   const int ty = (h + kTile - 1) / kTile;
-  tbb::task_arena arena(std::max(1, threads));
-  arena.execute([&] {
-    tbb::parallel_for(0, tx * ty, [&](int t) {
-      if (cancel != nullptr && cancel->load()) {
-        return;
-      }
-      const int x0 = (t % tx) * kTile;
-      const int y0 = (t / tx) * kTile;
-      fn(x0, y0, std::min(w, x0 + kTile), std::min(h, y0 + kTile));
-    });
-  });
+  parallelFor(
+      0, tx * ty,
+      [&](int t) {
+        if (cancel != nullptr && cancel->load()) {
+          return;
+        }
+        const int x0 = (t % tx) * kTile;
+        const int y0 = (t / tx) * kTile;
+        fn(x0, y0, std::min(w, x0 + kTile), std::min(h, y0 + kTile));
+      },
+      std::max(1, threads));
   if (cancel != nullptr && cancel->load()) {
     throw Cancelled();
   }

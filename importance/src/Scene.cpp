@@ -51,6 +51,14 @@ void Scene::validate() const {
   if (!(sample_distance_mm > 0.0) || !std::isfinite(sample_distance_mm)) {
     throw InputError("scene: sample distance must be positive");
   }
+  // Finer than 1/100 of a voxel buys nothing and, in float ray parameters, can stop a ray
+  // from advancing at all.
+  const double finest = 0.01 * std::min({g.spacing()[0], g.spacing()[1], g.spacing()[2]});
+  if (sample_distance_mm < finest) {
+    throw InputError("scene: sample distance " + std::to_string(sample_distance_mm) +
+                     " mm is below 1/100 of the smallest voxel spacing (" + std::to_string(finest) +
+                     " mm)");
+  }
   if (!(effects.cutout_slope > 0.0)) {
     throw InputError("scene: cut-out slope must be positive");
   }

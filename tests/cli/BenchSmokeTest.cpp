@@ -1,5 +1,6 @@
 // `idv bench --quick --out DIR` writes its CSV files and report.md (and the plots when idv-plot
-// is built). A smoke test: the report is produced and holds every section; no timing asserted.
+// is built), with the peers (VTK, ITK) and the micro-benchmarks of the same run. A smoke test:
+// the report is produced and holds every section; no timing asserted.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -42,6 +43,28 @@ TEST(BenchSmoke, QuickReportIsProduced) {
     ++rows;
   }
   EXPECT_GE(rows, 11);
+
+  // Peers in the same run (the bench programs are built by default): VTK's ray caster when an
+  // X server can be started, ITK's objectness always; each ratio is ours / peer and finite.
+  EXPECT_NE(md.find("## Peers (same input and settings, same run)"), std::string::npos);
+  std::ifstream peers(dir / "r" / "peers.csv");
+  std::getline(peers, line);
+  EXPECT_EQ(line, "peer,case,ours_ms,peer_ms,ratio");
+  int itk = 0;
+  int vtk = 0;
+  while (std::getline(peers, line)) {
+    const double ratio = std::stod(line.substr(line.rfind(',') + 1));
+    EXPECT_GT(ratio, 0.0) << line;
+    EXPECT_LT(ratio, 100.0) << line;
+    itk += line.find("ITK") != std::string::npos ? 1 : 0;
+    vtk += line.find("VTK") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(itk, 1);
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") == 0) {
+    EXPECT_GE(vtk, 3);
+  }
+  EXPECT_NE(md.find("## Micro-benchmarks"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "r" / "micro.csv"));
 }
 
 }  // namespace

@@ -15,3 +15,13 @@ idv_add_gtest(bench_smoke_tests LABELS slow
   SOURCES BenchSmokeTest.cpp ../support/TestSupport.cpp
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(bench_smoke_tests idv)
+if(IDV_BUILD_BENCH)
+  add_dependencies(bench_smoke_tests idv_bench_render idv_bench_detection idv_bench_vpimc
+    idv_bench_detection_knobs)
+  if(TARGET idv_micro_bench)
+    add_dependencies(bench_smoke_tests idv_micro_bench)
+  endif()
+  if(TARGET idv-plot)
+    add_dependencies(bench_smoke_tests idv-plot)
+  endif()
+endif()

@@ -81,5 +81,21 @@ TEST(SceneJson, BadScenesNameTheFileAndTheProblem) {
   }
 }
 
+TEST(SceneValidation, SampleDistanceBelowAHundredthOfAVoxelIsRefused) {
+  Scene s;
+  const Geometry g({8, 8, 8}, {0.5, 0.5, 2.0}, {0, 0, 0});
+  s.volumes.emplace_back(std::make_shared<const Volume<float>>(g, 0.0f));
+  SceneObject o;
+  o.name = "all";
+  s.objects.push_back(o);
+  s.camera = Camera::framing(g, {0, -1, 0}, {0, 0, 1}, 16, 16);
+  s.sample_distance_mm = 0.005;  // exactly 1/100 of 0.5 mm: allowed
+  EXPECT_NO_THROW(s.validate());
+  for (const double bad : {0.004, 1e-30, 0.0, -1.0}) {
+    s.sample_distance_mm = bad;
+    EXPECT_THROW(s.validate(), InputError) << bad;  // a float ray would stop advancing
+  }
+}
+
 }  // namespace
 }  // namespace idv::importance

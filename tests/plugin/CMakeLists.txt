@@ -32,3 +32,10 @@ target_compile_definitions(plugin_host_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGI
 idv_add_gtest(importance_plugin_tests LABELS gui
   SOURCES ImportancePluginTest.cpp ../support/TestSupport.cpp ../support/QtTestMain.cpp
   DEPS idv_importance_plugin_ui idv_plugin_host Qt6::Test)
+
+idv_add_gtest(security_tests LABELS unit
+  SOURCES NoNetworkTest.cpp ../support/TestSupport.cpp
+  DEPS idv_core)
+add_dependencies(security_tests idv idv-workstation idv-importance idv-slices)
+target_compile_definitions(security_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGIN_DIR}"
+  IDV_WORKSTATION="$<TARGET_FILE:idv-workstation>")

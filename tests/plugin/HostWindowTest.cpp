@@ -67,6 +67,10 @@ TEST_F(HostWindowTest, SeveralSeriesAskWhichAndTheChosenOneLoads) {
     if (std::string(want) == "DCE") {
       EXPECT_EQ(w.dataset()->phases.size(), 3u);
       EXPECT_EQ(w.dataset()->phase_times_s.size(), 3u);
+      // The phantom's tumour SEG references the first phase: it becomes the mask.
+      ASSERT_NE(w.dataset()->mask, nullptr);
+      EXPECT_EQ(w.dataset()->mask_name, "SEG");
+      EXPECT_GT(w.dataset()->mask->countVoxels(1), 0);
     } else {
       EXPECT_EQ(w.dataset()->geometry().size().z, 40);
     }

@@ -1,10 +1,12 @@
 // The 3D view offscreen: a coarse frame first, then the full one; 1,000 rapid camera changes
 // end with the final camera's full frame shown, no deadlock; dragging renders coarse frames
-// only until the button is released.
+// only until the button is released; 100 scene switches leave the memory where it was.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <QApplication>
 #include <QTest>
+#include <fstream>
 
 #include "idv/importance/SceneJson.h"
 #include "idv/phantoms/AnalyticScenes.h"
@@ -35,6 +37,36 @@ bool waitForFinal(View3D& v, int ms) {
         return !v.busy() && v.imageDownsample() == 1 && v.imageCameraSerial() == v.cameraSerial();
       },
       ms);
+}
+
+/// Resident set size of this process (kB), from /proc/self/statm.
+long residentKb() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0;
+  long resident = 0;
+  statm >> pages >> resident;
+  return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+TEST(View3D, HundredSceneSwitchesDoNotGrowMemory) {
+  View3D v;
+  v.resize(128, 128);
+  static_cast<QWidget&>(v).show();
+  importance::Scene a = nestedSpheres();
+  importance::Scene b = a;
+  b.compositing = importance::Compositing::None;
+  b.objects.front().style = importance::Style::MIP;
+  long after10 = 0;
+  for (int i = 0; i < 100; ++i) {
+    v.setScene(i % 2 == 0 ? a : b);
+    ASSERT_TRUE(waitForFinal(v, 20000)) << "switch " << i;
+    if (i == 9) {
+      after10 = residentKb();
+    }
+  }
+  const long growth = residentKb() - after10;
+  // One renderer's per-scene data here is ~0.5 MB; 90 more switches may not keep any of it.
+  EXPECT_LT(growth, 8 * 1024) << "resident memory grew by " << growth << " kB over 90 switches";
 }
 
 TEST(View3D, CoarseThenFullFrame) {

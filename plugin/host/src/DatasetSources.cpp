@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "idv/core/Errors.h"
+#include "idv/dicom/MaskReader.h"
 #include "idv/phantoms/BreastPhantom.h"
 #include "idv/phantoms/ThoraxPhantom.h"
 
@@ -55,6 +56,39 @@ std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series) {
              " " + sizeText(d->geometry()) +
              (d->phases.size() > 1 ? ", " + std::to_string(d->phases.size()) + " phases" : "");
   return d;
+}
+
+bool attachMask(Dataset& dataset, const dicom::ScanResult& scan,
+                const std::vector<std::string>& series_uids) {
+  for (const dicom::SeriesInfo* s : scan.allSeries()) {
+    for (const dicom::ImageHeader& h : s->others) {
+      const bool seg = h.modality == "SEG";
+      if (!seg && h.modality != "RTSTRUCT") {
+        continue;
+      }
+      try {
+        dicom::LoadedMask m = seg ? dicom::readSegmentation(h.file, dataset.geometry())
+                                  : dicom::readRtStruct(h.file, dataset.geometry());
+        const bool ours = std::any_of(m.referenced_series_uids.begin(),
+                                      m.referenced_series_uids.end(), [&](const std::string& uid) {
+                                        return std::find(series_uids.begin(), series_uids.end(),
+                                                         uid) != series_uids.end();
+                                      });
+        if (!ours) {
+          continue;
+        }
+        dataset.mask = std::make_shared<const LabelVolume>(std::move(m.labels));
+        dataset.mask_name = seg ? "SEG" : "RTSTRUCT";
+        for (std::string& w : m.warnings) {
+          dataset.warnings.push_back(std::move(w));
+        }
+        return true;
+      } catch (const std::exception& e) {
+        dataset.warnings.push_back(e.what());
+      }
+    }
+  }
+  return false;
 }
 
 std::shared_ptr<Dataset> thoraxDemo(std::uint64_t seed) {

@@ -227,16 +227,26 @@ void HostWindow::chooseAndLoad(const std::shared_ptr<dicom::ScanResult>& scanned
   const auto c = static_cast<std::size_t>(choice);
   const auto group = c < groups.size() ? groups[c] : std::vector<const dicom::SeriesInfo*>{};
   const dicom::SeriesInfo* one = c < groups.size() ? nullptr : series[c - groups.size()];
-  auto loaded = std::make_shared<dicom::LoadedSeries>();
+  auto dataset = std::make_shared<std::shared_ptr<Dataset>>();
   runJob(Job{"Loading series",
-             [scanned, loaded, group, one](ProgressDelegate& progress) {
-               *loaded = one != nullptr ? dicom::loadSeries(*one, 0, {}, &progress)
-                                        : dicom::loadPhaseSeries(group, {}, &progress);
+             [scanned, dataset, group, one](ProgressDelegate& progress) {
+               dicom::LoadedSeries loaded = one != nullptr
+                                                ? dicom::loadSeries(*one, 0, {}, &progress)
+                                                : dicom::loadPhaseSeries(group, {}, &progress);
                for (const std::string& w : scanned->warnings) {
-                 loaded->warnings.push_back(w);
+                 loaded.warnings.push_back(w);
                }
+               std::vector<std::string> uids;
+               if (one != nullptr) {
+                 uids.push_back(one->series_uid);
+               }
+               for (const dicom::SeriesInfo* g : group) {
+                 uids.push_back(g->series_uid);
+               }
+               *dataset = datasetFromSeries(std::move(loaded));
+               attachMask(**dataset, *scanned, uids);  // a SEG or RTSTRUCT of this series
              },
-             [this, loaded] { setDataset(datasetFromSeries(std::move(*loaded))); },
+             [this, dataset] { setDataset(*dataset); },
              {}});
 }
 

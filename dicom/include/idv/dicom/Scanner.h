@@ -61,6 +61,7 @@ struct ScanResult {
   std::size_t files_seen = 0;
   std::size_t dicom_files = 0;
   std::size_t non_dicom_skipped = 0;
+  std::vector<std::filesystem::path> non_dicom_examples;  ///< the first few skipped files
   std::size_t unreadable = 0;
   bool from_dicomdir = false;
   std::vector<std::string> warnings;  ///< unreadable files, each named

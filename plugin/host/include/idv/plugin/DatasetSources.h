@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "idv/dicom/Scanner.h"
 #include "idv/dicom/SeriesLoader.h"
 #include "idv/plugin/Dataset.h"
 
@@ -14,6 +15,13 @@ namespace idv::plugin {
 /// Takes the series' volumes. Float data (rare: values that do not fit int16) is rounded and
 /// clamped to int16 with a warning. Throws InputError for a modality other than CT or MR.
 std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series);
+
+/// The first DICOM SEG or RTSTRUCT of `scan` that references one of `series_uids` and fits the
+/// dataset's grid becomes its mask (a tumour delivered with the study); masks that reference
+/// another series are skipped, and unreadable ones leave a warning naming the file. Returns
+/// whether a mask was attached.
+bool attachMask(Dataset& dataset, const dicom::ScanResult& scan,
+                const std::vector<std::string>& series_uids);
 
 /// The demo thorax CT (256 x 256 x 80, 1.4 x 1.4 x 4 mm, noise and partial-volume blur).
 std::shared_ptr<Dataset> thoraxDemo(std::uint64_t seed = 1);

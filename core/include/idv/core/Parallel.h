@@ -1,0 +1,74 @@
+// Parallel loops over an index range, for the renderer and the importance mapping: oneTBB's
+// parallel_for (in an arena of `threads` when > 0). In ThreadSanitizer builds plain std::threads
+// take indices from an atomic counter instead, because Debian's oneTBB is not instrumented and
+// TSan would not see its synchronisation (every tile would be reported as a race). An exception
+// thrown by `fn` is rethrown to the caller in both.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#if defined(__SANITIZE_THREAD__)
+#define IDV_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define IDV_TSAN 1
+#endif
+#endif
+
+#ifndef IDV_TSAN
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
+namespace idv {
+
+template <typename Index, typename Fn>
+void parallelFor(Index begin, Index end, Fn fn, int threads = 0) {
+  if (end <= begin) {
+    return;
+  }
+#ifndef IDV_TSAN
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] { tbb::parallel_for(begin, end, fn); });
+  } else {
+    tbb::parallel_for(begin, end, fn);
+  }
+#else
+  const int n =
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<Index> next{begin};
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  auto work = [&] {
+    for (Index i = next++; i < end; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(errorMutex);
+        if (!error) {
+          error = std::current_exception();
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) {
+    pool.emplace_back(work);
+  }
+  work();
+  for (std::thread& t : pool) {
+    t.join();
+  }
+  if (error) {
+    std::rethrow_exception(error);
+  }
+#endif
+}
+
+}  // namespace idv

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# ThreadSanitizer run of the concurrent code: the renderer's tiles (importance_tests; the
+# renderer's parallel loops use std::threads in TSan builds, see core/Parallel.h), the 3D view's
+# render thread with its cancel and pick requests (view3d_tests) and the host's job runner
+# (plugin_host_tests). Qt and oneTBB are not instrumented; scripts/tsan.supp names what is
+# suppressed in them and why. Exits non-zero on any report.
+#   bash scripts/tsan.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake --preset tsan > /dev/null
+cmake --build --preset tsan
+export TSAN_OPTIONS="suppressions=$PWD/scripts/tsan.supp halt_on_error=0 exitcode=66 second_deadlock_stack=1"
+export QT_QPA_PLATFORM=offscreen
+status=0
+for t in importance_tests view3d_tests plugin_host_tests; do
+  echo "== $t"
+  if ! "build/tsan/bin/$t" --gtest_brief=1 2> "build/tsan/$t.tsan.log"; then
+    status=1
+  fi
+  reports=$(grep -c "WARNING: ThreadSanitizer" "build/tsan/$t.tsan.log" || true)
+  echo "   ThreadSanitizer reports: $reports"
+  [ "$reports" = "0" ] || { status=1; grep -A12 "WARNING: ThreadSanitizer" "build/tsan/$t.tsan.log" | head -60; }
+done
+exit $status
