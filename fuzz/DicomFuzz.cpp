@@ -3,11 +3,11 @@
 // series found loaded (memory limit 256 MB). Expected outcomes: a loaded series, or
 // idv::InputError / GeometryError naming the file; anything else (a crash, an ASan or UBSan
 // report, another exception, a hang) is a bug.
+#include <unistd.h>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "idv/core/Errors.h"
 #include "idv/dicom/Scanner.h"
@@ -17,8 +17,8 @@ namespace {
 
 std::filesystem::path workDir() {
   static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() /
-             ("idv-fuzz-dicom-" + std::to_string(::getpid()));
+    auto d =
+        std::filesystem::temp_directory_path() / ("idv-fuzz-dicom-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();

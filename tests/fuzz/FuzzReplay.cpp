@@ -26,9 +26,9 @@ TEST(FuzzReplay, EveryKeptInputRunsCleanly) {
     const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
                                   std::istreambuf_iterator<char>());
     SCOPED_TRACE(e.path().filename().string());
-    EXPECT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()),
-                                     bytes.size()),
-              0);
+    EXPECT_EQ(
+        LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()),
+        0);
     ++inputs;
   }
   EXPECT_GT(inputs, 0) << "no kept inputs in " << dir;
