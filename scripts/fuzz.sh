@@ -30,14 +30,14 @@ else
 fi
 phantom="$run/phantom"
 rm -rf "$phantom"
-./build/release/bin/idv phantom thorax --out "$phantom" --size 64x64x4 --spacing 5,5,10 > /dev/null
+./build/release/bin/idv phantom thorax --out "$phantom" --size 96x96x12 --spacing 3.75,3.75,13 > /dev/null
 while IFS= read -r f; do add_dicom 00 "$f"; done < <(find "$phantom" -type f ! -name '*.json' | sort | head -6)
 # A DICOMDIR naming two of them (the harness writes it alone: its files are then missing).
 dd="$run/dicomdir"
 rm -rf "$dd" && mkdir -p "$dd"
 i=0
 while IFS= read -r f; do i=$((i + 1)); cp "$f" "$dd/IM$i"; done < <(find "$phantom" -type f ! -name '*.json' | sort | head -2)
-(cd "$dd" && dcmmkdir -q +I IM1 IM2) && add_dicom 01 "$dd/DICOMDIR
+(cd "$dd" && dcmmkdir -q +I IM1 IM2) && add_dicom 01 "$dd/DICOMDIR"
 cp tests/fuzz-regressions/dicom/* "$seeds_dicom/" 2>/dev/null || true
 rm -f "$seeds_dicom/README.md"
 cp resources/scenes/*.json "$seeds_scene/"
@@ -58,6 +58,6 @@ for t in dicom scene; do
 done
 if [ $status -ne 0 ]; then
   echo "fuzz.sh: a fuzzer found a problem; see $run/*.log and $findings/" >&2
-  tail -40 "$run/dicom.log" "$run/scene.log" >&2
+  tail -n 40 "$run/dicom.log" "$run/scene.log" >&2
 fi
 exit $status

@@ -642,9 +642,10 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
           gm > 1e-6 ? std::max(0.0, dot(gl, viewDir)) / gm : 0.0;  // one-sided, N = -grad f
       const float shade = static_cast<float>(0.3 + 0.7 * nl);
       const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
-      s.r = s.r * shade + spec;
-      s.g = s.g * shade + spec;
-      s.b = s.b * shade + spec;
+      // Premultiplied colour stays <= alpha, so the composited pixel stays within [0, 1].
+      s.r = std::min(s.r * shade + spec, s.a);
+      s.g = std::min(s.g * shade + spec, s.a);
+      s.b = std::min(s.b * shade + spec, s.a);
     }
     if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
       if (S < 1.0f) {
@@ -688,7 +689,8 @@ void Renderer::setOpacityScales(const std::vector<double>& scales) {
     const SceneObject& obj = scene_.objects[o];
     const VolumeView& v = prepared_->views[static_cast<std::size_t>(obj.volume)];
     prepared_->tables[o] =
-        TfTable(scaledOpacity(obj.tf, obj.opacity_scale), v.lo, v.hi, prepared_->step);
+        TfTable(scaledOpacity(obj.tf, obj.opacity_scale), static_cast<double>(v.lo),
+                static_cast<double>(v.hi), prepared_->step);
   }
 }
 
@@ -720,7 +722,9 @@ std::optional<PickResult> Renderer::pick(const Camera& camera, double x, double 
       continue;
     }
     bestImportance = P.importance[static_cast<std::size_t>(o)];
-    best = PickResult{g.indexToLps(Vec3{ix, iy, iz}), o, static_cast<double>(t)};
+    best = PickResult{g.indexToLps(Vec3{static_cast<double>(ix), static_cast<double>(iy),
+                                        static_cast<double>(iz)}),
+                      o, static_cast<double>(t)};
   }
   return best;
 }
@@ -1153,16 +1157,17 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           const SceneObject& so = scene_.objects[static_cast<std::size_t>(segObj)];
           Rgba out = seg;
           auto fromValue = [&](float v, float alpha) {
-            const TfPoint tp = so.tf.evaluate(v);
+            const TfPoint tp = so.tf.evaluate(static_cast<double>(v));
             const float a = std::clamp(alpha, 0.0f, 1.0f) * segS;
             return Rgba{static_cast<float>(tp.r) * a, static_cast<float>(tp.g) * a,
                         static_cast<float>(tp.b) * a, a};
           };
           if (segStyle == Style::MIP && segN > 0) {
-            out = fromValue(segMax, static_cast<float>(so.tf.evaluate(segMax).opacity));
+            out = fromValue(
+                segMax, static_cast<float>(so.tf.evaluate(static_cast<double>(segMax)).opacity));
           } else if (segStyle == Style::LocalMIP && segN > 0) {
             const float v = segLocal > -kInf ? segLocal : segMax;
-            out = fromValue(v, static_cast<float>(so.tf.evaluate(v).opacity));
+            out = fromValue(v, static_cast<float>(so.tf.evaluate(static_cast<double>(v)).opacity));
           } else if (segStyle == Style::Summation && segN > 0) {
             out = fromValue(segSumV / static_cast<float>(segN), 1.0f - std::exp(-segSumTau));
           }
@@ -1287,7 +1292,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
                 cut.distance_px[pix] > 0.0f && std::isfinite(cutDepth) && t >= cutDepth &&
                 static_cast<double>(t) <
                     static_cast<double>(cutDepth) + scene_.effects.wall_layer_mm) {
-              const Vec3 u = cut.dir_x[pix] * right + (-cut.dir_y[pix]) * up;
+              const Vec3 u = static_cast<double>(cut.dir_x[pix]) * right +
+                             static_cast<double>(-cut.dir_y[pix]) * up;
               const Vec3 wall = normalized((1.0 / scene_.effects.cutout_slope) * u + viewDir);
               const double w = static_cast<double>(t - cutDepth) / scene_.effects.wall_layer_mm;
               normal = normalized((1.0 - w) * wall + w * normal);
@@ -1313,9 +1319,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             } else {
               const float shade = static_cast<float>(0.3 + 0.7 * nl);
               const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
-              s.r = s.r * shade + spec;
-              s.g = s.g * shade + spec;
-              s.b = s.b * shade + spec;
+              s.r = std::min(s.r * shade + spec, s.a);  // premultiplied colour <= alpha
+              s.g = std::min(s.g * shade + spec, s.a);
+              s.b = std::min(s.b * shade + spec, s.a);
             }
           }
           if (S < 1.0f) {
