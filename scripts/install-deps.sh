@@ -7,6 +7,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   cmake ninja-build ccache g++ clang clang-format clang-tidy pkg-config
+  # libFuzzer and the sanitizer runtimes for clang (scripts/fuzz.sh)
+  libclang-rt-14-dev
   # Qt 6 (Charts' CMake config needs the OpenGL and xkbcommon dev packages)
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev libxkbcommon-dev libgl-dev
   # VTK rendering (benchmarks against vtkFixedPointVolumeRayCastMapper; Mesa under xvfb)
