@@ -42,6 +42,7 @@ cp tests/fuzz-regressions/dicom/* "$seeds_dicom/" 2>/dev/null || true
 rm -f "$seeds_dicom/README.md"
 cp resources/scenes/*.json "$seeds_scene/"
 cp tests/fuzz-regressions/scene/* "$seeds_scene/" 2>/dev/null || true
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp"
 common=(-max_total_time="$seconds" -timeout=20 -rss_limit_mb=3072 -print_final_stats=1)
 ./build/fuzz/bin/idv_fuzz_dicom "${common[@]}" -max_len=65536 -artifact_prefix="$findings/dicom-" \
   "$run/corpus-dicom" "$seeds_dicom" > "$run/dicom.log" 2>&1 &

@@ -1,5 +1,7 @@
 #include "idv/dicom/ImageHeader.h"
 
+#include "DcmtkGuard.h"
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -165,7 +167,16 @@ double parseDicomTime(const std::string& tmIn) {
   }
 }
 
+namespace {
+std::optional<ImageHeader> readImageHeaderUnguarded(const fs::path& file);
+}  // namespace
+
 std::optional<ImageHeader> readImageHeader(const fs::path& file) {
+  return detail::guardDcmtk(file, [&] { return readImageHeaderUnguarded(file); });
+}
+
+namespace {
+std::optional<ImageHeader> readImageHeaderUnguarded(const fs::path& file) {
   detail::requireDictionary();
   if (!looksLikeDicomFile(file)) {
     return std::nullopt;
@@ -319,5 +330,6 @@ std::optional<ImageHeader> readImageHeader(const fs::path& file) {
   }
   return h;
 }
+}  // namespace
 
 }  // namespace idv::dicom

@@ -1,5 +1,7 @@
 #include "idv/dicom/MaskReader.h"
 
+#include "DcmtkGuard.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -86,8 +88,8 @@ std::array<std::uint8_t, 3> labToRgb(DcmItem& item) {
 
 }  // namespace
 
-LoadedMask readSegmentation(const fs::path& file, const Geometry& grid,
-                            const std::string& expected) {
+static LoadedMask readSegmentationUnguarded(const fs::path& file, const Geometry& grid,
+                                            const std::string& expected) {
   detail::requireDictionary();
   detail::registerCodecs();
   DcmFileFormat ff;
@@ -243,7 +245,8 @@ LoadedMask readSegmentation(const fs::path& file, const Geometry& grid,
   return out;
 }
 
-LoadedMask readRtStruct(const fs::path& file, const Geometry& grid, const std::string& expected) {
+static LoadedMask readRtStructUnguarded(const fs::path& file, const Geometry& grid,
+                                        const std::string& expected) {
   detail::requireDictionary();
   DcmFileFormat ff;
   const OFCondition c = ff.loadFile(file.c_str());
@@ -361,6 +364,18 @@ LoadedMask readRtStruct(const fs::path& file, const Geometry& grid, const std::s
     }
   }
   return out;
+}
+
+LoadedMask readSegmentation(const fs::path& file, const Geometry& grid,
+                            const std::string& expected_series_uid) {
+  return detail::guardDcmtk(
+      file, [&] { return readSegmentationUnguarded(file, grid, expected_series_uid); });
+}
+
+LoadedMask readRtStruct(const fs::path& file, const Geometry& grid,
+                        const std::string& expected_series_uid) {
+  return detail::guardDcmtk(file,
+                            [&] { return readRtStructUnguarded(file, grid, expected_series_uid); });
 }
 
 }  // namespace idv::dicom

@@ -1,5 +1,7 @@
 #include "idv/dicom/Scanner.h"
 
+#include "DcmtkGuard.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -36,8 +38,8 @@ std::string layoutKey(const ImageHeader& h) {
   return buf;
 }
 
-std::vector<fs::path> filesFromDicomdir(const fs::path& dicomdir,
-                                        std::vector<std::string>& warnings) {
+std::vector<fs::path> filesFromDicomdirUnguarded(const fs::path& dicomdir,
+                                                 std::vector<std::string>& warnings) {
   DcmDicomDir dir(dicomdir.c_str());
   if (dir.error().bad()) {
     throw InputError(dicomdir.string() + ": not a readable DICOMDIR: " + dir.error().text());
@@ -96,6 +98,12 @@ std::vector<fs::path> filesFromDicomdir(const fs::path& dicomdir,
     }
   }
   return files;
+}
+
+std::vector<fs::path> filesFromDicomdir(const fs::path& dicomdir,
+                                        std::vector<std::string>& warnings) {
+  return detail::guardDcmtk(dicomdir,
+                            [&] { return filesFromDicomdirUnguarded(dicomdir, warnings); });
 }
 
 void groupStacks(SeriesInfo& s) {

@@ -1,5 +1,7 @@
 #include "idv/dicom/SeriesLoader.h"
 
+#include "DcmtkGuard.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -293,7 +295,8 @@ class StackLoader {
 
   detail::DecodedFrames decodeOrFail(std::size_t image, float padding) {
     try {
-      return detail::decodeFrames(*images_[image], padding);
+      return detail::guardDcmtk(images_[image]->file,
+                                [&] { return detail::decodeFrames(*images_[image], padding); });
     } catch (const InputError& e) {
       // Unsupported transfer syntaxes fail the whole series (every slice shares them).
       const std::string msg = e.what();

@@ -170,8 +170,19 @@ TransferFunction transferFunctionFromJson(const json& j, const fs::path& resourc
     if (!p.is_array() || p.size() != 5) {
       throw InputError(where + ": each transfer-function point is [value, r, g, b, opacity]");
     }
-    points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>(),
-                      p[3].get<double>(), p[4].get<double>()});
+    const TfPoint point{p[0].get<double>(), p[1].get<double>(), p[2].get<double>(),
+                        p[3].get<double>(), p[4].get<double>()};
+    for (const double c : {point.r, point.g, point.b, point.opacity}) {
+      if (!(c >= 0.0 && c <= 1.0)) {  // also false for NaN
+        throw InputError(where + ": transfer-function point " + std::to_string(points.size() + 1) +
+                         ": colour and opacity must lie in [0, 1]");
+      }
+    }
+    if (!std::isfinite(point.value)) {
+      throw InputError(where + ": transfer-function point " + std::to_string(points.size() + 1) +
+                       ": the value must be finite");
+    }
+    points.push_back(point);
   }
   try {
     return TransferFunction(points, number(j, "reference_mm", 1.0, where));

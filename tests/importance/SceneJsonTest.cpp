@@ -59,6 +59,9 @@ TEST(SceneJson, BadScenesNameTheFileAndTheProblem) {
        "importance -2.000000 is negative"},
       {scene(R"({"name": "x", "source": {"everything": true}, "importance": "high", )" + tf + "}"),
        "importance must be a number"},
+      {scene(
+           R"({"name": "x", "source": {"everything": true}, "tf": {"points": [[0, 2, 0, 0, 1]]}})"),
+       "colour and opacity must lie in [0, 1]"},
       {scene(R"({"name": "x", "source": {"everything": true}, "tf": {"preset": "nope"}})"),
        "unknown transfer-function preset 'nope'"},
       {scene(R"({"name": "x", "source": {"everything": true}, "tf": {"preset": "../etc"}})"),
