@@ -48,7 +48,9 @@ class TfTable {
 
   [[nodiscard]] const Rgba& at(float value) const {
     float x = (value - lo_) * scale_;
-    x = std::clamp(x, 0.0f, static_cast<float>(entries_.size() - 1));
+    // NaN (a NaN voxel) maps to the first entry: `x > 0` is false for it, unlike std::clamp,
+    // which would pass NaN through to the index conversion.
+    x = x > 0.0f ? std::min(x, static_cast<float>(entries_.size() - 1)) : 0.0f;
     return entries_[static_cast<std::size_t>(
         x + 0.5f)];  // NOLINT(bugprone-incorrect-roundings): x >= 0
   }
