@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "DicomFixtures.h"
 #include "ItkReference.h"
+#include "TestSupport.h"
 #include "idv/core/Errors.h"
 #include "idv/dicom/MaskReader.h"
 #include "idv/dicom/Scanner.h"
@@ -35,6 +37,37 @@ std::string loadError(const fs::path& p) {
     return e.what();
   }
   return "";
+}
+
+TEST_F(SharedData, InconsistentPerFrameGroupsOfAnEnhancedMrAreRefusedNamingTheFile) {
+  test::TempDir dir("perframe");
+  const fs::path src = root() / "dcm_qa_enh" / "In" / "Siemens" / "XA10" / "6_1.dcm";
+  ASSERT_TRUE(fs::exists(src));
+  // One per-frame item fewer than NumberOfFrames.
+  const fs::path shorter = dir / "short.dcm";
+  fs::copy_file(src, shorter);
+  test::editFile(shorter, [](DcmDataset& d) {
+    DcmSequenceOfItems* seq = nullptr;
+    ASSERT_TRUE(d.findAndGetSequence(DCM_PerFrameFunctionalGroupsSequence, seq).good());
+    delete seq->remove(seq->card() - 1);
+  });
+  std::string err = loadError(shorter);
+  EXPECT_NE(err.find("short.dcm: PerFrameFunctionalGroupsSequence has 5 items for 6 frames"),
+            std::string::npos)
+      << err;
+  // One frame whose position is not a number: the frames can no longer be placed.
+  const fs::path nanPos = dir / "nanpos.dcm";
+  fs::copy_file(src, nanPos);
+  test::editFile(nanPos, [](DcmDataset& d) {
+    DcmItem* frame = nullptr;
+    ASSERT_TRUE(d.findAndGetSequenceItem(DCM_PerFrameFunctionalGroupsSequence, frame, 2).good());
+    DcmItem* plane = nullptr;
+    ASSERT_TRUE(frame->findOrCreateSequenceItem(DCM_PlanePositionSequence, plane, 0).good());
+    plane->putAndInsertString(DCM_ImagePositionPatient, "nan\\0\\0");
+  });
+  err = loadError(nanPos);
+  EXPECT_NE(err.find("nanpos.dcm"), std::string::npos) << err;
+  EXPECT_FALSE(err.empty()) << "a frame without a usable position was accepted";
 }
 
 TEST_F(SharedData, LidcChestCtLoadsWithTheManifestGeometryAndPaddingHandled) {
