@@ -6,6 +6,10 @@ idv_add_gtest(cli_default_phantom_tests LABELS "phantom;slow"
   SOURCES DefaultPhantomTest.cpp ../support/TestSupport.cpp
   DEPS idv_dicom idv_importance)
 add_dependencies(cli_default_phantom_tests idv)
+idv_add_gtest(seg_export_tests LABELS phantom
+  SOURCES SegExportTest.cpp ../support/TestSupport.cpp
+  DEPS idv_core)
+add_dependencies(seg_export_tests idv)
 idv_add_gtest(render_cli_tests LABELS phantom
   SOURCES RenderCliTest.cpp ../support/TestSupport.cpp
   DEPS idv_importance nlohmann_json::nlohmann_json)
