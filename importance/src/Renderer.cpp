@@ -170,9 +170,19 @@ void Renderer::prepare(RenderStats* stats) {
           } else {
             v.f32 = vol->data();
           }
-          const auto [lo, hi] = std::minmax_element(vol->voxels().begin(), vol->voxels().end());
-          v.lo = static_cast<float>(*lo);
-          v.hi = static_cast<float>(*hi);
+          // The value range of the finite voxels (NaN and infinities would make the transfer-
+          // function table's range undefined); non-finite samples map to the table's ends.
+          float lo = std::numeric_limits<float>::max();
+          float hi = std::numeric_limits<float>::lowest();
+          for (const T x : vol->voxels()) {
+            const auto f = static_cast<float>(x);
+            if (std::isfinite(f)) {
+              lo = std::min(lo, f);
+              hi = std::max(hi, f);
+            }
+          }
+          v.lo = lo <= hi ? lo : 0.0f;
+          v.hi = lo <= hi ? hi : 0.0f;
         },
         ref);
     v.nx = n.x;

@@ -32,7 +32,7 @@ TfPoint TransferFunction::evaluate(double value) const {
   if (points_.empty()) {
     return {value, 0, 0, 0, 0};
   }
-  if (value <= points_.front().value) {
+  if (!(value > points_.front().value)) {  // also NaN: the first point, never past the end
     return points_.front();
   }
   if (value >= points_.back().value) {
