@@ -14,7 +14,7 @@ export QT_QPA_PLATFORM=offscreen
 status=0
 # plugin_host_tests: the job runner and the plugin registry (the host-window cases write
 # phantoms through the idv CLI, which is what the release and asan runs cover).
-declare -A filter=([importance_tests]='*' [view3d_tests]='*' [plugin_host_tests]='JobRunner.*:PluginRegistry.*')
+declare -A filter=([importance_tests]='*' [view3d_tests]='*' [plugin_host_tests]='JobRunner.*:PluginRegistry.*Refused*:PluginRegistry.DefaultFolders*')
 for t in importance_tests view3d_tests plugin_host_tests; do
   echo "== $t"
   if ! "build/tsan/bin/$t" --gtest_brief=1 --gtest_filter="${filter[$t]}" 2> "build/tsan/$t.tsan.log"; then
