@@ -11,12 +11,15 @@
 #include <itkMultiScaleHessianBasedMeasureImageFilter.h>
 #include <sys/resource.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "BenchSupport.h"
 #include "idv/core/ItkView.h"
@@ -44,6 +47,49 @@ double currentRssMb() {
   statm >> pages >> resident;
   return static_cast<double>(resident) * 4096.0 / (1024.0 * 1024.0);
 }
+
+/// Samples the resident set every 5 ms on its own thread, so each detection stage's peak
+/// resident memory can be read off its time window.
+class RssSampler {
+ public:
+  RssSampler() : t0_(std::chrono::steady_clock::now()), thread_([this] { loop(); }) {}
+  RssSampler(const RssSampler&) = delete;
+  RssSampler& operator=(const RssSampler&) = delete;
+  ~RssSampler() { stop(); }
+  void stop() {
+    if (thread_.joinable()) {
+      stop_ = true;
+      thread_.join();
+    }
+  }
+  /// Largest resident size (MB) sampled in [from_ms, to_ms] after construction.
+  [[nodiscard]] double peakIn(double from_ms, double to_ms) const {
+    double peak = 0.0;
+    double before = 0.0;  // a stage shorter than the sampling period: the last sample before
+    for (const auto& [t, mb] : samples_) {
+      if (t >= from_ms && t <= to_ms + 5.0) {
+        peak = std::max(peak, mb);
+      } else if (t < from_ms) {
+        before = mb;
+      }
+    }
+    return peak > 0.0 ? peak : before;
+  }
+
+ private:
+  void loop() {
+    while (!stop_) {
+      const double t =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
+      samples_.emplace_back(t, currentRssMb());
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  std::chrono::steady_clock::time_point t0_;
+  std::atomic<bool> stop_{false};
+  std::vector<std::pair<double, double>> samples_;
+  std::thread thread_;
+};
 
 std::vector<ScoredCandidate> runItk(const CtVolume& ct, const LungMask& lungs, double& ms) {
   using FloatImage = itk::Image<float, 3>;
@@ -118,13 +164,18 @@ int run(const std::string& method, const std::string& ctDir, const std::string& 
         NoduleModel::readFile(std::string(IDV_RESOURCES_DIR) + "/detection/nodule-model.json");
     o.probability_volume = true;
     const auto t0 = std::chrono::steady_clock::now();
+    RssSampler rss;
     const DetectionResult r = detectNodules(ct, o);
     ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    rss.stop();
     for (const auto& c : r.candidates) {
       candidates.push_back({c.center_lps, c.probability, c.diameter_mm});
     }
+    double start = 0.0;
     for (const auto& st : r.stages) {
-      j["stages"].push_back({{"name", st.name}, {"ms", st.ms}});
+      j["stages"].push_back(
+          {{"name", st.name}, {"ms", st.ms}, {"peak_rss_mb", rss.peakIn(start, start + st.ms)}});
+      start += st.ms;
     }
   } else if (method == "itk") {
     // The same lung mask restricts ITK's candidates (not timed: ITK has no lung mask).
@@ -189,6 +240,36 @@ int summarise(const std::string& outFile, const std::vector<std::string>& files)
     return 2;
   }
   const Method& ours = methods["ours"];
+  {
+    // Per stage of our detection: median time and the largest peak resident set over the scans.
+    std::map<std::string, std::pair<std::vector<double>, double>> stages;
+    std::vector<std::string> order;
+    for (const auto& f : files) {
+      std::ifstream in(f);
+      const auto j = nlohmann::json::parse(in);
+      if (j["method"] != "ours" || !j.contains("stages")) {
+        continue;
+      }
+      for (const auto& st : j["stages"]) {
+        const std::string name = st["name"].get<std::string>();
+        if (stages.count(name) == 0) {
+          order.push_back(name);
+        }
+        auto& [ms, peak] = stages[name];
+        ms.push_back(st["ms"].get<double>());
+        peak = std::max(peak, st.value("peak_rss_mb", 0.0));
+      }
+    }
+    std::string stagesFile = outFile;
+    const auto dot = stagesFile.rfind(".csv");
+    stagesFile =
+        (dot == std::string::npos ? stagesFile : stagesFile.substr(0, dot)) + "-stages.csv";
+    std::ofstream sc(stagesFile);
+    sc << "stage,ms,peak_rss_mb\n";
+    for (const std::string& name : order) {
+      sc << name << ',' << bench::median(stages[name].first) << ',' << stages[name].second << '\n';
+    }
+  }
   const FrocPoint po = operatingPoint(frocCurve(ours.scans, solid), 2.0);
   std::printf("ours: median %.1f s, peak %.0f MB, sensitivity %.3f (%d/%d) at <= 2 FP/scan\n",
               bench::median(ours.ms) / 1000.0, ours.peak, po.sensitivity, po.hits, po.targets);

@@ -26,7 +26,7 @@ add_dicom() {  # flag file
 if [ -d ../shared/data/pydicom-data ]; then
   while IFS= read -r f; do add_dicom 00 "$f"; done < <(find ../shared/data -name '*.dcm' -size -40k | sort | head -40)
 else
-  echo "fuzz.sh: ../shared/data is absent: seeding from the phantom and fuzz/corpus only"
+  echo "fuzz.sh: ../shared/data is absent: seeding from a phantom and the kept inputs only"
 fi
 phantom="$run/phantom"
 rm -rf "$phantom"

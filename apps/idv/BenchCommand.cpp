@@ -405,6 +405,17 @@ void runBench(const BenchArgs& a) {
     if (ok && run("\"" + (self / "idv_bench_detection").string() + "\" summarise --out \"" +
                       csv.string() + "\"" + files,
                   "peer-detection-summary.log")) {
+      const auto stages = readCsv(dir / "peer-detection-vs-itk-stages.csv");
+      if (stages.size() > 1) {
+        rep.md << "\n## Detection stages (ours): time and peak resident memory\n\n| stage | ms | "
+                  "peak MB |\n|---|---:|---:|\n";
+        for (std::size_t i = 1; i < stages.size(); ++i) {
+          if (stages[i].size() >= 3) {
+            rep.md << "| " << stages[i][0] << " | " << stages[i][1] << " | " << stages[i][2]
+                   << " |\n";
+          }
+        }
+      }
       for (const auto& r : readCsv(csv)) {
         if (r.size() >= 10 && r[1] == "itk") {
           peerRows.push_back(

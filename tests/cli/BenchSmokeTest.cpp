@@ -64,6 +64,10 @@ TEST(BenchSmoke, QuickReportIsProduced) {
     EXPECT_GE(vtk, 3);
   }
   EXPECT_NE(md.find("## Micro-benchmarks"), std::string::npos);
+  // Per-stage memory of our detection (time and peak resident set of each stage).
+  EXPECT_NE(md.find("## Detection stages (ours): time and peak resident memory"),
+            std::string::npos);
+  EXPECT_NE(md.find("| lung_mask |"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "r" / "micro.csv"));
 }
 
