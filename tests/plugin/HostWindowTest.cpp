@@ -133,7 +133,12 @@ TEST_F(HostWindowTest, ScreenshotsAreWholeOrAbsentAndThePluginReportSaysWhy) {
   test::TempDir out("host-shot");
   EXPECT_TRUE(w.saveScreenshot(QString::fromStdString((out / "w.png").string()), true));
   EXPECT_TRUE(std::filesystem::exists(out / "w.png"));
-  EXPECT_FALSE(std::filesystem::exists(out / "w.png.part"));
+  int files = 0;  // the screenshot and no temporary beside it
+  for (const auto& e : std::filesystem::directory_iterator(out.path())) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
   const auto bad = out / "missing" / "w.png";
   EXPECT_FALSE(w.saveScreenshot(QString::fromStdString(bad.string()), true));
   EXPECT_FALSE(std::filesystem::exists(bad));

@@ -32,11 +32,7 @@ importance::Scene nestedSpheres() {
 }
 
 bool waitForFinal(View3D& v, int ms) {
-  return QTest::qWaitFor(
-      [&] {
-        return !v.busy() && v.imageDownsample() == 1 && v.imageCameraSerial() == v.cameraSerial();
-      },
-      ms);
+  return QTest::qWaitFor([&] { return v.showsFinalFrame(); }, ms);
 }
 
 /// Resident set size of this process (kB), from /proc/self/statm.

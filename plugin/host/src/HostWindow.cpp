@@ -17,6 +17,7 @@
 #include <cstdio>
 
 #include "idv/core/Errors.h"
+#include "idv/core/StagedPath.h"
 #include "idv/dicom/Scanner.h"
 #include "idv/plugin/DatasetSources.h"
 
@@ -277,14 +278,13 @@ bool HostWindow::saveScreenshot(const QString& file, bool wholeWindow) {
     target = this;
   }
   // Written beside the target and renamed, so a failed write leaves nothing behind.
-  const QString temp = file + ".part";
-  if (!target->grab().save(temp, "PNG")) {
-    QFile::remove(temp);
-    return false;
-  }
-  QFile::remove(file);
-  if (!QFile::rename(temp, file)) {
-    QFile::remove(temp);
+  try {
+    StagedPath staged(file.toStdString());
+    if (!target->grab().save(QString::fromStdString(staged.temp().string()), "PNG")) {
+      return false;
+    }
+    staged.commit();
+  } catch (const std::exception&) {
     return false;
   }
   showStatus(tr("Wrote %1").arg(file));

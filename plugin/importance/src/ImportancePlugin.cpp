@@ -144,8 +144,7 @@ bool ImportancePlugin::busy() const {
   if (!workspace_ || !workspace_->scene()) {
     return false;
   }
-  const views::View3D& v = workspace_->view3d();
-  return v.busy() || v.imageDownsample() != 1 || v.imageCameraSerial() != v.cameraSerial();
+  return !workspace_->view3d().showsFinalFrame();
 }
 
 void ImportancePlugin::detect() {

@@ -43,6 +43,10 @@ class View3D : public QWidget {
   [[nodiscard]] int framesCancelled() const { return cancelled_.load(); }
   /// True while a frame or a pick is pending or running.
   [[nodiscard]] bool busy() const;
+  /// True when nothing is pending and the full-quality frame of the current camera is shown.
+  [[nodiscard]] bool showsFinalFrame() const {
+    return !busy() && imageDownsample_ == 1 && imageSerial_ == cameraSerial();
+  }
   /// Picks at a widget position (answer: picked(), after the running frame).
   void requestPick(const QPointF& widgetPos);
   /// The linked cursor (LPS mm) drawn as a cross where it projects; hidden when unset.
