@@ -163,6 +163,8 @@ struct Row {
 
 int main(int argc, char** argv) {
   bool quick = false;
+  bool plainOnly = false;
+  int framesArg = 0;
   std::string csv = "render-vs-vtk.csv";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -170,8 +172,12 @@ int main(int argc, char** argv) {
       quick = true;
     if (a == "--csv" && i + 1 < argc)
       csv = argv[++i];
+    if (a == "--plain-only")
+      plainOnly = true;  // just the plain-DVR comparisons with VTK (quick iteration)
+    if (a == "--frames" && i + 1 < argc)
+      framesArg = std::stoi(argv[++i]);
   }
-  const int frames = quick ? 3 : 7;
+  const int frames = framesArg > 0 ? framesArg : (quick ? 3 : 7);
   const fs::path resources = IDV_RESOURCES_DIR;
   std::vector<Row> rows;
 
@@ -234,6 +240,21 @@ int main(int argc, char** argv) {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count());
       }
+      {
+        RenderStats st;
+        (void)ours.render(&cam, &st);
+        std::printf(
+            "  %s: %.1f samples/ray, %.0f%% rays terminated early, %llu bricks skipped, %.1f cell "
+            "samples skipped/ray\n",
+            shaded ? "shaded" : "unshaded",
+            static_cast<double>(st.samples) /
+                static_cast<double>(std::max<std::uint64_t>(st.rays, 1)),
+            100.0 * static_cast<double>(st.rays_terminated_early) /
+                static_cast<double>(std::max<std::uint64_t>(st.rays, 1)),
+            static_cast<unsigned long long>(st.bricks_skipped),
+            static_cast<double>(st.cells_skipped) /
+                static_cast<double>(std::max<std::uint64_t>(st.rays, 1)));
+      }
       const RgbaImage vtkImage = vtk.image();
       rows.push_back(
           {c.name + (shaded ? (cell ? ", shaded (cell gradients)" : ", shaded") : ", unshaded") +
@@ -243,7 +264,7 @@ int main(int argc, char** argv) {
       writePng(mine, "bench-ours-" + std::to_string(rows.size()) + ".png");
       writePng(vtkImage, "bench-vtk-" + std::to_string(rows.size()) + ".png");
     }
-    if (c.labels) {
+    if (c.labels && !plainOnly) {
       // Accuracy against time: sampling distance 0.25-4 voxels, ours and VTK's fixed-point
       // mapper, each image's RMSE (8-bit RGB) against our 1/8-voxel reference.
       Scene rs;

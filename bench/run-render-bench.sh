@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Renders the comparison with VTK under a virtual display; writes the CSV and the images into
-# the current folder. Usage: bench/run-render-bench.sh [--quick]
+# the current folder. Usage: bench/run-render-bench.sh [--quick] [--plain-only] [--frames N]
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 exe="$here/build/release/bin/idv_bench_render"

@@ -60,6 +60,7 @@ json statsJson(const importance::RenderStats& s) {
           {"rays", s.rays},
           {"rays_terminated_early", s.rays_terminated_early},
           {"bricks_skipped", s.bricks_skipped},
+          {"cells_skipped", s.cells_skipped},
           {"gradient_evaluations", s.gradient_evaluations},
           {"samples_cut", s.samples_cut},
           {"segments", s.segments}};

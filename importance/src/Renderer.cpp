@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "DvrKernel.h"
+#include "IndexRay.h"
 #include "VolumeView.h"
 #include "idv/core/Errors.h"
 #include "idv/core/Parallel.h"
@@ -27,19 +29,23 @@ TransferFunction scaledOpacity(const TransferFunction& tf, double scale) {
 }
 
 using detail::floorFast;
+using detail::IndexRay;
+using detail::PixelRays;
+using detail::toIndexRay;
 using detail::VolumeView;
 
-constexpr int kBrick = 8;
-constexpr int kTile = 16;
-constexpr float kInf = std::numeric_limits<float>::infinity();
+using detail::castDvrRay;
+using detail::Counters;
+using detail::distanceToBrickExit;
+using detail::kBrick;
+using detail::kCell;
+using detail::KernelLight;
+using detail::KernelMode;
+using detail::KernelPixel;
+using detail::kInf;
+using detail::pow20;
 
-/// x^20 by squaring (the specular exponent; std::pow is far slower).
-inline double pow20(double x) {
-  const double x2 = x * x;
-  const double x4 = x2 * x2;
-  const double x8 = x4 * x4;
-  return x8 * x8 * x4;
-}
+constexpr int kTile = 16;
 
 /// A fixed per-pixel offset in [0, 1) for the first sample (interleaved sampling): it turns
 /// the rings of a sampling lattice aligned across rays into fine, repeatable noise.
@@ -56,58 +62,6 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-struct Counters {
-  std::uint64_t samples = 0, rays = 0, early = 0, skipped = 0, gradients = 0, cut = 0, segments = 0;
-};
-
-/// The ray in index space: p(t) = o + t d (t in mm), clipped to the volume box.
-struct IndexRay {
-  float ox, oy, oz, dx, dy, dz;
-  float t0, t1;
-  bool hit;
-};
-
-IndexRay toIndexRay(const Geometry& g, const Ray& r) {
-  const Vec3 o = g.lpsToIndex(r.origin);
-  const Vec3 d = g.lpsToIndex(r.origin + r.direction) - o;
-  IndexRay ir{static_cast<float>(o[0]),
-              static_cast<float>(o[1]),
-              static_cast<float>(o[2]),
-              static_cast<float>(d[0]),
-              static_cast<float>(d[1]),
-              static_cast<float>(d[2]),
-              0.0f,
-              kInf,
-              true};
-  const double n[3] = {static_cast<double>(g.size().x), static_cast<double>(g.size().y),
-                       static_cast<double>(g.size().z)};
-  double t0 = -1e30;
-  double t1 = 1e30;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = -0.5;
-    const double hi = n[a] - 0.5;
-    if (std::abs(d[static_cast<std::size_t>(a)]) < 1e-12) {
-      if (o[static_cast<std::size_t>(a)] < lo || o[static_cast<std::size_t>(a)] > hi) {
-        ir.hit = false;
-        return ir;
-      }
-      continue;
-    }
-    double ta = (lo - o[static_cast<std::size_t>(a)]) / d[static_cast<std::size_t>(a)];
-    double tb = (hi - o[static_cast<std::size_t>(a)]) / d[static_cast<std::size_t>(a)];
-    if (ta > tb) {
-      std::swap(ta, tb);
-    }
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  t0 = std::max(t0, 0.0);
-  ir.hit = t1 > t0;
-  ir.t0 = static_cast<float>(t0);
-  ir.t1 = static_cast<float>(t1);
-  return ir;
-}
-
 }  // namespace
 
 struct Renderer::Prepared {
@@ -117,7 +71,10 @@ struct Renderer::Prepared {
   std::vector<float> importance;
   std::vector<bool> focus;
   std::int64_t bx = 0, by = 0, bz = 0;
-  std::vector<std::uint8_t> brickFlags;     // bit 0: empty, bit 1: holds a visible focus object
+  std::vector<std::uint8_t> brickFlags;  // bit 0: empty, bit 1: holds a visible focus object,
+                                         // bit 2: every sample's trilinear cell is interior
+  std::int64_t cx = 0, cy = 0, cz = 0;
+  std::vector<std::uint8_t> cellEmpty;      // per 4^3 cell block (voxels 4B..4B+4): transparent
   std::vector<std::uint64_t> brickVisible;  // objects (first 64) with non-zero opacity in the brick
   std::vector<std::uint8_t> brickObject;  // object index + 1 when one object owns the whole brick,
                                           // 0 when none does, 255 when objects mix
@@ -271,66 +228,104 @@ void Renderer::prepare(RenderStats* stats) {
   p->brickFlags.assign(static_cast<std::size_t>(p->bx * p->by * p->bz), 0);
   p->brickVisible.assign(p->brickFlags.size(), 0);
   const std::size_t nObj = scene_.objects.size();
+  // Whether any object present among the voxels [i0, i1] x [j0, j1] x [k0, k1] (clipped to the
+  // grid) has non-zero opacity for the values there; which ones, and whether a focus does.
+  struct BlockClass {
+    bool empty = true;
+    bool focus = false;
+    std::uint64_t visible = 0;
+  };
+  auto classify = [&](std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1,
+                      std::int64_t k0, std::int64_t k1, std::vector<float>& lo,
+                      std::vector<float>& hi, std::vector<bool>& present) {
+    std::fill(lo.begin(), lo.end(), kInf);
+    std::fill(hi.begin(), hi.end(), -kInf);
+    std::fill(present.begin(), present.end(), false);
+    for (std::int64_t k = std::max<std::int64_t>(0, k0); k <= std::min(n.z - 1, k1); ++k) {
+      for (std::int64_t j = std::max<std::int64_t>(0, j0); j <= std::min(n.y - 1, j1); ++j) {
+        for (std::int64_t i = std::max<std::int64_t>(0, i0); i <= std::min(n.x - 1, i1); ++i) {
+          const int o = static_cast<int>(p->objects.at(i, j, k)) - 1;
+          if (o >= 0) {
+            present[static_cast<std::size_t>(o)] = true;
+          }
+          for (std::size_t v = 0; v < p->views.size(); ++v) {
+            const float x = p->views[v].voxel(i, j, k);
+            lo[v] = std::min(lo[v], x);
+            hi[v] = std::max(hi[v], x);
+          }
+        }
+      }
+    }
+    BlockClass c;
+    for (std::size_t o = 0; o < nObj; ++o) {
+      if (!present[o]) {
+        continue;
+      }
+      const auto v = static_cast<std::size_t>(scene_.objects[o].volume);
+      if (p->tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
+        c.empty = false;
+        c.focus = c.focus || p->focus[o];
+        if (o < 64) {
+          c.visible |= std::uint64_t{1} << o;
+        }
+      }
+    }
+    return c;
+  };
+  // A brick is interior when every sample in it (positions 8b - 0.5 .. 8b + 7.5, plus rounding)
+  // has its whole trilinear cell inside the grid, with one voxel to spare.
+  auto interiorAxis = [](std::int64_t b, std::int64_t size) {
+    return b * kBrick - 2 >= 0 && b * kBrick + kBrick + 1 < size;
+  };
   parallelFor(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
     std::vector<float> lo(p->views.size());
     std::vector<float> hi(p->views.size());
     std::vector<bool> present(nObj);
     for (std::int64_t jb = 0; jb < p->by; ++jb) {
       for (std::int64_t ib = 0; ib < p->bx; ++ib) {
-        std::fill(lo.begin(), lo.end(), kInf);
-        std::fill(hi.begin(), hi.end(), -kInf);
-        std::fill(present.begin(), present.end(), false);
-        for (std::int64_t k = std::max<std::int64_t>(0, kb * kBrick - 1);
-             k <= std::min(n.z - 1, kb * kBrick + kBrick); ++k) {
-          for (std::int64_t j = std::max<std::int64_t>(0, jb * kBrick - 1);
-               j <= std::min(n.y - 1, jb * kBrick + kBrick); ++j) {
-            for (std::int64_t i = std::max<std::int64_t>(0, ib * kBrick - 1);
-                 i <= std::min(n.x - 1, ib * kBrick + kBrick); ++i) {
-              const int o = static_cast<int>(p->objects.at(i, j, k)) - 1;
-              if (o >= 0) {
-                present[static_cast<std::size_t>(o)] = true;
-              }
-              for (std::size_t v = 0; v < p->views.size(); ++v) {
-                const float x = p->views[v].voxel(i, j, k);
-                lo[v] = std::min(lo[v], x);
-                hi[v] = std::max(hi[v], x);
-              }
-            }
-          }
-        }
-        bool empty = true;
-        bool focusHere = false;
-        std::uint64_t visible = 0;
-        for (std::size_t o = 0; o < nObj; ++o) {
-          if (!present[o]) {
-            continue;
-          }
-          const auto v = static_cast<std::size_t>(scene_.objects[o].volume);
-          if (p->tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
-            empty = false;
-            focusHere = focusHere || p->focus[o];
-            if (o < 64) {
-              visible |= std::uint64_t{1} << o;
-            }
-          }
-        }
+        const BlockClass c =
+            classify(ib * kBrick - 1, ib * kBrick + kBrick, jb * kBrick - 1, jb * kBrick + kBrick,
+                     kb * kBrick - 1, kb * kBrick + kBrick, lo, hi, present);
+        const bool interior =
+            interiorAxis(ib, n.x) && interiorAxis(jb, n.y) && interiorAxis(kb, n.z);
         p->brickFlags[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
-            static_cast<std::uint8_t>((empty ? 1 : 0) | (focusHere ? 2 : 0));
-        p->brickVisible[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = visible;
+            static_cast<std::uint8_t>((c.empty ? 1 : 0) | (c.focus ? 2 : 0) | (interior ? 4 : 0));
+        p->brickVisible[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = c.visible;
       }
     }
   });
-  // Which object owns each brick (its own voxels: a sample's nearest voxel lies in its brick).
+  // Fine cell blocks: block B holds the trilinear cells i in [4B, 4B + 3], whose voxels (and
+  // nearest voxels) are 4B .. 4B + 4; transparent blocks inside visible bricks are not sampled.
+  p->cx = (n.x + kCell - 1) / kCell;
+  p->cy = (n.y + kCell - 1) / kCell;
+  p->cz = (n.z + kCell - 1) / kCell;
+  p->cellEmpty.assign(static_cast<std::size_t>(p->cx * p->cy * p->cz), 0);
+  parallelFor(std::int64_t{0}, p->cz, [&](std::int64_t kc) {
+    std::vector<float> lo(p->views.size());
+    std::vector<float> hi(p->views.size());
+    std::vector<bool> present(nObj);
+    for (std::int64_t jc = 0; jc < p->cy; ++jc) {
+      for (std::int64_t ic = 0; ic < p->cx; ++ic) {
+        const BlockClass c =
+            classify(ic * kCell, ic * kCell + kCell, jc * kCell, jc * kCell + kCell, kc * kCell,
+                     kc * kCell + kCell, lo, hi, present);
+        p->cellEmpty[static_cast<std::size_t>(ic + p->cx * (jc + p->cy * kc))] = c.empty ? 1 : 0;
+      }
+    }
+  });
+  // Which object owns each brick: its voxels and the one-voxel border, so a sample the brick
+  // walk assigns to it within rounding of its faces still has its nearest voxel there.
   p->brickObject.assign(p->brickFlags.size(), 0);
   parallelFor(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
     for (std::int64_t jb = 0; jb < p->by; ++jb) {
       for (std::int64_t ib = 0; ib < p->bx; ++ib) {
         int owner = -2;
-        for (std::int64_t k = kb * kBrick; k < std::min(n.z, kb * kBrick + kBrick) && owner != 255;
-             ++k) {
-          for (std::int64_t j = jb * kBrick;
-               j < std::min(n.y, jb * kBrick + kBrick) && owner != 255; ++j) {
-            for (std::int64_t i = ib * kBrick; i < std::min(n.x, ib * kBrick + kBrick); ++i) {
+        for (std::int64_t k = std::max<std::int64_t>(0, kb * kBrick - 1);
+             k <= std::min(n.z - 1, kb * kBrick + kBrick) && owner != 255; ++k) {
+          for (std::int64_t j = std::max<std::int64_t>(0, jb * kBrick - 1);
+               j <= std::min(n.y - 1, jb * kBrick + kBrick) && owner != 255; ++j) {
+            for (std::int64_t i = std::max<std::int64_t>(0, ib * kBrick - 1);
+                 i <= std::min(n.x - 1, ib * kBrick + kBrick); ++i) {
               const int o = p->objects.at(i, j, k);
               if (owner == -2) {
                 owner = o;
@@ -442,25 +437,6 @@ void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn 
 
 namespace {
 
-/// Plain single-level DVR (the plan's choice when no importance effect, style or sparseness
-/// is active): the same sampling, classification and compositing as the general loop, without
-/// its per-sample mode branches. Templated on the voxel type and on shading.
-/// Distance along the ray from t to where it leaves the brick containing p(t) (>= 0).
-inline float distanceToBrickExit(const IndexRay& r, float t) {
-  const float p[3] = {r.ox + t * r.dx, r.oy + t * r.dy, r.oz + t * r.dz};
-  const float d[3] = {r.dx, r.dy, r.dz};
-  float te = kInf;
-  for (int a = 0; a < 3; ++a) {
-    const float b = floorFast((p[a] + 0.5f) / kBrick);
-    if (d[a] > 1e-12f) {
-      te = std::min(te, ((b + 1) * kBrick - 0.5f - p[a]) / d[a]);
-    } else if (d[a] < -1e-12f) {
-      te = std::min(te, (b * kBrick - 0.5f - p[a]) / d[a]);
-    }
-  }
-  return std::max(te, 0.0f);
-}
-
 /// Calls fn(x0, x1, y0, y1, farthest) for the pixel rectangle each brick holding a visible
 /// focus object projects to (clipped to the image) and the distance of its farthest corner.
 template <typename PreparedT, typename Fn>
@@ -507,169 +483,6 @@ void forEachFocusBrickRect(const PreparedT& P, const Geometry& g, const Camera& 
       }
     }
   }
-}
-
-/// What importance compositing the kernel applies per sample.
-enum class KernelMode { Plain, Cut, Sparse, SparseInFront };
-
-struct KernelPixel {
-  float cut_depth = -kInf;        // e_i of the cut-out buffer
-  float cut_importance = 0.0f;    // objects less important than this are cut / thinned in front
-  const float* sparse = nullptr;  // S_o per object for this pixel
-};
-
-template <typename T, bool Shaded, KernelMode M, typename PreparedT>
-void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
-                const PreparedT& P, const Vec3& viewDir, bool skip, bool cellGradient,
-                const KernelPixel& kp, Rgba& acc, Counters& c) {
-  // Local accumulators: writes through the caller's references could alias the tables and
-  // force reloads on every sample.
-  Rgba acc_ = acc;
-  Counters c_{};
-  auto flush = [&] {
-    acc = acc_;
-    c.samples += c_.samples;
-    c.skipped += c_.skipped;
-    c.early += c_.early;
-    c.gradients += c_.gradients;
-    c.cut += c_.cut;
-  };
-  const std::int64_t nx = vol.nx, ny = vol.ny, nz = vol.nz;
-  const std::size_t sy = static_cast<std::size_t>(nx), sz = static_cast<std::size_t>(nx * ny);
-  float covered = r.t0;
-  std::uint8_t flags = 0, owner = 0;
-  float brickEnd = -kInf;  // t where the ray leaves the current brick
-  float brickLeft = 0.0f;  // distance from the brick's first sample to its exit
-  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t is distance along the ray
-  for (float t = r.t0 + jitter * step; t - 0.5f * step < r.t1; t += step) {
-    const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
-    if (t >= brickEnd) {
-      // Entered another brick: its flags, owner and exit, once per brick instead of per sample.
-      const std::size_t b = P.brickIndex(px, py, pz);
-      flags = P.brickFlags[b];
-      owner = P.brickObject[b];
-      brickLeft = distanceToBrickExit(r, t);
-      brickEnd = t + brickLeft;
-      bool cutWhole = false;
-      if constexpr (M == KernelMode::Cut) {
-        // A brick with no focus, wholly in front of the cut, is cut away: jump over it.
-        cutWhole = !(flags & 2) && brickEnd < kp.cut_depth && owner != 255 && owner != 0 &&
-                   P.importance[static_cast<std::size_t>(owner - 1)] < kp.cut_importance;
-      }
-      if (skip && ((flags & 1) || cutWhole)) {
-        t += std::floor(brickLeft / step) * step;
-        covered = std::min(t + 0.5f * step, r.t1);
-        ++c_.skipped;
-        continue;
-      }
-    }
-    ++c_.samples;
-    const float intervalEnd = std::min(t + 0.5f * step, r.t1);
-    const float len = intervalEnd - covered;
-    covered = intervalEnd;
-    const int o = owner == 255 ? P.objectAt(px, py, pz) : static_cast<int>(owner) - 1;
-    if (o < 0) {
-      continue;
-    }
-    float S = 1.0f;
-    if constexpr (M == KernelMode::Cut) {
-      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
-        ++c_.cut;
-        continue;
-      }
-    } else if constexpr (M == KernelMode::Sparse) {
-      S = kp.sparse[o];
-    } else if constexpr (M == KernelMode::SparseInFront) {
-      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
-        S = kp.sparse[o];
-      }
-    }
-    // Prefetch the cell a few samples ahead: rays step across rows and slices, so nearly every
-    // sample touches new cache lines; fetching early overlaps those misses with this work.
-    {
-      const float ahead = t + 3.0f * step;
-      const auto ai = static_cast<std::int64_t>(r.ox + ahead * r.dx);
-      const auto aj = static_cast<std::int64_t>(r.oy + ahead * r.dy);
-      const auto ak = static_cast<std::int64_t>(r.oz + ahead * r.dz);
-      if (ai >= 0 && aj >= 0 && ak >= 0 && ai + 1 < nx && aj + 1 < ny && ak + 1 < nz) {
-        const T* a = data + static_cast<std::size_t>(ai + nx * (aj + ny * ak));
-        __builtin_prefetch(a);
-        __builtin_prefetch(a + sy);
-        __builtin_prefetch(a + sz);
-        __builtin_prefetch(a + sz + sy);
-      }
-    }
-    // Trilinear on the native type (interior fast path).
-    const float fx = floorFast(px), fy = floorFast(py), fz = floorFast(pz);
-    const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy),
-               k = static_cast<std::int64_t>(fz);
-    float v;
-    if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz) {
-      const T* q = data + static_cast<std::size_t>(i + nx * (j + ny * k));
-      const float u = px - fx, w1 = py - fy, w2 = pz - fz;
-      const float c00 =
-          static_cast<float>(q[0]) + u * (static_cast<float>(q[1]) - static_cast<float>(q[0]));
-      const float c10 = static_cast<float>(q[sy]) +
-                        u * (static_cast<float>(q[sy + 1]) - static_cast<float>(q[sy]));
-      const float c01 = static_cast<float>(q[sz]) +
-                        u * (static_cast<float>(q[sz + 1]) - static_cast<float>(q[sz]));
-      const float c11 = static_cast<float>(q[sz + sy]) +
-                        u * (static_cast<float>(q[sz + sy + 1]) - static_cast<float>(q[sz + sy]));
-      const float c0 = c00 + w1 * (c10 - c00);
-      const float c1 = c01 + w1 * (c11 - c01);
-      v = c0 + w2 * (c1 - c0);
-    } else {
-      v = vol.sample(px, py, pz);
-    }
-    Rgba s = P.tables[static_cast<std::size_t>(o)].at(v);
-    if (s.a <= 0.0f) {
-      continue;
-    }
-    if (std::abs(len - step) > 1e-3f * step) {
-      const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
-      const float f = a2 / s.a;
-      s = {s.r * f, s.g * f, s.b * f, a2};
-    }
-    if constexpr (Shaded) {
-      ++c_.gradients;
-      float gx = 0.0f, gy = 0.0f, gz = 0.0f;
-      if (cellGradient) {
-        // The trilinear cell's own derivative: the same eight voxels, no neighbours.
-        float g3[3];
-        (void)vol.sample(px, py, pz, g3);
-        gx = g3[0];
-        gy = g3[1];
-        gz = g3[2];
-      } else {
-        gx = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
-        gy = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
-        gz = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
-      }
-      const Vec3 gl = P.gradientToLps * Vec3{static_cast<double>(gx), static_cast<double>(gy),
-                                             static_cast<double>(gz)};
-      const double gm = norm(gl);
-      const double nl =
-          gm > 1e-6 ? std::max(0.0, dot(gl, viewDir)) / gm : 0.0;  // one-sided, N = -grad f
-      const float shade = static_cast<float>(0.3 + 0.7 * nl);
-      const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
-      // Premultiplied colour stays <= alpha, so the composited pixel stays within [0, 1].
-      s.r = std::min(s.r * shade + spec, s.a);
-      s.g = std::min(s.g * shade + spec, s.a);
-      s.b = std::min(s.b * shade + spec, s.a);
-    }
-    if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
-      if (S < 1.0f) {
-        s = {s.r * S, s.g * S, s.b * S, s.a * S};
-      }
-    }
-    compositeBehind(acc_, s);
-    if (acc_.a >= kEarlyTerminationOpacity) {
-      ++c_.early;
-      flush();
-      return;
-    }
-  }
-  flush();
 }
 
 }  // namespace
@@ -759,6 +572,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   const int H = camera.height;
   const Geometry& g = scene_.geometry();
   const float step = P.step;
+  const PixelRays rays(camera, g);  // after the downsampled size is set
   const std::size_t nObj = scene_.objects.size();
   const bool skip = options.skip_empty_space;
 
@@ -804,9 +618,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     const bool needCoverage = plan_.footprint_all_objects;
     // One ray: the focus's last visible hit and (coverage rays) the objects it meets; outside
     // focus bricks coverage is taken per brick (the objects visible in it) and the ray jumps.
-    auto castFootprintRay = [&](const Ray& ray, float jitter, bool coverage, float& last,
+    auto castFootprintRay = [&](const IndexRay& r, float jitter, bool coverage, float& last,
                                 float& imp, std::uint64_t& cover) {
-      const IndexRay r = toIndexRay(g, ray);
       if (!r.hit) {
         return;
       }
@@ -833,37 +646,11 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       if (skip) {
         // Brick DDA (Amanatides-Woo): visit the bricks along the ray; sample only inside
         // bricks with a visible focus, take the others' coverage from their object masks.
-        const float o3[3] = {r.ox, r.oy, r.oz};
-        const float d3[3] = {r.dx, r.dy, r.dz};
-        const std::int64_t nb[3] = {P.bx, P.by, P.bz};
-        std::int64_t b[3];
-        float tMax[3];
-        float tDelta[3];
-        int stepDir[3];
-        for (int a = 0; a < 3; ++a) {
-          const float pa = o3[a] + r.t0 * d3[a];
-          b[a] = std::clamp<std::int64_t>(
-              static_cast<std::int64_t>(floorFast((pa + 0.5f) / kBrick)), 0, nb[a] - 1);
-          if (d3[a] > 1e-12f) {
-            stepDir[a] = 1;
-            tMax[a] = r.t0 + (static_cast<float>((b[a] + 1) * kBrick) - 0.5f - pa) / d3[a];
-            tDelta[a] = kBrick / d3[a];
-          } else if (d3[a] < -1e-12f) {
-            stepDir[a] = -1;
-            tMax[a] = r.t0 + (static_cast<float>(b[a] * kBrick) - 0.5f - pa) / d3[a];
-            tDelta[a] = -kBrick / d3[a];
-          } else {
-            stepDir[a] = 0;
-            tMax[a] = kInf;
-            tDelta[a] = kInf;
-          }
-        }
+        detail::BrickWalk walk(r, P.bx, P.by, P.bz);
         float t = r.t0;
         while (t < r.t1) {
-          const std::size_t bi = static_cast<std::size_t>(b[0] + P.bx * (b[1] + P.by * b[2]));
-          const int axis =
-              tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
-          const float tNext = std::min(tMax[axis], r.t1);
+          const std::size_t bi = walk.index();
+          const float tNext = std::min(walk.exit(), r.t1);
           const std::uint8_t f = P.brickFlags[bi];
           if (!(f & 1) && (f & 2)) {
             // Lattice samples t0 + (k + jitter) step inside [t, tNext).
@@ -875,11 +662,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             cover |= P.brickVisible[bi];
           }
           t = tNext;
-          b[axis] += stepDir[axis];
-          if (b[axis] < 0 || b[axis] >= nb[axis]) {
+          if (!walk.next()) {
             break;
           }
-          tMax[axis] += tDelta[axis];
         }
         return;
       }
@@ -910,7 +695,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           float last = kInf;
           float imp = 0.0f;
           std::uint64_t cover = 0;
-          castFootprintRay(camera.ray(x, y), options.jitter ? pixelJitter(x, y) : 0.5f, false, last,
+          castFootprintRay(rays.at(x, y), options.jitter ? pixelJitter(x, y) : 0.5f, false, last,
                            imp, cover);
           fp.depth.last_hit[i] = last;
           fp.depth.importance[i] = imp;
@@ -932,7 +717,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
                         float last = kInf;
                         float imp = 0.0f;
                         std::uint64_t cover = 0;
-                        castFootprintRay(camera.ray(2.0 * x + 0.5, 2.0 * y + 0.5),
+                        castFootprintRay(rays.at(2.0 * x + 0.5, 2.0 * y + 0.5),
                                          options.jitter ? pixelJitter(x, y) : 0.5f, true, last, imp,
                                          cover);
                         fp.coverage[static_cast<std::size_t>(x + fp.coverage_width * y)] = cover;
@@ -1061,8 +846,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   Vec3 up;
   camera.basis(right, up);
   const Vec3 viewDir = camera.viewDirection();
+  const KernelLight light = detail::kernelLight(P.gradientToLps, viewDir);
   std::atomic<std::uint64_t> aSamples{0}, aRays{0}, aEarly{0}, aSkipped{0}, aGrad{0}, aCut{0},
-      aSeg{0};
+      aCells{0}, aSeg{0};
   const bool twoLevel = plan_.two_level;
   const bool fastGradients = scene_.effects.fast_gradients;
   const Compositing mode = plan_.focus.empty() || scene_.compositing == Compositing::VPImCGlobal
@@ -1094,8 +880,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     for (int y = y0; y < y1; ++y) {
       for (int x = x0; x < x1; ++x) {
         const std::size_t pix = static_cast<std::size_t>(x + W * y);
-        const Ray ray = camera.ray(x, y);
-        const IndexRay r = toIndexRay(g, ray);
+        const IndexRay r = rays.at(x, y);
         Rgba acc{};
         ++c.rays;
         if (!r.hit) {
@@ -1121,7 +906,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
               d = kernelVolume.f32;
             }
             castDvrRay<T, decltype(shadedTag)::value, decltype(modeTag)::value>(
-                r, step, jit, kernelVolume, d, P, viewDir, skip, fastGradients, kp, acc, c);
+                r, step, jit, kernelVolume, d, P, light, skip, fastGradients, kp, acc, c);
           };
           auto withMode = [&](auto tag, auto shadedTag) {
             switch (mode) {
@@ -1424,6 +1209,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     aSkipped += c.skipped;
     aGrad += c.gradients;
     aCut += c.cut;
+    aCells += c.cells;
     aSeg += c.segments;
   });
   st.plan.push_back({"main_cast", msSince(tMain)});
@@ -1520,6 +1306,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   st.bricks_skipped = aSkipped;
   st.gradient_evaluations = aGrad;
   st.samples_cut = aCut;
+  st.cells_skipped = aCells;
   st.segments = aSeg;
   return image;
 }

@@ -59,6 +59,7 @@ TfTable::TfTable(const TransferFunction& tf, double lo, double hi, float step_mm
   lo_ = static_cast<float>(lo);
   scale_ = static_cast<float>((size - 1) / (hi - lo));
   entries_.resize(static_cast<std::size_t>(size));
+  last_ = static_cast<float>(size - 1);
   for (int i = 0; i < size; ++i) {
     const double v = lo + (hi - lo) * i / (size - 1);
     const TfPoint p = tf.evaluate(v);

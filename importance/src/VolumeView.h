@@ -14,6 +14,39 @@ namespace idv::importance::detail {
 inline float floorFast(float x) {
   return static_cast<float>(static_cast<std::int64_t>(x + 1.0f) - 1);
 }
+/// Trilinear interpolation of a cell's corner values c (x fastest, then y, then z) at the
+/// weights (u, v, w) in [0, 1]; with `grad`, also the interpolant's gradient (index units).
+inline float interpolateCell(const float c[8], float u, float v, float w, float* grad = nullptr) {
+  const float c00 = c[0] + u * (c[1] - c[0]);
+  const float c10 = c[2] + u * (c[3] - c[2]);
+  const float c01 = c[4] + u * (c[5] - c[4]);
+  const float c11 = c[6] + u * (c[7] - c[6]);
+  const float c0 = c00 + v * (c10 - c00);
+  const float c1 = c01 + v * (c11 - c01);
+  if (grad != nullptr) {
+    const float dx00 = c[1] - c[0], dx10 = c[3] - c[2], dx01 = c[5] - c[4], dx11 = c[7] - c[6];
+    const float dx0 = dx00 + v * (dx10 - dx00);
+    const float dx1 = dx01 + v * (dx11 - dx01);
+    grad[0] = dx0 + w * (dx1 - dx0);
+    grad[1] = (c10 - c00) + w * ((c11 - c01) - (c10 - c00));
+    grad[2] = c1 - c0;
+  }
+  return c0 + w * (c1 - c0);
+}
+
+/// The eight corner values of the cell whose first voxel is q (strides sy, sz), as floats.
+template <typename T>
+inline void loadCell(const T* q, std::size_t sy, std::size_t sz, float c[8]) {
+  c[0] = static_cast<float>(q[0]);
+  c[1] = static_cast<float>(q[1]);
+  c[2] = static_cast<float>(q[sy]);
+  c[3] = static_cast<float>(q[sy + 1]);
+  c[4] = static_cast<float>(q[sz]);
+  c[5] = static_cast<float>(q[sz + 1]);
+  c[6] = static_cast<float>(q[sz + sy]);
+  c[7] = static_cast<float>(q[sz + sy + 1]);
+}
+
 struct VolumeView {
   const std::int16_t* i16 = nullptr;
   const float* f32 = nullptr;
@@ -62,21 +95,7 @@ struct VolumeView {
         c[n] = voxel(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
       }
     }
-    const float c00 = c[0] + u * (c[1] - c[0]);
-    const float c10 = c[2] + u * (c[3] - c[2]);
-    const float c01 = c[4] + u * (c[5] - c[4]);
-    const float c11 = c[6] + u * (c[7] - c[6]);
-    const float c0 = c00 + v * (c10 - c00);
-    const float c1 = c01 + v * (c11 - c01);
-    if (grad != nullptr) {
-      const float dx00 = c[1] - c[0], dx10 = c[3] - c[2], dx01 = c[5] - c[4], dx11 = c[7] - c[6];
-      const float dx0 = dx00 + v * (dx10 - dx00);
-      const float dx1 = dx01 + v * (dx11 - dx01);
-      grad[0] = dx0 + w * (dx1 - dx0);
-      grad[1] = (c10 - c00) + w * ((c11 - c01) - (c10 - c00));
-      grad[2] = c1 - c0;
-    }
-    return c0 + w * (c1 - c0);
+    return interpolateCell(c, u, v, w, grad);
   }
 };
 

@@ -55,6 +55,7 @@ struct RenderStats {
   std::uint64_t rays = 0;
   std::uint64_t rays_terminated_early = 0;
   std::uint64_t bricks_skipped = 0;
+  std::uint64_t cells_skipped = 0;  ///< samples in transparent 4^3 cell blocks, not classified
   std::uint64_t gradient_evaluations = 0;
   std::uint64_t samples_cut = 0;          ///< context samples removed by a cut-out
   std::uint64_t segments = 0;             ///< two-level segments composited

@@ -50,9 +50,10 @@ class TfTable {
     float x = (value - lo_) * scale_;
     // NaN (a NaN voxel) maps to the first entry: `x > 0` is false for it, unlike std::clamp,
     // which would pass NaN through to the index conversion.
-    x = x > 0.0f ? std::min(x, static_cast<float>(entries_.size() - 1)) : 0.0f;
+    x = x > 0.0f ? std::min(x, last_) : 0.0f;
+    // A signed 32-bit conversion (one instruction; the index is < 2^24).
     return entries_[static_cast<std::size_t>(
-        x + 0.5f)];  // NOLINT(bugprone-incorrect-roundings): x >= 0
+        static_cast<int>(x + 0.5f))];  // NOLINT(bugprone-incorrect-roundings): x >= 0
   }
   /// Largest corrected opacity for values in [a, b].
   [[nodiscard]] float maxOpacity(float a, float b) const;
@@ -60,6 +61,7 @@ class TfTable {
  private:
   float lo_ = 0.0f;
   float scale_ = 1.0f;
+  float last_ = 0.0f;  // index of the last entry
   std::vector<Rgba> entries_;
   std::vector<std::vector<float>> sparse_;  // sparse table of opacity maxima
 };

@@ -1,0 +1,349 @@
+// Private to importance/: the single-level DVR ray kernel (plain DVR and the importance modes
+// that only cut or thin DVR objects) and the brick-walking helpers the renderer shares with it.
+// Positions are continuous voxel indices; t is mm along the LPS ray.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "IndexRay.h"
+#include "VolumeView.h"
+#include "idv/importance/Compositing.h"
+#include "idv/importance/TransferFunction.h"
+
+namespace idv::importance::detail {
+
+inline constexpr int kBrick = 8;  ///< brick edge (voxels) of the skipping grid
+inline constexpr int kCell = 4;   ///< edge of the fine empty-cell grid inside bricks
+inline constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Counters {
+  std::uint64_t samples = 0, rays = 0, early = 0, skipped = 0, gradients = 0, cut = 0, segments = 0,
+                cells = 0;
+};
+
+/// x^20 by squaring (the specular exponent; std::pow is far slower).
+inline double pow20(double x) {
+  const double x2 = x * x;
+  const double x4 = x2 * x2;
+  const double x8 = x4 * x4;
+  return x8 * x8 * x4;
+}
+
+/// Distance along the ray from t to where it leaves the brick containing p(t) (>= 0).
+inline float distanceToBrickExit(const IndexRay& r, float t) {
+  const float p[3] = {r.ox + t * r.dx, r.oy + t * r.dy, r.oz + t * r.dz};
+  const float d[3] = {r.dx, r.dy, r.dz};
+  const float id[3] = {r.idx, r.idy, r.idz};
+  float te = kInf;
+  for (int a = 0; a < 3; ++a) {
+    const float b = floorFast((p[a] + 0.5f) * (1.0f / kBrick));
+    if (d[a] > 1e-12f) {
+      te = std::min(te, ((b + 1) * kBrick - 0.5f - p[a]) * id[a]);
+    } else if (d[a] < -1e-12f) {
+      te = std::min(te, (b * kBrick - 0.5f - p[a]) * id[a]);
+    }
+  }
+  return std::max(te, 0.0f);
+}
+
+/// Amanatides-Woo walk over the brick grid along an index ray, starting where the ray enters
+/// the volume (t0): the current brick's linear index and the t where the ray leaves it.
+class BrickWalk {
+ public:
+  BrickWalk(const IndexRay& r, std::int64_t bx, std::int64_t by, std::int64_t bz)
+      : nb_{bx, by, bz}, stride_{1, bx, bx * by} {
+    const float o[3] = {r.ox, r.oy, r.oz};
+    const float d[3] = {r.dx, r.dy, r.dz};
+    const float id[3] = {r.idx, r.idy, r.idz};
+    std::int64_t linear = 0;
+    for (int a = 0; a < 3; ++a) {
+      const float pa = o[a] + r.t0 * d[a];
+      b_[a] = std::clamp<std::int64_t>(
+          static_cast<std::int64_t>(floorFast((pa + 0.5f) * (1.0f / kBrick))), 0, nb_[a] - 1);
+      linear += b_[a] * stride_[a];
+      if (d[a] > 1e-12f) {
+        dir_[a] = 1;
+        tMax_[a] = r.t0 + (static_cast<float>((b_[a] + 1) * kBrick) - 0.5f - pa) * id[a];
+        tDelta_[a] = kBrick * id[a];
+      } else if (d[a] < -1e-12f) {
+        dir_[a] = -1;
+        tMax_[a] = r.t0 + (static_cast<float>(b_[a] * kBrick) - 0.5f - pa) * id[a];
+        tDelta_[a] = -kBrick * id[a];
+      } else {
+        dir_[a] = 0;
+        tMax_[a] = kInf;
+        tDelta_[a] = kInf;
+      }
+    }
+    index_ = static_cast<std::size_t>(linear);
+  }
+  [[nodiscard]] std::size_t index() const { return index_; }
+  /// t where the ray leaves the current brick.
+  [[nodiscard]] float exit() const { return std::min(tMax_[0], std::min(tMax_[1], tMax_[2])); }
+  /// Steps into the next brick; false when the ray leaves the grid.
+  bool next() {
+    const int a =
+        tMax_[0] < tMax_[1] ? (tMax_[0] < tMax_[2] ? 0 : 2) : (tMax_[1] < tMax_[2] ? 1 : 2);
+    b_[a] += dir_[a];
+    if (b_[a] < 0 || b_[a] >= nb_[a]) {
+      return false;
+    }
+    index_ = static_cast<std::size_t>(static_cast<std::int64_t>(index_) + dir_[a] * stride_[a]);
+    tMax_[a] += tDelta_[a];
+    return true;
+  }
+
+ private:
+  std::int64_t nb_[3];
+  std::int64_t stride_[3];
+  std::int64_t b_[3] = {0, 0, 0};
+  float tMax_[3] = {kInf, kInf, kInf};
+  float tDelta_[3] = {kInf, kInf, kInf};
+  int dir_[3] = {0, 0, 0};
+  std::size_t index_ = 0;
+};
+
+/// Trilinear interpolation of the cell whose first voxel is q (strides sy, sz; weights u, v, w).
+template <typename T>
+inline float trilinear(const T* q, std::size_t sy, std::size_t sz, float u, float v, float w) {
+  float c[8];
+  loadCell(q, sy, sz, c);
+  return interpolateCell(c, u, v, w);
+}
+
+/// What importance compositing the kernel applies per sample.
+enum class KernelMode { Plain, Cut, Sparse, SparseInFront };
+
+struct KernelPixel {
+  float cut_depth = -kInf;        // e_i of the cut-out buffer
+  float cut_importance = 0.0f;    // objects less important than this are cut / thinned in front
+  const float* sparse = nullptr;  // S_o per object for this pixel
+};
+
+/// Headlight Phong terms in index space, set up once per frame: N.L = -grad.L with the
+/// gradient mapped to LPS (D diag(1/s)) folded into the light vector and the norm weights.
+struct KernelLight {
+  float lx = 0, ly = 0, lz = 0;  // (D diag(1/s))^T view
+  float wx = 1, wy = 1, wz = 1;  // 1 / s^2 per axis: |grad_LPS|^2 = sum w_a g_a^2
+};
+
+inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& view) {
+  KernelLight l;
+  float* lv[3] = {&l.lx, &l.ly, &l.lz};
+  float* wv[3] = {&l.wx, &l.wy, &l.wz};
+  for (std::size_t c = 0; c < 3; ++c) {
+    double dotv = 0.0;
+    double nn = 0.0;
+    for (std::size_t r = 0; r < 3; ++r) {
+      dotv += gradientToLps[3 * r + c] * view[r];
+      nn += gradientToLps[3 * r + c] * gradientToLps[3 * r + c];
+    }
+    *lv[c] = static_cast<float>(dotv);
+    *wv[c] = static_cast<float>(nn);  // columns of an orthonormal D scaled by 1/s are orthogonal
+  }
+  return l;
+}
+
+/// Shades a premultiplied sample with ambient 0.3, diffuse 0.7, specular 0.2 (power 20), as the
+/// general loop does; the colour stays <= alpha so composited pixels stay within [0, 1].
+inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight& l) {
+  const float gm2 = l.wx * gx * gx + l.wy * gy * gy + l.wz * gz * gz;
+  const float gl = gx * l.lx + gy * l.ly + gz * l.lz;
+  const float nl = gm2 > 1e-12f && gl > 0.0f ? gl / std::sqrt(gm2) : 0.0f;  // N = -grad f
+  const float shade = 0.3f + 0.7f * nl;
+  const float spec = static_cast<float>(0.2 * pow20(static_cast<double>(nl))) * s.a;
+  s.r = std::min(s.r * shade + spec, s.a);
+  s.g = std::min(s.g * shade + spec, s.a);
+  s.b = std::min(s.b * shade + spec, s.a);
+}
+
+/// Single-level DVR along one ray: the same sample lattice, classification and compositing as
+/// the general loop, without its per-sample mode branches. The ray walks brick by brick: empty
+/// bricks (and, when cutting, context bricks wholly in front of the cut) are jumped; inside a
+/// brick the owner, the table and whether every trilinear cell is interior are fixed, and
+/// samples whose 4^3 cell block is transparent are not classified.
+template <typename T, bool Shaded, KernelMode M, typename PreparedT>
+void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
+                const PreparedT& P, const KernelLight& light, bool skip, bool cellGradient,
+                const KernelPixel& kp, Rgba& acc, Counters& c) {
+  // Local accumulators: writes through the caller's references could alias the tables and
+  // force reloads on every sample.
+  Rgba acc_ = acc;
+  Counters c_{};
+  const std::int64_t nx = vol.nx, ny = vol.ny, nz = vol.nz;
+  const std::size_t sy = static_cast<std::size_t>(nx), sz = static_cast<std::size_t>(nx * ny);
+  const std::int64_t cx = P.cx, cy = P.cy;
+  const std::uint8_t* cellEmpty = skip ? P.cellEmpty.data() : nullptr;
+  const float half = 0.5f * step;
+  const float t1 = r.t1;
+  float covered = r.t0;
+  float t = r.t0 + jitter * step;
+
+  // One sample at t; true when the ray is opaque and stops.
+  auto sampleAt = [&](auto interiorTag, int owner, const TfTable* table) -> bool {
+    constexpr bool Interior = decltype(interiorTag)::value;
+    const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
+    const float intervalEnd = std::min(t + half, t1);
+    const float len = intervalEnd - covered;
+    covered = intervalEnd;
+    const float fx = floorFast(px), fy = floorFast(py), fz = floorFast(pz);
+    const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy),
+               k = static_cast<std::int64_t>(fz);
+    const bool inside =
+        Interior || (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz);
+    if (inside && cellEmpty != nullptr &&
+        cellEmpty[static_cast<std::size_t>((i >> 2) + cx * ((j >> 2) + cy * (k >> 2)))]) {
+      ++c_.cells;  // the cell block's values are transparent for every object in it
+      return false;
+    }
+    ++c_.samples;
+    const int o = owner == 255 ? P.objectAt(px, py, pz) : owner - 1;
+    if (o < 0) {
+      return false;
+    }
+    float S = 1.0f;
+    if constexpr (M == KernelMode::Cut) {
+      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
+        ++c_.cut;
+        return false;
+      }
+    } else if constexpr (M == KernelMode::Sparse) {
+      S = kp.sparse[o];
+    } else if constexpr (M == KernelMode::SparseInFront) {
+      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
+        S = kp.sparse[o];
+      }
+    }
+    // Trilinear on the native type; the eight values also give the cell's own gradient.
+    float v;
+    float q8[8];
+    const float u = px - fx, w1 = py - fy, w2 = pz - fz;
+    if (inside) {
+      loadCell(data + static_cast<std::size_t>(i + nx * (j + ny * k)), sy, sz, q8);
+      v = interpolateCell(q8, u, w1, w2);
+    } else {
+      v = vol.sample(px, py, pz);
+    }
+    const TfTable& tab = table != nullptr ? *table : P.tables[static_cast<std::size_t>(o)];
+    Rgba s = tab.at(v);
+    if (s.a <= 0.0f) {
+      return false;
+    }
+    if (std::abs(len - step) > 1e-3f * step) {
+      const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
+      const float f = a2 / s.a;
+      s = {s.r * f, s.g * f, s.b * f, a2};
+    }
+    if constexpr (Shaded) {
+      ++c_.gradients;
+      float gx = 0.0f, gy = 0.0f, gz = 0.0f;
+      if (cellGradient && inside) {
+        // The trilinear cell's own derivative: the same eight voxels, no neighbours.
+        float g3[3];
+        (void)interpolateCell(q8, u, w1, w2, g3);
+        gx = g3[0];
+        gy = g3[1];
+        gz = g3[2];
+      } else if (cellGradient) {
+        float g3[3];
+        (void)vol.sample(px, py, pz, g3);
+        gx = g3[0];
+        gy = g3[1];
+        gz = g3[2];
+      } else if (Interior) {
+        // Central differences of the interpolant (= the voxels' central differences,
+        // interpolated); an interior brick keeps the 4^3 neighbourhood inside the grid.
+        const T* q = data + static_cast<std::size_t>(i + nx * (j + ny * k));
+        gx = 0.5f * (trilinear(q + 1, sy, sz, u, w1, w2) - trilinear(q - 1, sy, sz, u, w1, w2));
+        gy = 0.5f * (trilinear(q + sy, sy, sz, u, w1, w2) - trilinear(q - sy, sy, sz, u, w1, w2));
+        gz = 0.5f * (trilinear(q + sz, sy, sz, u, w1, w2) - trilinear(q - sz, sy, sz, u, w1, w2));
+      } else {
+        gx = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
+        gy = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
+        gz = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
+      }
+      shadeSample(s, gx, gy, gz, light);
+    }
+    if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
+      if (S < 1.0f) {
+        s = {s.r * S, s.g * S, s.b * S, s.a * S};
+      }
+    }
+    compositeBehind(acc_, s);
+    if (acc_.a >= kEarlyTerminationOpacity) {
+      ++c_.early;
+      return true;
+    }
+    return false;
+  };
+
+  // Brick by brick (Amanatides-Woo): a brick's flags, owner and exit once, then its samples.
+  // Over skipped bricks t stays behind; it catches up with the lattice at the next brick that
+  // is sampled, so a run of empty bricks costs a flag test each.
+  const float invStep = 1.0f / step;
+  BrickWalk walk(r, P.bx, P.by, P.bz);
+  bool inGrid = true;
+  float tEnter = r.t0;  // where the ray entered the current brick
+  while (t - half < t1) {
+    const std::size_t b = walk.index();
+    const std::uint8_t flags = P.brickFlags[b];
+    const std::uint8_t owner = P.brickObject[b];
+    // Past the grid's last brick only samples overhanging the box remain; they stay with it.
+    const float brickEnd = inGrid ? walk.exit() : kInf;
+    bool cutWhole = false;
+    if constexpr (M == KernelMode::Cut) {
+      // A brick with no focus, wholly in front of the cut, is cut away: jump over it.
+      cutWhole = !(flags & 2) && brickEnd < kp.cut_depth && owner != 255 && owner != 0 &&
+                 P.importance[static_cast<std::size_t>(owner - 1)] < kp.cut_importance;
+    }
+    if (skip && ((flags & 1) || cutWhole)) {
+      ++c_.skipped;
+      if (!inGrid || !walk.next()) {
+        break;  // the remaining samples lie in this brick (or overhang it)
+      }
+      tEnter = brickEnd;
+      continue;
+    }
+    if (t < tEnter) {
+      // The first lattice sample at or past the entry (truncation is floor: the gap is > 0).
+      float steps = static_cast<float>(static_cast<std::int64_t>((tEnter - t) * invStep));
+      if (t + steps * step < tEnter) {
+        steps += 1.0f;
+      }
+      t += steps * step;
+      covered = std::min(t - half, t1);
+    }
+    if (t < brickEnd && t - half < t1) {
+      const TfTable* table =
+          owner != 255 && owner != 0 ? &P.tables[static_cast<std::size_t>(owner - 1)] : nullptr;
+      auto run = [&](auto interiorTag) {
+        do {
+          if (sampleAt(interiorTag, owner, table)) {
+            return true;
+          }
+          t += step;
+        } while (t < brickEnd && t - half < t1);
+        return false;
+      };
+      if ((flags & 4) ? run(std::true_type{}) : run(std::false_type{})) {
+        break;  // opaque
+      }
+    }
+    if (inGrid) {
+      inGrid = walk.next();
+      tEnter = brickEnd;
+    }
+  }
+  acc = acc_;
+  c.samples += c_.samples;
+  c.skipped += c_.skipped;
+  c.early += c_.early;
+  c.gradients += c_.gradients;
+  c.cut += c_.cut;
+  c.cells += c_.cells;
+}
+
+}  // namespace idv::importance::detail
