@@ -325,15 +325,31 @@ int main(int argc, char** argv) {
         s.sample_distance_mm = step;
         return s;
       };
+      // Frames of the mode and of plain DVR alternate, as with VTK above.
       RgbaImage img;
       Renderer dvr(scene(Compositing::None));
-      const double base = renderOurs(dvr, cam, frames, &img);
+      (void)dvr.render(&cam);  // warm-up: prepares the scene once
       for (auto [mode, label] : {std::pair{Compositing::MImPConical, "MImP conical"},
                                  std::pair{Compositing::AImCImage, "AImC image-space"},
                                  std::pair{Compositing::AImCObject, "AImC object-space"}}) {
         Renderer r(scene(mode));
-        rows.push_back(
-            {c.name + ": " + label, "idv plain DVR", renderOurs(r, cam, frames, &img), base, 0.0});
+        (void)r.render(&cam);
+        std::vector<double> modeTimes;
+        std::vector<double> baseTimes;
+        for (int f = 0; f < 2 * frames + 1; ++f) {
+          auto t0 = std::chrono::steady_clock::now();
+          img = dvr.render(&cam);
+          baseTimes.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count());
+          t0 = std::chrono::steady_clock::now();
+          img = r.render(&cam);
+          modeTimes.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count());
+        }
+        rows.push_back({c.name + ": " + label, "idv plain DVR (same frames)",
+                        bench::median(modeTimes), bench::median(baseTimes), 0.0});
       }
       Renderer preview(scene(Compositing::MImPConical));
       Camera small = cam;

@@ -1,83 +1,100 @@
 #include "idv/importance/CutoutBuffer.h"
 
 #include <cmath>
+#include <limits>
+
+#include "idv/core/Parallel.h"
 
 namespace idv::importance {
 
 std::vector<int> nearestSeed(int w, int h, const std::vector<bool>& seed) {
+  std::vector<int> nearest;
+  std::vector<int> row;
+  nearestSeed(w, h, seed, nearest, row);
+  return nearest;
+}
+
+void nearestSeed(int w, int h, const std::vector<bool>& seed, std::vector<int>& nearest,
+                 std::vector<int>& row) {
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  // Nearest seed kept as coordinates (sx, sy); -1 where none has arrived yet.
-  std::vector<int> sx(n, -1);
-  std::vector<int> sy(n, -1);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i =
-          static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
-      if (seed[i]) {
-        sx[i] = x;
-        sy[i] = y;
+  const auto at = [w](int x, int y) {
+    return static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
+  };
+  // Exact Euclidean transform in two separable passes (Felzenszwalb & Huttenlocher), carrying
+  // the nearest seed instead of only its distance. Pass 1, per column: the nearest seed row.
+  row.assign(n, -1);
+  parallelFor(0, w, [&](int x) {
+    int last = -1;
+    for (int y = 0; y < h; ++y) {
+      if (seed[at(x, y)]) {
+        last = y;
+      }
+      row[at(x, y)] = last;
+    }
+    int next = -1;
+    for (int y = h - 1; y >= 0; --y) {
+      if (seed[at(x, y)]) {
+        next = y;
+      }
+      const int above = row[at(x, y)];
+      if (next >= 0 && (above < 0 || next - y < y - above)) {
+        row[at(x, y)] = next;
       }
     }
-  }
-  auto relax = [&](int x, int y, int nx, int ny) {
-    if (nx < 0 || ny < 0 || nx >= w || ny >= h) {
-      return;
+  });
+  // Pass 2, per row: the lower envelope of the parabolas (x - q)^2 + (y - row(q, y))^2 over the
+  // columns q that have a seed; each pixel takes the parabola that is lowest at its x.
+  nearest.assign(n, -1);
+  parallelFor(0, h, [&](int y) {
+    std::vector<int> v(static_cast<std::size_t>(w));
+    std::vector<double> z(static_cast<std::size_t>(w) + 1);
+    const auto f = [&](int q) {
+      const double dy = y - row[at(q, y)];
+      return dy * dy + static_cast<double>(q) * q;
+    };
+    int k = -1;
+    for (int q = 0; q < w; ++q) {
+      if (row[at(q, y)] < 0) {
+        continue;
+      }
+      double s = 0.0;
+      while (k >= 0) {
+        const int p = v[static_cast<std::size_t>(k)];
+        s = (f(q) - f(p)) / (2.0 * (q - p));
+        if (s > z[static_cast<std::size_t>(k)]) {
+          break;
+        }
+        --k;
+      }
+      ++k;
+      v[static_cast<std::size_t>(k)] = q;
+      z[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<double>::infinity() : s;
+      z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
     }
-    const std::size_t q =
-        static_cast<std::size_t>(nx) + static_cast<std::size_t>(w) * static_cast<std::size_t>(ny);
-    if (sx[q] < 0) {
-      return;
+    if (k < 0) {
+      return;  // no seed in any column reaches this row: no seed at all
     }
-    const std::size_t p =
-        static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
-    const long dxn = x - sx[q], dyn = y - sy[q];
-    if (sx[p] < 0) {
-      sx[p] = sx[q];
-      sy[p] = sy[q];
-      return;
-    }
-    const long dxc = x - sx[p], dyc = y - sy[p];
-    if (dxn * dxn + dyn * dyn < dxc * dxc + dyc * dyc) {
-      sx[p] = sx[q];
-      sy[p] = sy[q];
-    }
-  };
-  // One forward and one backward raster pass propagate the nearest seeds (8SSEDT-style;
-  // near-exact Euclidean, errors below a pixel in rare configurations).
-  for (int y = 0; y < h; ++y) {
+    int j = 0;
     for (int x = 0; x < w; ++x) {
-      relax(x, y, x - 1, y);
-      relax(x, y, x, y - 1);
-      relax(x, y, x - 1, y - 1);
-      relax(x, y, x + 1, y - 1);
+      while (z[static_cast<std::size_t>(j) + 1] < x) {
+        ++j;
+      }
+      const int q = v[static_cast<std::size_t>(j)];
+      nearest[at(x, y)] = q + w * row[at(q, y)];
     }
-    for (int x = w - 1; x >= 0; --x) {
-      relax(x, y, x + 1, y);
-    }
-  }
-  for (int y = h - 1; y >= 0; --y) {
-    for (int x = w - 1; x >= 0; --x) {
-      relax(x, y, x + 1, y);
-      relax(x, y, x, y + 1);
-      relax(x, y, x + 1, y + 1);
-      relax(x, y, x - 1, y + 1);
-    }
-    for (int x = 0; x < w; ++x) {
-      relax(x, y, x - 1, y);
-    }
-  }
-  std::vector<int> nearest(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (sx[i] >= 0) {
-      nearest[i] = sx[i] + w * sy[i];
-    }
-  }
-  return nearest;
+  });
 }
 
 CutoutBuffer buildCutout(const FootprintDepth& fp, const Camera& camera, bool conical,
                          double slope) {
   CutoutBuffer c;
+  CutoutWorkspace work;
+  buildCutout(fp, camera, conical, slope, c, work);
+  return c;
+}
+
+void buildCutout(const FootprintDepth& fp, const Camera& camera, bool conical, double slope,
+                 CutoutBuffer& c, CutoutWorkspace& work) {
   c.width = fp.width;
   c.height = fp.height;
   const std::size_t n = static_cast<std::size_t>(fp.width) * static_cast<std::size_t>(fp.height);
@@ -87,16 +104,20 @@ CutoutBuffer buildCutout(const FootprintDepth& fp, const Camera& camera, bool co
   c.distance_px.assign(n, inf);
   c.dir_x.assign(n, 0.0f);
   c.dir_y.assign(n, 0.0f);
-  std::vector<bool> seed(n);
+  std::vector<bool>& seed = work.seed;
+  seed.assign(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     seed[i] = std::isfinite(fp.last_hit[i]);
   }
-  const std::vector<int> nearest = nearestSeed(fp.width, fp.height, seed);
+  nearestSeed(fp.width, fp.height, seed, work.nearest, work.row);
+  const std::vector<int>& nearest = work.nearest;
   // e_max per connected footprint component (4-neighbourhood): each focus region's cone has
   // its apex at its own deepest last hit, as Eq. 4.2 prescribes for one focus.
-  std::vector<int> component(n, -1);
-  std::vector<float> componentMax;
-  std::vector<int> stack;
+  std::vector<int>& component = work.component;
+  component.assign(n, -1);
+  std::vector<float>& componentMax = work.componentMax;
+  componentMax.clear();
+  std::vector<int>& stack = work.stack;
   for (std::size_t start = 0; start < n; ++start) {
     if (!seed[start] || component[start] >= 0) {
       continue;
@@ -125,7 +146,13 @@ CutoutBuffer buildCutout(const FootprintDepth& fp, const Camera& camera, bool co
       }
     }
   }
-  for (int y = 0; y < fp.height; ++y) {
+  // The pixel size at each component's e_max (the cone's radius grows by it per pixel).
+  std::vector<double>& componentPixelMm = work.componentPixelMm;
+  componentPixelMm.resize(componentMax.size());
+  for (std::size_t k = 0; k < componentMax.size(); ++k) {
+    componentPixelMm[k] = camera.pixelSizeAt(static_cast<double>(componentMax[k]));
+  }
+  parallelFor(0, fp.height, [&](int y) {
     for (int x = 0; x < fp.width; ++x) {
       const std::size_t i = c.index(x, y);
       const int s = nearest[i];
@@ -144,14 +171,12 @@ CutoutBuffer buildCutout(const FootprintDepth& fp, const Camera& camera, bool co
       if (d == 0.0f) {
         c.depth[i] = fp.last_hit[i];
       } else if (conical) {
-        const float emax =
-            componentMax[static_cast<std::size_t>(component[static_cast<std::size_t>(s)])];
-        const double dmm = static_cast<double>(d) * camera.pixelSizeAt(static_cast<double>(emax));
-        c.depth[i] = static_cast<float>(static_cast<double>(emax) - dmm / slope);
+        const auto comp = static_cast<std::size_t>(component[static_cast<std::size_t>(s)]);
+        const double dmm = static_cast<double>(d) * componentPixelMm[comp];
+        c.depth[i] = static_cast<float>(static_cast<double>(componentMax[comp]) - dmm / slope);
       }
     }
-  }
-  return c;
+  });
 }
 
 }  // namespace idv::importance

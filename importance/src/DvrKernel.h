@@ -49,29 +49,36 @@ inline float distanceToBrickExit(const IndexRay& r, float t) {
   return std::max(te, 0.0f);
 }
 
-/// Amanatides-Woo walk over the brick grid along an index ray, starting where the ray enters
-/// the volume (t0): the current brick's linear index and the t where the ray leaves it.
+/// Amanatides-Woo walk over a grid of cubic cells (`cell` voxels on a side; the brick grid by
+/// default) along an index ray, from t = tStart (the ray's t0 by default): the current cell's
+/// linear index and the t where the ray leaves it. `lo`/`hi` clamp the starting cell (a walk
+/// started on a face, inside a coarser cell, stays in that cell whatever the rounding).
 class BrickWalk {
  public:
-  BrickWalk(const IndexRay& r, std::int64_t bx, std::int64_t by, std::int64_t bz)
+  BrickWalk(const IndexRay& r, std::int64_t bx, std::int64_t by, std::int64_t bz, int cell = kBrick,
+            float tStart = -1.0f, const std::int64_t* lo = nullptr,
+            const std::int64_t* hi = nullptr)
       : nb_{bx, by, bz}, stride_{1, bx, bx * by} {
     const float o[3] = {r.ox, r.oy, r.oz};
     const float d[3] = {r.dx, r.dy, r.dz};
     const float id[3] = {r.idx, r.idy, r.idz};
+    const float t0 = tStart >= 0.0f ? tStart : r.t0;
+    const auto size = static_cast<float>(cell);
     std::int64_t linear = 0;
     for (int a = 0; a < 3; ++a) {
-      const float pa = o[a] + r.t0 * d[a];
+      const float pa = o[a] + t0 * d[a];
       b_[a] = std::clamp<std::int64_t>(
-          static_cast<std::int64_t>(floorFast((pa + 0.5f) * (1.0f / kBrick))), 0, nb_[a] - 1);
+          static_cast<std::int64_t>(floorFast((pa + 0.5f) * (1.0f / size))),
+          lo != nullptr ? lo[a] : 0, hi != nullptr ? hi[a] : nb_[a] - 1);
       linear += b_[a] * stride_[a];
       if (d[a] > 1e-12f) {
         dir_[a] = 1;
-        tMax_[a] = r.t0 + (static_cast<float>((b_[a] + 1) * kBrick) - 0.5f - pa) * id[a];
-        tDelta_[a] = kBrick * id[a];
+        tMax_[a] = t0 + (static_cast<float>(b_[a] + 1) * size - 0.5f - pa) * id[a];
+        tDelta_[a] = size * id[a];
       } else if (d[a] < -1e-12f) {
         dir_[a] = -1;
-        tMax_[a] = r.t0 + (static_cast<float>(b_[a] * kBrick) - 0.5f - pa) * id[a];
-        tDelta_[a] = -kBrick * id[a];
+        tMax_[a] = t0 + (static_cast<float>(b_[a]) * size - 0.5f - pa) * id[a];
+        tDelta_[a] = -size * id[a];
       } else {
         dir_[a] = 0;
         tMax_[a] = kInf;
@@ -80,6 +87,8 @@ class BrickWalk {
     }
     index_ = static_cast<std::size_t>(linear);
   }
+  /// The current cell's coordinate along axis a.
+  [[nodiscard]] std::int64_t coord(int a) const { return b_[a]; }
   [[nodiscard]] std::size_t index() const { return index_; }
   /// t where the ray leaves the current brick.
   [[nodiscard]] float exit() const { return std::min(tMax_[0], std::min(tMax_[1], tMax_[2])); }

@@ -46,6 +46,7 @@ using detail::kInf;
 using detail::pow20;
 
 constexpr int kTile = 16;
+constexpr int kMacro = 4;  // bricks per macro cell edge (coverage rays)
 
 /// A fixed per-pixel offset in [0, 1) for the first sample (interleaved sampling): it turns
 /// the rings of a sampling lattice aligned across rays into fine, repeatable noise.
@@ -76,6 +77,9 @@ struct Renderer::Prepared {
   std::int64_t cx = 0, cy = 0, cz = 0;
   std::vector<std::uint8_t> cellEmpty;      // per 4^3 cell block (voxels 4B..4B+4): transparent
   std::vector<std::uint64_t> brickVisible;  // objects (first 64) with non-zero opacity in the brick
+  std::int64_t mx = 0, my = 0, mz = 0;      // macro cells of kMacro^3 bricks
+  std::vector<std::uint64_t> macroVisible;  // OR of their bricks' visible objects
+  std::vector<std::uint8_t> macroFocus;     // 1 when one of their bricks holds a visible focus
   std::vector<std::uint8_t> brickObject;  // object index + 1 when one object owns the whole brick,
                                           // 0 when none does, 255 when objects mix
   float step = 0.5f;
@@ -294,6 +298,25 @@ void Renderer::prepare(RenderStats* stats) {
       }
     }
   });
+  // Macro cells: what a ray crossing any of their bricks can meet.
+  p->mx = (p->bx + kMacro - 1) / kMacro;
+  p->my = (p->by + kMacro - 1) / kMacro;
+  p->mz = (p->bz + kMacro - 1) / kMacro;
+  p->macroVisible.assign(static_cast<std::size_t>(p->mx * p->my * p->mz), 0);
+  p->macroFocus.assign(p->macroVisible.size(), 0);
+  for (std::int64_t kb = 0; kb < p->bz; ++kb) {
+    for (std::int64_t jb = 0; jb < p->by; ++jb) {
+      for (std::int64_t ib = 0; ib < p->bx; ++ib) {
+        const auto b = static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb));
+        const auto m =
+            static_cast<std::size_t>(ib / kMacro + p->mx * (jb / kMacro + p->my * (kb / kMacro)));
+        p->macroVisible[m] |= p->brickVisible[b];
+        if (!(p->brickFlags[b] & 1) && (p->brickFlags[b] & 2)) {
+          p->macroFocus[m] = 1;
+        }
+      }
+    }
+  }
   // Fine cell blocks: block B holds the trilinear cells i in [4B, 4B + 3], whose voxels (and
   // nearest voxels) are 4B .. 4B + 4; transparent blocks inside visible bricks are not sampled.
   p->cx = (n.x + kCell - 1) / kCell;
@@ -412,6 +435,22 @@ struct Footprint {
   int coverage_width = 0;
   int coverage_height = 0;
 };
+
+}  // namespace
+
+/// The per-frame buffers (footprint, cut-out, levels of sparseness), kept for the next frame:
+/// vectors that keep their capacity keep their pages, where fresh multi-megabyte buffers would
+/// be faulted in again on every frame (measured: 21 -> 3 ms for a 512^2 cut-out).
+struct Renderer::Frame {
+  Footprint fp;
+  std::vector<std::uint8_t> focusCandidate;
+  CutoutBuffer cut;
+  CutoutWorkspace cutWork;
+  std::vector<float> smooth;
+  std::vector<float> weight, half, sparse;
+};
+
+namespace {
 
 template <typename Fn>
 void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn fn) {
@@ -580,7 +619,13 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   auto brickExit = [](const IndexRay& r, float t) { return t + distanceToBrickExit(r, t); };
 
   // ---- footprint -------------------------------------------------------------------------
-  Footprint fp;
+  if (!frame_) {
+    frame_ = std::make_unique<Frame>();
+  }
+  Frame& frame = *frame_;
+  Footprint& fp = frame.fp;
+  fp.coverage.clear();
+  fp.coverage_width = fp.coverage_height = 0;
   const bool brickFootprint =
       plan_.has("footprint") && scene_.effects.fast_cutout && !plan_.footprint_all_objects;
   if (brickFootprint) {
@@ -644,25 +689,57 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         }
       };
       if (skip) {
-        // Brick DDA (Amanatides-Woo): visit the bricks along the ray; sample only inside
-        // bricks with a visible focus, take the others' coverage from their object masks.
-        detail::BrickWalk walk(r, P.bx, P.by, P.bz);
+        // Brick DDA (Amanatides-Woo): visit the bricks along the ray in [t, tEnd); sample
+        // only inside bricks with a visible focus, take the others' coverage from their masks.
+        auto walkBricks = [&](detail::BrickWalk& walk, float t, float tEnd) {
+          while (t < tEnd) {
+            const std::size_t bi = walk.index();
+            const float tNext = std::min(walk.exit(), tEnd);
+            const std::uint8_t f = P.brickFlags[bi];
+            if (!(f & 1) && (f & 2)) {
+              // Lattice samples t0 + (k + jitter) step inside [t, tNext). A coverage ray only
+              // learns which objects it meets: it stops sampling a brick once it has met every
+              // object visible there (no sample can add another).
+              const std::uint64_t want = coverage ? P.brickVisible[bi] : 0;
+              if (!coverage || (cover & want) != want) {
+                const float k0 = std::ceil((t - r.t0) / step - jitter);
+                for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext;
+                     ts += step) {
+                  sampleAt(ts);
+                  if (coverage && (cover & want) == want) {
+                    break;
+                  }
+                }
+              }
+            } else if (coverage) {
+              cover |= P.brickVisible[bi];
+            }
+            t = tNext;
+            if (!walk.next()) {
+              break;
+            }
+          }
+        };
+        // Macro cells (4^3 bricks) first: a cell without a visible focus cannot change the
+        // focus depth, nor (once the ray has met all its objects) the coverage: passed whole.
+        detail::BrickWalk macro(r, P.mx, P.my, P.mz, kBrick * kMacro);
+        const std::int64_t nb[3] = {P.bx, P.by, P.bz};
         float t = r.t0;
         while (t < r.t1) {
-          const std::size_t bi = walk.index();
-          const float tNext = std::min(walk.exit(), r.t1);
-          const std::uint8_t f = P.brickFlags[bi];
-          if (!(f & 1) && (f & 2)) {
-            // Lattice samples t0 + (k + jitter) step inside [t, tNext).
-            const float k0 = std::ceil((t - r.t0) / step - jitter);
-            for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext; ts += step) {
-              sampleAt(ts);
+          const std::size_t mi = macro.index();
+          const float tm = std::min(macro.exit(), r.t1);
+          if (P.macroFocus[mi] != 0 || (coverage && (cover | P.macroVisible[mi]) != cover)) {
+            std::int64_t lo[3];
+            std::int64_t hi[3];
+            for (int a = 0; a < 3; ++a) {
+              lo[a] = macro.coord(a) * kMacro;
+              hi[a] = std::min(lo[a] + kMacro - 1, nb[a] - 1);
             }
-          } else if (coverage) {
-            cover |= P.brickVisible[bi];
+            detail::BrickWalk walk(r, P.bx, P.by, P.bz, kBrick, t, lo, hi);
+            walkBricks(walk, t, tm);
           }
-          t = tNext;
-          if (!walk.next()) {
+          t = tm;
+          if (!macro.next()) {
             break;
           }
         }
@@ -675,7 +752,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       }
     };
     // Focus depth at full resolution, only where a focus brick projects (one pixel margin).
-    std::vector<std::uint8_t> focusCandidate(n, skip ? 0 : 1);
+    std::vector<std::uint8_t>& focusCandidate = frame.focusCandidate;
+    focusCandidate.assign(n, skip ? 0 : 1);
     if (skip) {
       forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float) {
         for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
@@ -729,15 +807,16 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   }
 
   // ---- cut-out ---------------------------------------------------------------------------
-  CutoutBuffer cut;
+  CutoutBuffer& cut = frame.cut;
   if (plan_.has("cutout")) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool conical = scene_.compositing != Compositing::MImPCylindrical &&
                          scene_.compositing != Compositing::VPImCLocal;
-    cut = buildCutout(fp.depth, camera, conical, scene_.effects.cutout_slope);
+    buildCutout(fp.depth, camera, conical, scene_.effects.cutout_slope, cut, frame.cutWork);
     if (scene_.effects.fast_cutout) {
       // Smooth the blocky brick cut (Sec. 4.4) with a 5 x 5 box over the finite depths.
-      std::vector<float> smooth = cut.depth;
+      std::vector<float>& smooth = frame.smooth;
+      smooth = cut.depth;
       for (int y = 0; y < H; ++y) {
         for (int x = 0; x < W; ++x) {
           if (!std::isfinite(cut.depth[cut.index(x, y)])) {
@@ -758,7 +837,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           smooth[cut.index(x, y)] = sum / static_cast<float>(count);
         }
       }
-      cut.depth = std::move(smooth);
+      cut.depth.swap(smooth);
     }
     st.plan.push_back({"cutout", msSince(t0)});
     if (buffers != nullptr) {
@@ -768,14 +847,16 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   const bool cutActive = plan_.cut_depth;
 
   // ---- importance (levels of sparseness, Eq. 4.1) -----------------------------------------
-  std::vector<float> sparse;
+  std::vector<float>& sparse = frame.sparse;
+  sparse.clear();
   if (plan_.has("importance")) {
     const auto t0 = std::chrono::steady_clock::now();
     // On the half-resolution coverage grid, then copied to every pixel of each 2 x 2 block.
     const int cw = fp.coverage_width;
     const int ch = fp.coverage_height;
     const std::size_t nc = static_cast<std::size_t>(cw) * static_cast<std::size_t>(ch);
-    std::vector<float> weight(nc * nObj, 0.0f);
+    std::vector<float>& weight = frame.weight;
+    weight.assign(nc * nObj, 0.0f);
     const bool image = scene_.compositing == Compositing::AImCImage;
     const double r = std::max(0.5, 0.5 * scene_.effects.footprint_dilation_px);  // half-res pixels
     for (std::size_t o = 0; o < nObj; ++o) {
@@ -807,7 +888,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             static_cast<float>(std::clamp(1.0 - std::sqrt(dx * dx + dy * dy) / r, 0.0, 1.0));
       }
     }
-    std::vector<float> half(nc * nObj, 1.0f);
+    std::vector<float>& half = frame.half;
+    half.assign(nc * nObj, 1.0f);
     for (std::size_t i = 0; i < nc; ++i) {
       double sum = 0.0;
       for (std::size_t o = 0; o < nObj; ++o) {

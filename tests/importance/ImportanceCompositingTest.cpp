@@ -1,10 +1,13 @@
 // Importance compositing (thesis Ch. 4): MImP cut-aways, the conical cut of Eq. 4.2, and
 // average importance compositing with the levels of sparseness of Eq. 4.1.
 #include <cmath>
+#include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
 #include "RenderTestScenes.h"
+#include "idv/importance/CutoutBuffer.h"
 #include "idv/importance/Renderer.h"
 #include "idv/phantoms/AnalyticScenes.h"
 
@@ -265,3 +268,40 @@ TEST(MImP, FastBrickCutOutCoversTheExactFootprint) {
 
 }  // namespace
 }  // namespace idv::importance
+
+TEST(NearestSeed, ExactEuclideanAgainstBruteForce) {
+  // Random masks of several densities and shapes (1 x n, n x 1, square, empty): the returned
+  // seed is a seed and as near as the nearest one found by brute force, to the exact distance.
+  std::mt19937 rng(3);
+  for (const auto& [w, h, density] :
+       {std::tuple{1, 17, 0.2}, std::tuple{23, 1, 0.1}, std::tuple{31, 29, 0.01},
+        std::tuple{40, 33, 0.3}, std::tuple{64, 48, 0.002}, std::tuple{12, 12, 0.0}}) {
+    std::bernoulli_distribution coin(density);
+    std::vector<bool> seed(static_cast<std::size_t>(w * h));
+    for (std::size_t i = 0; i < seed.size(); ++i) {
+      seed[i] = coin(rng);
+    }
+    const std::vector<int> nearest = idv::importance::nearestSeed(w, h, seed);
+    ASSERT_EQ(nearest.size(), seed.size());
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        long best = -1;
+        for (int q = 0; q < w * h; ++q) {
+          if (seed[static_cast<std::size_t>(q)]) {
+            const long dx = x - q % w, dy = y - q / w;
+            best = best < 0 ? dx * dx + dy * dy : std::min(best, dx * dx + dy * dy);
+          }
+        }
+        const int got = nearest[static_cast<std::size_t>(x + w * y)];
+        if (best < 0) {
+          ASSERT_EQ(got, -1);
+          continue;
+        }
+        ASSERT_GE(got, 0);
+        ASSERT_TRUE(seed[static_cast<std::size_t>(got)]);
+        const long dx = x - got % w, dy = y - got / w;
+        ASSERT_EQ(dx * dx + dy * dy, best) << w << "x" << h << " at " << x << "," << y;
+      }
+    }
+  }
+}

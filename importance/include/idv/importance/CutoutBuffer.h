@@ -36,12 +36,28 @@ struct CutoutBuffer {
   }
 };
 
-/// Nearest-seed vector distance transform (two passes, 8-neighbourhood propagation of the
-/// nearest seed): per pixel the index of the nearest pixel where `seed` is true, -1 if none.
+/// Temporaries of buildCutout, kept by a caller that builds one buffer per frame so their
+/// memory is reused instead of allocated (and faulted in) again.
+struct CutoutWorkspace {
+  std::vector<bool> seed;
+  std::vector<int> nearest, row, component, stack;
+  std::vector<float> componentMax;
+  std::vector<double> componentPixelMm;
+};
+
+/// Exact Euclidean nearest-seed transform (separable, Felzenszwalb-Huttenlocher; rows and
+/// columns in parallel): per pixel the index of the nearest pixel where `seed` is true (one of
+/// them on ties), -1 if there is none.
 std::vector<int> nearestSeed(int width, int height, const std::vector<bool>& seed);
+/// The same into `nearest`, with `row` as scratch (both resized as needed).
+void nearestSeed(int width, int height, const std::vector<bool>& seed, std::vector<int>& nearest,
+                 std::vector<int>& row);
 
 /// Builds the buffer. conical = false gives the cylindrical cut (footprint only).
 CutoutBuffer buildCutout(const FootprintDepth& footprint, const Camera& camera, bool conical,
                          double slope);
+/// The same into `out`, reusing its and the workspace's memory.
+void buildCutout(const FootprintDepth& footprint, const Camera& camera, bool conical, double slope,
+                 CutoutBuffer& out, CutoutWorkspace& work);
 
 }  // namespace idv::importance

@@ -66,11 +66,13 @@ class Renderer {
 
  private:
   struct Prepared;
+  struct Frame;
   void prepare(RenderStats* stats);
 
   Scene scene_;
   RenderPlan plan_;
   std::unique_ptr<Prepared> prepared_;
+  std::unique_ptr<Frame> frame_;  // per-frame buffers, reused by the next frame
 };
 
 }  // namespace idv::importance
