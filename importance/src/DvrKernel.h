@@ -94,18 +94,25 @@ class BrickWalk {
   [[nodiscard]] float exit() const { return std::min(tMax_[0], std::min(tMax_[1], tMax_[2])); }
   /// Steps into the next brick; false when the ray leaves the grid.
   bool next() {
-    const int a =
-        tMax_[0] < tMax_[1] ? (tMax_[0] < tMax_[2] ? 0 : 2) : (tMax_[1] < tMax_[2] ? 1 : 2);
-    b_[a] += dir_[a];
-    if (b_[a] < 0 || b_[a] >= nb_[a]) {
-      return false;
+    // Constant axis indices let the compiler keep the walk's state in registers.
+    if (tMax_[0] < tMax_[1]) {
+      return tMax_[0] < tMax_[2] ? stepAxis<0>() : stepAxis<2>();
     }
-    index_ = static_cast<std::size_t>(static_cast<std::int64_t>(index_) + dir_[a] * stride_[a]);
-    tMax_[a] += tDelta_[a];
-    return true;
+    return tMax_[1] < tMax_[2] ? stepAxis<1>() : stepAxis<2>();
   }
 
  private:
+  template <int A>
+  bool stepAxis() {
+    b_[A] += dir_[A];
+    if (b_[A] < 0 || b_[A] >= nb_[A]) {
+      return false;
+    }
+    index_ = static_cast<std::size_t>(static_cast<std::int64_t>(index_) + dir_[A] * stride_[A]);
+    tMax_[A] += tDelta_[A];
+    return true;
+  }
+
   std::int64_t nb_[3];
   std::int64_t stride_[3];
   std::int64_t b_[3] = {0, 0, 0};
@@ -316,14 +323,29 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       tEnter = brickEnd;
       continue;
     }
-    if (t < tEnter) {
-      // The first lattice sample at or past the entry (truncation is floor: the gap is > 0).
-      float steps = static_cast<float>(static_cast<std::int64_t>((tEnter - t) * invStep));
-      if (t + steps * step < tEnter) {
+    // Moves t to the first lattice sample at or past `target` (truncation is floor: the gap is
+    // > 0); the samples passed are consumed. Returns how many were passed.
+    auto advanceTo = [&](float target) {
+      float steps = static_cast<float>(static_cast<std::int64_t>((target - t) * invStep));
+      if (t + steps * step < target) {
         steps += 1.0f;
       }
       t += steps * step;
       covered = std::min(t - half, t1);
+      return static_cast<std::uint64_t>(steps);
+    };
+    if (t < tEnter) {
+      advanceTo(tEnter);  // catch up after skipped bricks
+    }
+    if constexpr (M == KernelMode::Cut) {
+      // One less important owner: its samples in front of the cut are cut; pass them at once.
+      if (owner != 255 && owner != 0 &&
+          P.importance[static_cast<std::size_t>(owner - 1)] < kp.cut_importance) {
+        const float tCut = std::min(kp.cut_depth, brickEnd);
+        if (t < tCut) {
+          c_.cut += advanceTo(tCut);
+        }
+      }
     }
     if (t < brickEnd && t - half < t1) {
       const TfTable* table =

@@ -675,6 +675,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           return;
         }
         const auto uo = static_cast<std::size_t>(o);
+        if (!coverage && !P.focus[uo]) {
+          return;  // a depth ray looks for the focus only
+        }
         const float v =
             P.views[static_cast<std::size_t>(scene_.objects[uo].volume)].sample(px, py, pz);
         if (P.tables[uo].at(v).a <= 0.0f) {
