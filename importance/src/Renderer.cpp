@@ -241,22 +241,40 @@ void Renderer::prepare(RenderStats* stats) {
   };
   auto classify = [&](std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1,
                       std::int64_t k0, std::int64_t k1, std::vector<float>& lo,
-                      std::vector<float>& hi, std::vector<bool>& present) {
+                      std::vector<float>& hi, std::vector<std::uint8_t>& present) {
     std::fill(lo.begin(), lo.end(), kInf);
     std::fill(hi.begin(), hi.end(), -kInf);
-    std::fill(present.begin(), present.end(), false);
+    std::fill(present.begin(), present.end(), std::uint8_t{0});
+    i0 = std::max<std::int64_t>(0, i0);
+    i1 = std::min(n.x - 1, i1);
+    // Row by row on raw pointers: this runs over every voxel about three times per prepare.
     for (std::int64_t k = std::max<std::int64_t>(0, k0); k <= std::min(n.z - 1, k1); ++k) {
       for (std::int64_t j = std::max<std::int64_t>(0, j0); j <= std::min(n.y - 1, j1); ++j) {
-        for (std::int64_t i = std::max<std::int64_t>(0, i0); i <= std::min(n.x - 1, i1); ++i) {
-          const int o = static_cast<int>(p->objects.at(i, j, k)) - 1;
-          if (o >= 0) {
-            present[static_cast<std::size_t>(o)] = true;
+        const auto row = static_cast<std::size_t>(n.x * (j + n.y * k));
+        const std::uint8_t* objects = p->objects.data() + row;
+        for (std::int64_t i = i0; i <= i1; ++i) {
+          if (objects[i] != 0) {
+            present[static_cast<std::size_t>(objects[i] - 1)] = 1;
           }
-          for (std::size_t v = 0; v < p->views.size(); ++v) {
-            const float x = p->views[v].voxel(i, j, k);
-            lo[v] = std::min(lo[v], x);
-            hi[v] = std::max(hi[v], x);
+        }
+        for (std::size_t v = 0; v < p->views.size(); ++v) {
+          float a = lo[v];
+          float b = hi[v];
+          if (p->views[v].i16 != nullptr) {
+            const std::int16_t* x = p->views[v].i16 + row;
+            for (std::int64_t i = i0; i <= i1; ++i) {
+              a = std::min(a, static_cast<float>(x[i]));
+              b = std::max(b, static_cast<float>(x[i]));
+            }
+          } else {
+            const float* x = p->views[v].f32 + row;
+            for (std::int64_t i = i0; i <= i1; ++i) {
+              a = std::min(a, x[i]);  // NaN voxels leave the range unchanged
+              b = std::max(b, x[i]);
+            }
           }
+          lo[v] = a;
+          hi[v] = b;
         }
       }
     }
@@ -284,7 +302,7 @@ void Renderer::prepare(RenderStats* stats) {
   parallelFor(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
     std::vector<float> lo(p->views.size());
     std::vector<float> hi(p->views.size());
-    std::vector<bool> present(nObj);
+    std::vector<std::uint8_t> present(nObj);
     for (std::int64_t jb = 0; jb < p->by; ++jb) {
       for (std::int64_t ib = 0; ib < p->bx; ++ib) {
         const BlockClass c =
@@ -326,7 +344,7 @@ void Renderer::prepare(RenderStats* stats) {
   parallelFor(std::int64_t{0}, p->cz, [&](std::int64_t kc) {
     std::vector<float> lo(p->views.size());
     std::vector<float> hi(p->views.size());
-    std::vector<bool> present(nObj);
+    std::vector<std::uint8_t> present(nObj);
     for (std::int64_t jc = 0; jc < p->cy; ++jc) {
       for (std::int64_t ic = 0; ic < p->cx; ++ic) {
         const BlockClass c =
