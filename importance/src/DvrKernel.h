@@ -170,7 +170,10 @@ inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight
   const float gl = gx * l.lx + gy * l.ly + gz * l.lz;
   const float nl = gm2 > 1e-12f && gl > 0.0f ? gl / std::sqrt(gm2) : 0.0f;  // N = -grad f
   const float shade = 0.3f + 0.7f * nl;
-  const float spec = static_cast<float>(0.2 * pow20(static_cast<double>(nl))) * s.a;
+  const float n2 = nl * nl;
+  const float n4 = n2 * n2;
+  const float n8 = n4 * n4;
+  const float spec = 0.2f * (n8 * n8 * n4) * s.a;  // nl^20 by squaring, in float
   s.r = std::min(s.r * shade + spec, s.a);
   s.g = std::min(s.g * shade + spec, s.a);
   s.b = std::min(s.b * shade + spec, s.a);

@@ -772,10 +772,12 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
         sampleAt(t);
       }
     };
-    // Focus depth at full resolution, only where a focus brick projects (one pixel margin).
+    // Focus depth at full resolution, only where a focus brick projects (one pixel margin),
+    // and only when a cut-out (or halo) will read it: image-space AImC needs coverage alone.
+    const bool needDepth = plan_.has("cutout");
     std::vector<std::uint8_t>& focusCandidate = frame.focusCandidate;
-    focusCandidate.assign(n, skip ? 0 : 1);
-    if (skip) {
+    focusCandidate.assign(n, skip || !needDepth ? 0 : 1);
+    if (skip && needDepth) {
       forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float) {
         for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
           for (int x = std::max(0, xa - 1); x <= std::min(W - 1, xb + 1); ++x) {
