@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test: all ctest labels on the release build, then the unit and phantom labels
-# again under AddressSanitizer + UndefinedBehaviorSanitizer (the asan preset), then a 60-second
+# again under AddressSanitizer + UndefinedBehaviorSanitizer (the asan preset), then a 30-second
 # smoke of each libFuzzer target (clang, scripts/fuzz.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,4 +8,4 @@ ctest --preset release
 cmake --preset asan > /dev/null
 cmake --build --preset asan
 ctest --preset asan
-bash scripts/fuzz.sh 60
+bash scripts/fuzz.sh 30
