@@ -237,7 +237,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       }
     }
     // Trilinear on the native type; the eight values also give the cell's own gradient.
-    float v;
+    float v = 0.0f;
     float q8[8];
     const float u = px - fx, w1 = py - fy, w2 = pz - fz;
     if (inside) {

@@ -28,7 +28,6 @@ TransferFunction scaledOpacity(const TransferFunction& tf, double scale) {
   return {points, tf.referenceMm()};
 }
 
-using detail::floorFast;
 using detail::IndexRay;
 using detail::PixelRays;
 using detail::toIndexRay;
@@ -588,6 +587,7 @@ std::optional<PickResult> Renderer::pick(const Camera& camera, double x, double 
   }
   std::optional<PickResult> best;
   float bestImportance = -1.0f;
+  // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t is distance along the ray
   for (float t = r.t0; t < r.t1; t += P.step) {
     const float ix = r.ox + t * r.dx;
     const float iy = r.oy + t * r.dy;
@@ -724,6 +724,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
               const std::uint64_t want = coverage ? P.brickVisible[bi] : 0;
               if (!coverage || (cover & want) != want) {
                 const float k0 = std::ceil((t - r.t0) / step - jitter);
+                // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t in mm on the ray
                 for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext;
                      ts += step) {
                   sampleAt(ts);
