@@ -261,8 +261,10 @@ int main(int argc, char** argv) {
                ": plain DVR",
            "vtkFixedPointVolumeRayCastMapper", bench::median(oursTimes), bench::median(vtkTimes),
            psnr(opaque8(mine), vtkImage)});
-      writePng(mine, "bench-ours-" + std::to_string(rows.size()) + ".png");
-      writePng(vtkImage, "bench-vtk-" + std::to_string(rows.size()) + ".png");
+      // The images go next to the CSV (idv bench runs this from the user's folder).
+      const fs::path images = fs::path(csv).parent_path();
+      writePng(mine, (images / ("bench-ours-" + std::to_string(rows.size()) + ".png")).string());
+      writePng(vtkImage, (images / ("bench-vtk-" + std::to_string(rows.size()) + ".png")).string());
     }
     if (c.labels && !plainOnly) {
       // Accuracy against time: sampling distance 0.25-4 voxels, ours and VTK's fixed-point
