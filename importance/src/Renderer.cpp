@@ -230,6 +230,7 @@ void Renderer::prepare(RenderStats* stats) {
   p->bz = (n.z + kBrick - 1) / kBrick;
   p->brickFlags.assign(static_cast<std::size_t>(p->bx * p->by * p->bz), 0);
   p->brickVisible.assign(p->brickFlags.size(), 0);
+  p->brickObject.assign(p->brickFlags.size(), 0);
   const std::size_t nObj = scene_.objects.size();
   // Whether any object present among the voxels [i0, i1] x [j0, j1] x [k0, k1] (clipped to the
   // grid) has non-zero opacity for the values there; which ones, and whether a focus does.
@@ -237,6 +238,7 @@ void Renderer::prepare(RenderStats* stats) {
     bool empty = true;
     bool focus = false;
     std::uint64_t visible = 0;
+    std::uint8_t owner = 0;  // the object map's value on every voxel (0: none), 255 when mixed
   };
   auto classify = [&](std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1,
                       std::int64_t k0, std::int64_t k1, std::vector<float>& lo,
@@ -246,6 +248,7 @@ void Renderer::prepare(RenderStats* stats) {
     std::fill(present.begin(), present.end(), std::uint8_t{0});
     i0 = std::max<std::int64_t>(0, i0);
     i1 = std::min(n.x - 1, i1);
+    int owner = -1;
     // Row by row on raw pointers: this runs over every voxel about three times per prepare.
     for (std::int64_t k = std::max<std::int64_t>(0, k0); k <= std::min(n.z - 1, k1); ++k) {
       for (std::int64_t j = std::max<std::int64_t>(0, j0); j <= std::min(n.y - 1, j1); ++j) {
@@ -255,6 +258,7 @@ void Renderer::prepare(RenderStats* stats) {
           if (objects[i] != 0) {
             present[static_cast<std::size_t>(objects[i] - 1)] = 1;
           }
+          owner = owner == -1 || owner == objects[i] ? objects[i] : 255;
         }
         for (std::size_t v = 0; v < p->views.size(); ++v) {
           float a = lo[v];
@@ -278,6 +282,7 @@ void Renderer::prepare(RenderStats* stats) {
       }
     }
     BlockClass c;
+    c.owner = static_cast<std::uint8_t>(std::max(owner, 0));
     for (std::size_t o = 0; o < nObj; ++o) {
       if (!present[o]) {
         continue;
@@ -312,6 +317,9 @@ void Renderer::prepare(RenderStats* stats) {
         p->brickFlags[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
             static_cast<std::uint8_t>((c.empty ? 1 : 0) | (c.focus ? 2 : 0) | (interior ? 4 : 0));
         p->brickVisible[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = c.visible;
+        // The owner over the voxels and the one-voxel border, so a sample the brick walk
+        // assigns to the brick within rounding of its faces still has its nearest voxel there.
+        p->brickObject[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = c.owner;
       }
     }
   });
@@ -350,34 +358,6 @@ void Renderer::prepare(RenderStats* stats) {
             classify(ic * kCell, ic * kCell + kCell, jc * kCell, jc * kCell + kCell, kc * kCell,
                      kc * kCell + kCell, lo, hi, present);
         p->cellEmpty[static_cast<std::size_t>(ic + p->cx * (jc + p->cy * kc))] = c.empty ? 1 : 0;
-      }
-    }
-  });
-  // Which object owns each brick: its voxels and the one-voxel border, so a sample the brick
-  // walk assigns to it within rounding of its faces still has its nearest voxel there.
-  p->brickObject.assign(p->brickFlags.size(), 0);
-  parallelFor(std::int64_t{0}, p->bz, [&](std::int64_t kb) {
-    for (std::int64_t jb = 0; jb < p->by; ++jb) {
-      for (std::int64_t ib = 0; ib < p->bx; ++ib) {
-        int owner = -2;
-        for (std::int64_t k = std::max<std::int64_t>(0, kb * kBrick - 1);
-             k <= std::min(n.z - 1, kb * kBrick + kBrick) && owner != 255; ++k) {
-          for (std::int64_t j = std::max<std::int64_t>(0, jb * kBrick - 1);
-               j <= std::min(n.y - 1, jb * kBrick + kBrick) && owner != 255; ++j) {
-            for (std::int64_t i = std::max<std::int64_t>(0, ib * kBrick - 1);
-                 i <= std::min(n.x - 1, ib * kBrick + kBrick); ++i) {
-              const int o = p->objects.at(i, j, k);
-              if (owner == -2) {
-                owner = o;
-              } else if (owner != o) {
-                owner = 255;
-                break;
-              }
-            }
-          }
-        }
-        p->brickObject[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
-            static_cast<std::uint8_t>(std::max(owner, 0));
       }
     }
   });
