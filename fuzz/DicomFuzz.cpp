@@ -15,14 +15,25 @@
 
 namespace {
 
-std::filesystem::path workDir() {
-  static const std::filesystem::path dir = [] {
-    auto d =
-        std::filesystem::temp_directory_path() / ("idv-fuzz-dicom-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+/// The per-process scratch folder; removed when the fuzzer exits (libFuzzer ends with exit()).
+struct WorkDir {
+  std::filesystem::path path;
+  WorkDir()
+      : path(std::filesystem::temp_directory_path() /
+             ("idv-fuzz-dicom-" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path);
+  }
+  WorkDir(const WorkDir&) = delete;
+  WorkDir& operator=(const WorkDir&) = delete;
+  ~WorkDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+const std::filesystem::path& workDir() {
+  static const WorkDir dir;
+  return dir.path;
 }
 
 }  // namespace
@@ -32,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   const bool dicomdir = (data[0] & 1) != 0;
-  const std::filesystem::path dir = workDir();
+  const std::filesystem::path& dir = workDir();
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     std::filesystem::remove_all(e.path());
   }

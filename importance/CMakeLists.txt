@@ -6,6 +6,7 @@ idv_add_module(importance
     src/BestView.cpp
     src/CutoutBuffer.cpp
     src/FindingImportance.cpp
+    src/GradientBricks.cpp
     src/VisibilityBalance.cpp
     src/PngIo.cpp
     src/RenderPlan.cpp

@@ -62,6 +62,7 @@ json statsJson(const importance::RenderStats& s) {
           {"bricks_skipped", s.bricks_skipped},
           {"cells_skipped", s.cells_skipped},
           {"gradient_evaluations", s.gradient_evaluations},
+          {"gradient_bricks_built", s.gradient_bricks_built},
           {"samples_cut", s.samples_cut},
           {"segments", s.segments}};
 }

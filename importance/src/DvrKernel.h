@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "GradientBricks.h"
 #include "IndexRay.h"
 #include "VolumeView.h"
 #include "idv/importance/Compositing.h"
@@ -15,8 +16,7 @@
 
 namespace idv::importance::detail {
 
-inline constexpr int kBrick = 8;  ///< brick edge (voxels) of the skipping grid
-inline constexpr int kCell = 4;   ///< edge of the fine empty-cell grid inside bricks
+inline constexpr int kCell = 4;  ///< edge of the fine empty-cell grid inside bricks
 inline constexpr float kInf = std::numeric_limits<float>::infinity();
 
 struct Counters {
@@ -87,7 +87,7 @@ class BrickWalk {
     }
     index_ = static_cast<std::size_t>(linear);
   }
-  /// The current cell's coordinate along axis a.
+  /// The current cell's coordinate along axis a (the last cell once next() returned false).
   [[nodiscard]] std::int64_t coord(int a) const { return b_[a]; }
   [[nodiscard]] std::size_t index() const { return index_; }
   /// t where the ray leaves the current brick.
@@ -104,10 +104,11 @@ class BrickWalk {
  private:
   template <int A>
   bool stepAxis() {
-    b_[A] += dir_[A];
-    if (b_[A] < 0 || b_[A] >= nb_[A]) {
-      return false;
+    const std::int64_t to = b_[A] + dir_[A];
+    if (to < 0 || to >= nb_[A]) {
+      return false;  // the walk stays on the last cell it was in
     }
+    b_[A] = to;
     index_ = static_cast<std::size_t>(static_cast<std::int64_t>(index_) + dir_[A] * stride_[A]);
     tMax_[A] += tDelta_[A];
     return true;
@@ -121,14 +122,6 @@ class BrickWalk {
   int dir_[3] = {0, 0, 0};
   std::size_t index_ = 0;
 };
-
-/// Trilinear interpolation of the cell whose first voxel is q (strides sy, sz; weights u, v, w).
-template <typename T>
-inline float trilinear(const T* q, std::size_t sy, std::size_t sz, float u, float v, float w) {
-  float c[8];
-  loadCell(q, sy, sz, c);
-  return interpolateCell(c, u, v, w);
-}
 
 /// What importance compositing the kernel applies per sample.
 enum class KernelMode { Plain, Cut, Sparse, SparseInFront };
@@ -183,11 +176,12 @@ inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight
 /// the general loop, without its per-sample mode branches. The ray walks brick by brick: empty
 /// bricks (and, when cutting, context bricks wholly in front of the cut) are jumped; inside a
 /// brick the owner, the table and whether every trilinear cell is interior are fixed, and
-/// samples whose 4^3 cell block is transparent are not classified.
+/// samples whose 4^3 cell block is transparent are not classified. Shaded samples take the
+/// cell's own gradient (`grads` null) or the central differences cached per brick in `grads`.
 template <typename T, bool Shaded, KernelMode M, typename PreparedT>
 void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
-                const PreparedT& P, const KernelLight& light, bool skip, bool cellGradient,
-                const KernelPixel& kp, Rgba& acc, Counters& c) {
+                const PreparedT& P, const KernelLight& light, bool skip,
+                const GradientBricks<T>* grads, const KernelPixel& kp, Rgba& acc, Counters& c) {
   // Local accumulators: writes through the caller's references could alias the tables and
   // force reloads on every sample.
   Rgba acc_ = acc;
@@ -200,6 +194,8 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
   const float t1 = r.t1;
   float covered = r.t0;
   float t = r.t0 + jitter * step;
+  const T* gradBlock = nullptr;  // the current brick's (value, gradient) block, once needed
+  std::int64_t gi0 = 0, gj0 = 0, gk0 = 0;  // the block's first voxel
 
   // One sample at t; true when the ray is opaque and stops.
   auto sampleAt = [&](auto interiorTag, int owner, const TfTable* table) -> bool {
@@ -239,8 +235,25 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     // Trilinear on the native type; the eight values also give the cell's own gradient.
     float v = 0.0f;
     float q8[8];
+    float lanes[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // value, central differences (brick block)
     const float u = px - fx, w1 = py - fy, w2 = pz - fz;
-    if (inside) {
+    if (Shaded && grads != nullptr) {
+      if (gradBlock == nullptr) {
+        gradBlock = grads->block(gi0, gj0, gk0);
+      }
+      std::int64_t li = i - (gi0 * kBrick - 1), lj = j - (gj0 * kBrick - 1),
+                   lk = k - (gk0 * kBrick - 1);
+      if constexpr (!Interior) {
+        // Samples overhanging the box (or rounding at the grid's faces) keep to the block.
+        constexpr std::int64_t kLast = GradientBricks<T>::kEdge - 2;
+        li = std::clamp<std::int64_t>(li, 0, kLast);
+        lj = std::clamp<std::int64_t>(lj, 0, kLast);
+        lk = std::clamp<std::int64_t>(lk, 0, kLast);
+      }
+      constexpr std::int64_t e = GradientBricks<T>::kEdge;
+      interpolateLanes(gradBlock + 4 * (li + e * (lj + e * lk)), u, w1, w2, grads->scale(), lanes);
+      v = lanes[0];
+    } else if (inside) {
       loadCell(data + static_cast<std::size_t>(i + nx * (j + ny * k)), sy, sz, q8);
       v = interpolateCell(q8, u, w1, w2);
     } else {
@@ -258,33 +271,19 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     }
     if constexpr (Shaded) {
       ++c_.gradients;
-      float gx = 0.0f, gy = 0.0f, gz = 0.0f;
-      if (cellGradient && inside) {
+      float g3[3];
+      if (grads == nullptr && inside) {
         // The trilinear cell's own derivative: the same eight voxels, no neighbours.
-        float g3[3];
         (void)interpolateCell(q8, u, w1, w2, g3);
-        gx = g3[0];
-        gy = g3[1];
-        gz = g3[2];
-      } else if (cellGradient) {
-        float g3[3];
+      } else if (grads == nullptr) {
         (void)vol.sample(px, py, pz, g3);
-        gx = g3[0];
-        gy = g3[1];
-        gz = g3[2];
-      } else if (Interior) {
-        // Central differences of the interpolant (= the voxels' central differences,
-        // interpolated); an interior brick keeps the 4^3 neighbourhood inside the grid.
-        const T* q = data + static_cast<std::size_t>(i + nx * (j + ny * k));
-        gx = 0.5f * (trilinear(q + 1, sy, sz, u, w1, w2) - trilinear(q - 1, sy, sz, u, w1, w2));
-        gy = 0.5f * (trilinear(q + sy, sy, sz, u, w1, w2) - trilinear(q - sy, sy, sz, u, w1, w2));
-        gz = 0.5f * (trilinear(q + sz, sy, sz, u, w1, w2) - trilinear(q - sz, sy, sz, u, w1, w2));
       } else {
-        gx = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
-        gy = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
-        gz = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
+        // Central differences (per voxel, cached per brick), interpolated with the value.
+        g3[0] = lanes[1];
+        g3[1] = lanes[2];
+        g3[2] = lanes[3];
       }
-      shadeSample(s, gx, gy, gz, light);
+      shadeSample(s, g3[0], g3[1], g3[2], light);
     }
     if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
       if (S < 1.0f) {
@@ -351,6 +350,12 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       }
     }
     if (t < brickEnd && t - half < t1) {
+      if constexpr (Shaded) {
+        gradBlock = nullptr;
+        gi0 = walk.coord(0);
+        gj0 = walk.coord(1);
+        gk0 = walk.coord(2);
+      }
       const TfTable* table =
           owner != 255 && owner != 0 ? &P.tables[static_cast<std::size_t>(owner - 1)] : nullptr;
       auto run = [&](auto interiorTag) {

@@ -84,7 +84,10 @@ struct Renderer::Prepared {
   float step = 0.5f;
   std::vector<Volume<std::uint8_t>> thinningRank;  // per object (empty unless it thins)
   Mat3 gradientToLps = identity3();                // D * diag(1/s)
-  float gradientScale = 1.0f;                      // normalises |grad| for Eq. 3.4
+  // Per volume: central differences cached brick by brick (null unless something is shaded
+  // or uses contours with central differences).
+  std::vector<detail::VolumeGradients> gradients;
+  float gradientScale = 1.0f;  // normalises |grad| for Eq. 3.4
 
   [[nodiscard]] std::size_t brickIndex(float x, float y, float z) const {
     const auto i =
@@ -361,6 +364,18 @@ void Renderer::prepare(RenderStats* stats) {
       }
     }
   });
+  p->gradients.resize(p->views.size());
+  if (plan_.gradients && !scene_.effects.fast_gradients) {
+    for (std::size_t v = 0; v < p->views.size(); ++v) {
+      if (p->views[v].i16 != nullptr) {
+        p->gradients[v].i16 = std::make_unique<detail::GradientBricks<std::int16_t>>(
+            p->views[v], p->bx, p->by, p->bz);
+      } else {
+        p->gradients[v].f32 =
+            std::make_unique<detail::GradientBricks<float>>(p->views[v], p->bx, p->by, p->bz);
+      }
+    }
+  }
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
       p->gradientToLps[static_cast<std::size_t>(3 * r + c)] =
@@ -933,6 +948,10 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   camera.basis(right, up);
   const Vec3 viewDir = camera.viewDirection();
   const KernelLight light = detail::kernelLight(P.gradientToLps, viewDir);
+  std::uint64_t builtBefore = 0;  // central-difference bricks cached by earlier frames
+  for (const detail::VolumeGradients& vg : P.gradients) {
+    builtBefore += vg.built();
+  }
   std::atomic<std::uint64_t> aSamples{0}, aRays{0}, aEarly{0}, aSkipped{0}, aGrad{0}, aCut{0},
       aCells{0}, aSeg{0};
   const bool twoLevel = plan_.two_level;
@@ -961,6 +980,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
                (mode == Compositing::None || o.sparseness == Sparseness::Opacity);
   }
   const VolumeView& kernelVolume = P.views[static_cast<std::size_t>(scene_.objects.front().volume)];
+  const detail::VolumeGradients& kernelGradients =
+      P.gradients[static_cast<std::size_t>(scene_.objects.front().volume)];
   forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
     Counters c;
     for (int y = y0; y < y1; ++y) {
@@ -992,7 +1013,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
               d = kernelVolume.f32;
             }
             castDvrRay<T, decltype(shadedTag)::value, decltype(modeTag)::value>(
-                r, step, jit, kernelVolume, d, P, light, skip, fastGradients, kp, acc, c);
+                r, step, jit, kernelVolume, d, P, light, skip, kernelGradients.get<T>(), kp, acc,
+                c);
           };
           auto withMode = [&](auto tag, auto shadedTag) {
             switch (mode) {
@@ -1157,7 +1179,14 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           float gradMag = 0.0f;
           if (needsGradient) {
             ++c.gradients;
-            if (!fastGradients) {
+            const detail::VolumeGradients& grads = P.gradients[static_cast<std::size_t>(so.volume)];
+            if (!fastGradients && !grads.empty()) {
+              float lanes[4];
+              grads.at(px, py, pz, lanes);  // central differences, cached per brick
+              g3[0] = lanes[1];
+              g3[1] = lanes[2];
+              g3[2] = lanes[3];
+            } else if (!fastGradients) {
               // Central differences one voxel apart (smooth; six more interpolations).
               g3[0] = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
               g3[1] = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
@@ -1394,6 +1423,11 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   st.samples_cut = aCut;
   st.cells_skipped = aCells;
   st.segments = aSeg;
+  std::uint64_t built = 0;
+  for (const detail::VolumeGradients& vg : P.gradients) {
+    built += vg.built();
+  }
+  st.gradient_bricks_built = built - builtBefore;
   return image;
 }
 

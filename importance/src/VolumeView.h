@@ -10,6 +10,8 @@
 
 namespace idv::importance::detail {
 
+inline constexpr int kBrick = 8;  ///< brick edge (voxels) of the skipping grid
+
 /// floor() for x > -1 without a libm call (positions in the volume box are >= -0.5).
 inline float floorFast(float x) {
   return static_cast<float>(static_cast<std::int64_t>(x + 1.0f) - 1);

@@ -1,0 +1,137 @@
+#include "GradientBricks.h"
+
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <new>
+#include <thread>
+#include <type_traits>
+
+namespace idv::importance::detail {
+
+template <typename T>
+GradientBricks<T>::GradientBricks(const VolumeView& vol, std::int64_t bx, std::int64_t by,
+                                  std::int64_t bz)
+    : vol_(vol), bx_(bx), by_(by), bz_(bz) {
+  const auto bricks = static_cast<std::size_t>(bx * by * bz);
+  state_ = std::make_unique<std::atomic<std::uint8_t>[]>(bricks);
+  for (std::size_t b = 0; b < bricks; ++b) {
+    state_[b].store(0, std::memory_order_relaxed);
+  }
+  // An anonymous mapping costs nothing until a brick is built in it. Huge pages where the
+  // kernel offers them: first touches are what a fresh table costs on a VM (measured: 4 KB
+  // pages 1.17 s, 2 MB pages 0.91 s for 415 MB).
+  const std::size_t bytes = bricks * kBlock * sizeof(T);
+  void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) {
+    throw std::bad_alloc();
+  }
+#if defined(MADV_HUGEPAGE)
+  (void)::madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+  pool_ = std::unique_ptr<T, Unmap>(static_cast<T*>(p), Unmap{bytes});
+  // Whole differences of int16 voxels fit in int16 when the values span at most 32767 (CT
+  // does): stored exactly. A wider span is quantised to it; float lanes are exact.
+  const float range = vol.hi - vol.lo;
+  if (std::is_same_v<T, std::int16_t> && range > 32767.0f) {
+    quantise_ = 32767.0f / range;
+  }
+  scale_ = 0.5f / quantise_;
+}
+
+template <typename T>
+void GradientBricks<T>::Unmap::operator()(T* p) const {
+  ::munmap(p, bytes);
+}
+
+template <typename T>
+const T* GradientBricks<T>::block(std::int64_t ib, std::int64_t jb, std::int64_t kb) const {
+  assert(ib >= 0 && ib < bx_ && jb >= 0 && jb < by_ && kb >= 0 && kb < bz_);
+  const auto b = static_cast<std::size_t>(ib + bx_ * (jb + by_ * kb));
+  T* out = pool_.get() + b * kBlock;
+  std::atomic<std::uint8_t>& s = state_[b];
+  if (s.load(std::memory_order_acquire) != 2) {
+    std::uint8_t expected = 0;
+    if (s.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+      build(ib, jb, kb, out);
+      s.store(2, std::memory_order_release);
+      built_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      while (s.load(std::memory_order_acquire) != 2) {
+        std::this_thread::yield();  // another thread builds this brick (microseconds)
+      }
+    }
+  }
+  return out;
+}
+
+template <typename T>
+void GradientBricks<T>::build(std::int64_t ib, std::int64_t jb, std::int64_t kb, T* out) const {
+  const std::int64_t nx = vol_.nx, ny = vol_.ny, nz = vol_.nz;
+  auto clampTo = [](std::int64_t x, std::int64_t n) {
+    return std::clamp<std::int64_t>(x, 0, n - 1);
+  };
+  // Clamped voxel indices (and their clamped neighbours) of the block's positions per axis.
+  std::int64_t ix[kEdge], ixm[kEdge], ixp[kEdge];
+  std::int64_t jy[kEdge], jym[kEdge], jyp[kEdge];
+  std::int64_t kz[kEdge], kzm[kEdge], kzp[kEdge];
+  for (int l = 0; l < kEdge; ++l) {
+    ix[l] = clampTo(ib * kBrick - 1 + l, nx);
+    jy[l] = clampTo(jb * kBrick - 1 + l, ny);
+    kz[l] = clampTo(kb * kBrick - 1 + l, nz);
+    ixm[l] = clampTo(ix[l] - 1, nx);
+    ixp[l] = clampTo(ix[l] + 1, nx);
+    jym[l] = clampTo(jy[l] - 1, ny);
+    jyp[l] = clampTo(jy[l] + 1, ny);
+    kzm[l] = clampTo(kz[l] - 1, nz);
+    kzp[l] = clampTo(kz[l] + 1, nz);
+  }
+  const T* data = nullptr;
+  if constexpr (std::is_same_v<T, std::int16_t>) {
+    data = vol_.i16;
+  } else {
+    data = vol_.f32;
+  }
+  const bool exact = quantise_ == 1.0f;
+  auto lane = [this, exact](T a, T b) -> T {
+    if constexpr (std::is_same_v<T, std::int16_t>) {
+      const int d = static_cast<int>(a) - static_cast<int>(b);
+      if (exact) {
+        return static_cast<std::int16_t>(d);  // |d| <= the value span <= 32767
+      }
+      const float q = std::clamp(static_cast<float>(d) * quantise_, -32767.0f, 32767.0f);
+      return static_cast<std::int16_t>(q + (q < 0.0f ? -0.5f : 0.5f));  // rounded
+    } else {
+      const float d = a - b;
+      return std::isfinite(d) ? d : 0.0f;  // a non-finite voxel has no direction
+    }
+  };
+  auto row = [&](std::int64_t j, std::int64_t k) {
+    return data + static_cast<std::size_t>(nx * (j + ny * k));
+  };
+  T* o = out;
+  for (int lk = 0; lk < kEdge; ++lk) {
+    for (int lj = 0; lj < kEdge; ++lj) {
+      const T* r = row(jy[lj], kz[lk]);
+      const T* rym = row(jym[lj], kz[lk]);
+      const T* ryp = row(jyp[lj], kz[lk]);
+      const T* rzm = row(jy[lj], kzm[lk]);
+      const T* rzp = row(jy[lj], kzp[lk]);
+      for (int li = 0; li < kEdge; ++li) {
+        const std::int64_t i = ix[li];
+        o[0] = r[i];
+        o[1] = lane(r[ixp[li]], r[ixm[li]]);
+        o[2] = lane(ryp[i], rym[i]);
+        o[3] = lane(rzp[i], rzm[i]);
+        o += 4;
+      }
+    }
+  }
+}
+
+template class GradientBricks<std::int16_t>;
+template class GradientBricks<float>;
+
+}  // namespace idv::importance::detail
