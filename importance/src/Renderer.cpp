@@ -79,6 +79,7 @@ struct Renderer::Prepared {
   std::int64_t mx = 0, my = 0, mz = 0;      // macro cells of kMacro^3 bricks
   std::vector<std::uint64_t> macroVisible;  // OR of their bricks' visible objects
   std::vector<std::uint8_t> macroFocus;     // 1 when one of their bricks holds a visible focus
+  std::uint64_t allVisible = 0;             // objects visible in some brick
   std::vector<std::uint8_t> brickObject;  // object index + 1 when one object owns the whole brick,
                                           // 0 when none does, 255 when objects mix
   float step = 0.5f;
@@ -339,6 +340,7 @@ void Renderer::prepare(RenderStats* stats) {
         const auto m =
             static_cast<std::size_t>(ib / kMacro + p->mx * (jb / kMacro + p->my * (kb / kMacro)));
         p->macroVisible[m] |= p->brickVisible[b];
+        p->allVisible |= p->brickVisible[b];
         if (!(p->brickFlags[b] & 1) && (p->brickFlags[b] & 2)) {
           p->macroFocus[m] = 1;
         }
@@ -738,14 +740,19 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           }
         };
         // Macro cells (4^3 bricks) first: a cell without a visible focus cannot change the
-        // focus depth, nor (once the ray has met all its objects) the coverage: passed whole.
+        // focus depth, nor one whose visible objects the ray has all met its coverage: passed
+        // whole. A coverage ray (it records no depth) ends once it has met every object
+        // visible anywhere.
         detail::BrickWalk macro(r, P.mx, P.my, P.mz, kBrick * kMacro);
         const std::int64_t nb[3] = {P.bx, P.by, P.bz};
         float t = r.t0;
         while (t < r.t1) {
           const std::size_t mi = macro.index();
           const float tm = std::min(macro.exit(), r.t1);
-          if (P.macroFocus[mi] != 0 || (coverage && (cover | P.macroVisible[mi]) != cover)) {
+          if (coverage && cover == P.allVisible) {
+            break;
+          }
+          if (coverage ? (cover | P.macroVisible[mi]) != cover : P.macroFocus[mi] != 0) {
             std::int64_t lo[3];
             std::int64_t hi[3];
             for (int a = 0; a < 3; ++a) {
