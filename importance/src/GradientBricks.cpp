@@ -95,7 +95,7 @@ void GradientBricks<T>::build(std::int64_t ib, std::int64_t jb, std::int64_t kb,
     data = vol_.f32;
   }
   const bool exact = quantise_ == 1.0f;
-  auto lane = [this, exact](T a, T b) -> T {
+  auto lane = [&](T a, T b) -> T {  // by reference: the float lanes use no member
     if constexpr (std::is_same_v<T, std::int16_t>) {
       const int d = static_cast<int>(a) - static_cast<int>(b);
       if (exact) {
