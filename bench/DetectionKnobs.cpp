@@ -2,7 +2,7 @@
 // the large scales (native, or the subsampled fast path at 1.5 and 1.0 voxels per sigma), each
 // run on the same noisy thorax phantoms of test seeds; FROC sensitivity (solid >= 4 mm) at
 // <= 2 false positives per scan, median diameter error and the median time per scan.
-//   idv_bench_detection_knobs [--quick] --out results.csv
+//   idv_bench_detection_knobs [--quick] --out results.csv   (--quick: one 256x256x100 scan)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
     phantoms::ThoraxSpec spec;
     spec.seed = seed;
     spec.effects = phantoms::EffectSpec::parse("noise,pve");
+    if (quick) {
+      // The smoke run: the detection peers' small scan (the full knob table is the default).
+      spec.size = {256, 256, 100};
+      spec.spacing_mm = {1.36, 1.36, 4.0};
+    }
     scans.push_back(phantoms::makeThorax(spec));
   }
   const std::vector<Config> configs = {
