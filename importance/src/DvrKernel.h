@@ -235,6 +235,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     // Trilinear on the native type; the eight values also give the cell's own gradient.
     float v = 0.0f;
     float q8[8];
+    bool haveCell = false;  // q8 holds the sample's cell (its own gradient needs no lookups)
     float lanes[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // value, central differences (brick block)
     const float u = px - fx, w1 = py - fy, w2 = pz - fz;
     if (Shaded && grads != nullptr) {
@@ -255,6 +256,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       v = lanes[0];
     } else if (inside) {
       loadCell(data + static_cast<std::size_t>(i + nx * (j + ny * k)), sy, sz, q8);
+      haveCell = true;
       v = interpolateCell(q8, u, w1, w2);
     } else {
       v = vol.sample(px, py, pz);
@@ -272,7 +274,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     if constexpr (Shaded) {
       ++c_.gradients;
       float g3[3];
-      if (grads == nullptr && inside) {
+      if (haveCell) {
         // The trilinear cell's own derivative: the same eight voxels, no neighbours.
         (void)interpolateCell(q8, u, w1, w2, g3);
       } else if (grads == nullptr) {
