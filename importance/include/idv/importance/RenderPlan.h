@@ -58,10 +58,10 @@ struct RenderStats {
   std::uint64_t cells_skipped = 0;  ///< samples in transparent 4^3 cell blocks, not classified
   std::uint64_t gradient_evaluations = 0;
   std::uint64_t gradient_bricks_built = 0;  ///< bricks whose central differences this frame built
-  std::uint64_t samples_cut = 0;          ///< context samples removed by a cut-out
-  std::uint64_t segments = 0;             ///< two-level segments composited
-  std::vector<ObjectVisibility> objects;  ///< when the plan has the visibility pass
-  LocalVpimcStats local_vpimc;            ///< when the plan has the vpimc_local pass
+  std::uint64_t samples_cut = 0;            ///< context samples removed by a cut-out
+  std::uint64_t segments = 0;               ///< two-level segments composited
+  std::vector<ObjectVisibility> objects;    ///< when the plan has the visibility pass
+  LocalVpimcStats local_vpimc;              ///< when the plan has the vpimc_local pass
 };
 
 }  // namespace idv::importance
