@@ -251,8 +251,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
         lj = std::clamp<std::int64_t>(lj, 0, kLast);
         lk = std::clamp<std::int64_t>(lk, 0, kLast);
       }
-      constexpr std::int64_t e = GradientBricks<T>::kEdge;
-      interpolateLanes(gradBlock + 4 * (li + e * (lj + e * lk)), u, w1, w2, grads->scale(), lanes);
+      grads->lanes(gradBlock, li, lj, lk, u, w1, w2, lanes);
       v = lanes[0];
     } else if (inside) {
       loadCell(data + static_cast<std::size_t>(i + nx * (j + ny * k)), sy, sz, q8);

@@ -16,10 +16,7 @@ GradientBricks<T>::GradientBricks(const VolumeView& vol, std::int64_t bx, std::i
                                   std::int64_t bz)
     : vol_(vol), bx_(bx), by_(by), bz_(bz) {
   const auto bricks = static_cast<std::size_t>(bx * by * bz);
-  state_ = std::make_unique<std::atomic<std::uint8_t>[]>(bricks);
-  for (std::size_t b = 0; b < bricks; ++b) {
-    state_[b].store(0, std::memory_order_relaxed);
-  }
+  state_ = std::make_unique<std::atomic<std::uint8_t>[]>(bricks);  // value-initialised: 0
   // An anonymous mapping costs nothing until a brick is built in it. Huge pages where the
   // kernel offers them: first touches are what a fresh table costs on a VM (measured: 4 KB
   // pages 1.17 s, 2 MB pages 0.91 s for 415 MB).

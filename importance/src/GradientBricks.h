@@ -42,6 +42,11 @@ class GradientBricks {
   /// outside the grid take the clamped lookups trilinear interpolation takes.
   void at(float x, float y, float z, float out[4]) const;
 
+  /// Value and gradient in the cell whose first voxel is at local (li, lj, lk) of `blk` (each
+  /// in 0 .. kEdge - 2), at weights (u, v, w).
+  void lanes(const T* blk, std::int64_t li, std::int64_t lj, std::int64_t lk, float u, float v,
+             float w, float out[4]) const;
+
   /// Gradient lanes -> value units per voxel (1/2: the lanes hold whole differences).
   [[nodiscard]] float scale() const { return scale_; }
   /// Bricks built so far.
@@ -83,8 +88,9 @@ inline __m128 lerpPair(const float* p, __m128 u) {
 /// `scale`. The value is the same float, to the bit, as interpolateCell() on the voxels.
 template <typename L>
 inline void interpolateLanes(const L* q, float u, float v, float w, float scale, float out[4]) {
-  constexpr auto sy = static_cast<std::size_t>(4 * (kBrick + 2));  // block row, in lanes
-  constexpr std::size_t sz = sy * static_cast<std::size_t>(kBrick + 2);
+  constexpr std::size_t edge = static_cast<std::size_t>(kBrick) + 2;
+  constexpr std::size_t sy = 4 * edge;  // block row, in lanes
+  constexpr std::size_t sz = sy * edge;
 #if defined(__SSE2__)
   const __m128 uu = _mm_set1_ps(u);
   const __m128 x00 = lerpPair(q, uu);
@@ -125,9 +131,14 @@ void GradientBricks<T>::at(float x, float y, float z, float out[4]) const {
     brick[a] = std::clamp<std::int64_t>(i + 1 >= 0 ? (i + 1) / kBrick : -1, 0, nb[a] - 1);
     local[a] = std::clamp<std::int64_t>(i - kBrick * brick[a] + 1, 0, kEdge - 2);
   }
-  const T* blk = block(brick[0], brick[1], brick[2]);
-  interpolateLanes(blk + 4 * (local[0] + kEdge * (local[1] + kEdge * local[2])), weight[0],
-                   weight[1], weight[2], scale_, out);
+  lanes(block(brick[0], brick[1], brick[2]), local[0], local[1], local[2], weight[0], weight[1],
+        weight[2], out);
+}
+
+template <typename T>
+void GradientBricks<T>::lanes(const T* blk, std::int64_t li, std::int64_t lj, std::int64_t lk,
+                              float u, float v, float w, float out[4]) const {
+  interpolateLanes(blk + 4 * (li + kEdge * (lj + kEdge * lk)), u, v, w, scale_, out);
 }
 
 extern template class GradientBricks<std::int16_t>;
@@ -139,7 +150,6 @@ struct VolumeGradients {
   std::unique_ptr<GradientBricks<std::int16_t>> i16;
   std::unique_ptr<GradientBricks<float>> f32;
 
-  [[nodiscard]] bool empty() const { return !i16 && !f32; }
   /// Value and gradient at a continuous index (see GradientBricks::at).
   void at(float x, float y, float z, float out[4]) const {
     if (i16) {

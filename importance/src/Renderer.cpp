@@ -955,10 +955,14 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   camera.basis(right, up);
   const Vec3 viewDir = camera.viewDirection();
   const KernelLight light = detail::kernelLight(P.gradientToLps, viewDir);
-  std::uint64_t builtBefore = 0;  // central-difference bricks cached by earlier frames
-  for (const detail::VolumeGradients& vg : P.gradients) {
-    builtBefore += vg.built();
-  }
+  auto gradientBricksBuilt = [&P] {
+    std::uint64_t n = 0;
+    for (const detail::VolumeGradients& vg : P.gradients) {
+      n += vg.built();
+    }
+    return n;
+  };
+  const std::uint64_t builtBefore = gradientBricksBuilt();  // cached by earlier frames
   std::atomic<std::uint64_t> aSamples{0}, aRays{0}, aEarly{0}, aSkipped{0}, aGrad{0}, aCut{0},
       aCells{0}, aSeg{0};
   const bool twoLevel = plan_.two_level;
@@ -1186,18 +1190,14 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           float gradMag = 0.0f;
           if (needsGradient) {
             ++c.gradients;
-            const detail::VolumeGradients& grads = P.gradients[static_cast<std::size_t>(so.volume)];
-            if (!fastGradients && !grads.empty()) {
+            if (!fastGradients) {
+              // Central differences, cached per brick (prepare makes the cache whenever the
+              // plan needs gradients and they are not the cell's own).
               float lanes[4];
-              grads.at(px, py, pz, lanes);  // central differences, cached per brick
+              P.gradients[static_cast<std::size_t>(so.volume)].at(px, py, pz, lanes);
               g3[0] = lanes[1];
               g3[1] = lanes[2];
               g3[2] = lanes[3];
-            } else if (!fastGradients) {
-              // Central differences one voxel apart (smooth; six more interpolations).
-              g3[0] = 0.5f * (vol.sample(px + 1, py, pz) - vol.sample(px - 1, py, pz));
-              g3[1] = 0.5f * (vol.sample(px, py + 1, pz) - vol.sample(px, py - 1, pz));
-              g3[2] = 0.5f * (vol.sample(px, py, pz + 1) - vol.sample(px, py, pz - 1));
             }
             const Vec3 gl =
                 P.gradientToLps * Vec3{static_cast<double>(g3[0]), static_cast<double>(g3[1]),
@@ -1430,11 +1430,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   st.samples_cut = aCut;
   st.cells_skipped = aCells;
   st.segments = aSeg;
-  std::uint64_t built = 0;
-  for (const detail::VolumeGradients& vg : P.gradients) {
-    built += vg.built();
-  }
-  st.gradient_bricks_built = built - builtBefore;
+  st.gradient_bricks_built = gradientBricksBuilt() - builtBefore;
   return image;
 }
 
