@@ -3,6 +3,7 @@ idv_add_module(dicom
   SOURCES
     src/Codecs.cpp
     src/DcmtkSupport.cpp
+    src/DicomdirReader.cpp
     src/ImageHeader.cpp
     src/PixelDecoder.cpp
     src/ScanReport.cpp

@@ -2,6 +2,8 @@
 
 #include "DcmtkGuard.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -32,6 +34,19 @@ bool ds3(DcmItem& item, const DcmTagKey& tag, Vec3& out) {
       return false;
     }
     out[i] = v;
+  }
+  return true;
+}
+
+/// ImagePositionPatient of `item` into `f`, with the precision its text was written to.
+bool position(DcmItem& item, FrameInfo& f) {
+  if (!ds3(item, DCM_ImagePositionPatient, f.position)) {
+    return false;
+  }
+  for (unsigned long i = 0; i < 3; ++i) {
+    OFString text;
+    item.findAndGetOFString(DCM_ImagePositionPatient, text, i);
+    f.position_quantum[i] = decimalQuantum(text.c_str());
   }
   return true;
 }
@@ -84,7 +99,7 @@ DcmItem* fgItem(DcmItem* group, const DcmTagKey& tag) {
 /// Applies the functional groups found in `group` to frame `f`.
 void applyGroups(DcmItem* group, FrameHeader& f) {
   if (DcmItem* pos = fgItem(group, DCM_PlanePositionSequence)) {
-    f.has_geometry = ds3(*pos, DCM_ImagePositionPatient, f.geometry.position) || f.has_geometry;
+    f.has_geometry = position(*pos, f.geometry) || f.has_geometry;
   }
   if (DcmItem* ori = fgItem(group, DCM_PlaneOrientationSequence)) {
     orientation(*ori, f.geometry.row, f.geometry.col);
@@ -142,6 +157,30 @@ bool looksLikeDicomFile(const fs::path& file) {
 
 bool ImageHeader::isLocalizer() const {
   return image_type.find("LOCALIZER") != std::string::npos;
+}
+
+double decimalQuantum(const std::string& value) {
+  const std::size_t e = value.find_first_of("eE");
+  const std::string mantissa = value.substr(0, e);
+  if (mantissa.find_first_of("0123456789") == std::string::npos) {
+    return 0.0;
+  }
+  int exponent = 0;
+  if (e != std::string::npos) {
+    try {
+      exponent = std::stoi(value.substr(e + 1));
+    } catch (...) {
+      return 0.0;
+    }
+  }
+  int decimals = 0;
+  const std::size_t point = mantissa.find('.');
+  if (point != std::string::npos) {
+    for (std::size_t i = point + 1; i < mantissa.size() && std::isdigit(mantissa[i]) != 0; ++i) {
+      ++decimals;
+    }
+  }
+  return std::pow(10.0, exponent - decimals);
 }
 
 double parseDicomTime(const std::string& tmIn) {
@@ -286,7 +325,7 @@ std::optional<ImageHeader> readImageHeaderUnguarded(const fs::path& file) {
   top.geometry.file = file.string();
   top.geometry.rows = static_cast<int>(h.rows);
   top.geometry.columns = static_cast<int>(h.columns);
-  top.has_geometry = ds3(d, DCM_ImagePositionPatient, top.geometry.position);
+  top.has_geometry = position(d, top.geometry);
   orientation(d, top.geometry.row, top.geometry.col);
   spacing(d, top.geometry.row_spacing, top.geometry.col_spacing);
   top.slope = ds(d, DCM_RescaleSlope, 1.0);

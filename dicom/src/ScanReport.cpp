@@ -1,5 +1,6 @@
 #include "idv/dicom/ScanReport.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "idv/core/Errors.h"
@@ -24,6 +25,14 @@ json seriesJson(const SeriesInfo& s) {
   j["frames"] = s.frameCount();
   j["localizers"] = s.localizers.size();
   j["other_objects"] = s.others.size();
+  j["other_images"] = s.other_images.size();
+  json reasons = json::array();
+  for (const OtherImage& o : s.other_images) {
+    if (std::find(reasons.begin(), reasons.end(), o.reason) == reasons.end()) {
+      reasons.push_back(o.reason);
+    }
+  }
+  j["other_images_why"] = reasons;
   j["stacks"] = s.stacks.size();
   json warnings = s.warnings;
   if (!s.stacks.empty()) {
@@ -132,6 +141,9 @@ std::string scanToText(const ScanResult& scan, bool keepPhi) {
         if (se["localizers"].get<int>() > 0) {
           os << ", " << se["localizers"] << " localizer(s) apart";
         }
+        if (se["other_images"].get<int>() > 0) {
+          os << ", " << se["other_images"] << " other image(s) apart, not a volume";
+        }
         if (se.contains("phases")) {
           os << ", " << se["phases"].size() << " phases by " << se["phase_key"].get<std::string>();
         }
@@ -141,6 +153,9 @@ std::string scanToText(const ScanResult& scan, bool keepPhi) {
         }
         for (const auto& w : se["warnings"]) {
           os << "      warning: " << w.get<std::string>() << "\n";
+        }
+        for (const auto& why : se["other_images_why"]) {
+          os << "      other images: " << why.get<std::string>() << "\n";
         }
       }
     }

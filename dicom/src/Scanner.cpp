@@ -9,11 +9,11 @@
 #include <mutex>
 #include <set>
 
-#include <dcmtk/dcmdata/dcdicdir.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "DcmtkSupport.h"
+#include "DicomdirReader.h"
 #include "idv/core/Errors.h"
 
 namespace idv::dicom {
@@ -27,6 +27,35 @@ bool isImageSop(const ImageHeader& h) {
          h.modality != "RTSTRUCT" && h.modality != "SR";
 }
 
+bool isSecondaryCapture(const std::string& sop) {
+  static const std::string kSc = "1.2.840.10008.5.1.4.1.1.7";  // and .1 to .4 (multi-frame)
+  return sop == kSc || sop.rfind(kSc + ".", 0) == 0;
+}
+
+/// Why image `h` is not a slice of a volume, or empty when it may be one.
+std::string notAVolumeSlice(const ImageHeader& h) {
+  for (const char* token : {"SCREEN SAVE", "DOSE INFO", "DOSE_INFO", "DOSE REPORT"}) {
+    if (h.image_type.find(token) != std::string::npos) {
+      return std::string("ImageType ") + token + " (a screen capture, not a scan)";
+    }
+  }
+  const bool placed = std::all_of(h.frame_headers.begin(), h.frame_headers.end(),
+                                  [](const FrameHeader& f) { return f.has_geometry; });
+  const bool spaced =
+      std::all_of(h.frame_headers.begin(), h.frame_headers.end(),
+                  [](const FrameHeader& f) { return f.geometry.row_spacing > 0.0; });
+  if (isSecondaryCapture(h.sop_class_uid) && !placed) {
+    return "secondary capture that has no ImagePositionPatient (no place in space)";
+  }
+  if (isSecondaryCapture(h.sop_class_uid) && !spaced) {
+    return "secondary capture that has no PixelSpacing (no size in space)";
+  }
+  if (!placed) {
+    return "has no ImagePositionPatient / PlanePositionSequence (no place in space)";
+  }
+  return "";
+}
+
 /// Layout key: Rows, Columns, PixelSpacing, orientation (rounded) and NumberOfFrames.
 std::string layoutKey(const ImageHeader& h) {
   char buf[256];
@@ -38,72 +67,48 @@ std::string layoutKey(const ImageHeader& h) {
   return buf;
 }
 
-std::vector<fs::path> filesFromDicomdirUnguarded(const fs::path& dicomdir,
-                                                 std::vector<std::string>& warnings) {
-  DcmDicomDir dir(dicomdir.c_str());
-  if (dir.error().bad()) {
-    throw InputError(dicomdir.string() + ": not a readable DICOMDIR: " + dir.error().text());
-  }
-  std::vector<fs::path> files;
-  const fs::path base = dicomdir.parent_path();
-  std::vector<DcmDirectoryRecord*> stack{&dir.getRootRecord()};
-  while (!stack.empty()) {
-    DcmDirectoryRecord* rec = stack.back();
-    stack.pop_back();
-    OFString id;
-    if (rec->findAndGetOFStringArray(DCM_ReferencedFileID, id).good() && !id.empty()) {
-      fs::path p = base;
-      std::string part;
-      for (char c : std::string(id.c_str())) {
-        if (c == '\\') {
-          p /= part;
-          part.clear();
-        } else {
-          part.push_back(c);
+/// Moves stacks whose frames all lie at one position, with no temporal attribute telling
+/// them apart, to other_images. True when any was moved (the stacks must be grouped again).
+bool setAsideImagesAtOnePosition(SeriesInfo& s) {
+  std::vector<std::size_t> moved;
+  for (const StackSpec& stack : s.stacks) {
+    std::vector<FrameInfo> frames;
+    for (std::size_t i : stack.images) {
+      for (const FrameHeader& f : s.images[i].frame_headers) {
+        if (stack.frame_type.empty() || f.frame_type == stack.frame_type) {
+          frames.push_back(f.geometry);
         }
       }
-      p /= part;
-      // Media file IDs are upper case; exports to case-sensitive disks sometimes are not.
-      if (!fs::exists(p)) {
-        fs::path alt = base;
-        bool found = true;
-        for (const auto& comp : fs::relative(p, base)) {
-          fs::path next;
-          for (const auto& e : fs::directory_iterator(alt)) {
-            std::string a = e.path().filename().string();
-            std::string b = comp.string();
-            std::transform(a.begin(), a.end(), a.begin(), ::toupper);
-            std::transform(b.begin(), b.end(), b.begin(), ::toupper);
-            if (a == b) {
-              next = e.path();
-              break;
-            }
-          }
-          if (next.empty()) {
-            found = false;
-            break;
-          }
-          alt = next;
-        }
-        if (!found) {
-          warnings.push_back(dicomdir.string() + ": record names missing file " + p.string());
-          continue;
-        }
-        p = alt;
-      }
-      files.push_back(p);
     }
-    for (unsigned long i = rec->cardSub(); i > 0; --i) {
-      stack.push_back(rec->getSub(i - 1));
+    if (frames.size() < 2 || !std::all_of(frames.begin(), frames.end(), [&](const FrameInfo& f) {
+          return norm(f.position - frames.front().position) < 0.01;
+        })) {
+      continue;
+    }
+    try {
+      splitPhases(frames);  // phases of one slice (a single-slice DCE) are a volume
+    } catch (const InputError&) {
+      moved.insert(moved.end(), stack.images.begin(), stack.images.end());
     }
   }
-  return files;
-}
-
-std::vector<fs::path> filesFromDicomdir(const fs::path& dicomdir,
-                                        std::vector<std::string>& warnings) {
-  return detail::guardDcmtk(dicomdir,
-                            [&] { return filesFromDicomdirUnguarded(dicomdir, warnings); });
+  if (moved.empty()) {
+    return false;
+  }
+  std::sort(moved.begin(), moved.end());
+  moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
+  const std::string reason = std::to_string(moved.size()) +
+                             " images at one position that no temporal attribute tells apart "
+                             "(a summary, not slices of a volume)";
+  std::vector<ImageHeader> kept;
+  for (std::size_t i = 0; i < s.images.size(); ++i) {
+    if (std::binary_search(moved.begin(), moved.end(), i)) {
+      s.other_images.push_back({s.images[i], reason});
+    } else {
+      kept.push_back(s.images[i]);
+    }
+  }
+  s.images = std::move(kept);
+  return true;
 }
 
 void groupStacks(SeriesInfo& s) {
@@ -227,26 +232,47 @@ ScanResult scan(const fs::path& path, const ScanOptions& options, ProgressDelega
   } else if (fs::is_directory(path) && fs::is_regular_file(path / "DICOMDIR")) {
     dicomdir = path / "DICOMDIR";
   }
-  if (!dicomdir.empty()) {
-    result.from_dicomdir = true;
-    files = filesFromDicomdir(dicomdir, result.warnings);
-  } else if (fs::is_directory(path)) {
+  auto walk = [&](const fs::path& dir) {
+    std::error_code walkEc;
     for (auto it = fs::recursive_directory_iterator(
-             path, fs::directory_options::skip_permission_denied, ec);
-         it != fs::recursive_directory_iterator(); it.increment(ec)) {
-      if (ec) {
-        result.warnings.push_back(path.string() + ": " + ec.message());
+             dir, fs::directory_options::skip_permission_denied, walkEc);
+         it != fs::recursive_directory_iterator(); it.increment(walkEc)) {
+      if (walkEc) {
+        result.warnings.push_back(dir.string() + ": " + walkEc.message());
         break;
       }
-      if (it->is_regular_file(ec)) {
+      if (it->is_regular_file(walkEc)) {
         files.push_back(it->path());
       }
     }
     std::sort(files.begin(), files.end());
+  };
+  if (!dicomdir.empty()) {
+    try {
+      detail::DicomdirListing listing = detail::listDicomdir(dicomdir);
+      result.from_dicomdir = true;
+      files = std::move(listing.files);
+      result.warnings = std::move(listing.warnings);
+    } catch (const InputError& e) {
+      result.warnings.push_back(std::string(e.what()) + "; its folder was scanned instead");
+      walk(dicomdir.parent_path());
+    }
+  } else if (fs::is_directory(path)) {
+    walk(path);
   } else {
     files.push_back(path);
   }
   ScanResult listed = scanFiles(files, options, progress);
+  if (result.from_dicomdir && listed.largestImageSeries() == nullptr) {
+    // A DICOMDIR that names no image (stale, or a layout we do not follow): scan its folder.
+    result.warnings.push_back(dicomdir.string() + ": names no image file (" +
+                              std::to_string(files.size()) +
+                              " files listed); its folder was scanned instead");
+    result.from_dicomdir = false;
+    files.clear();
+    walk(dicomdir.parent_path());
+    listed = scanFiles(files, options, progress);
+  }
   listed.root = path;
   listed.from_dicomdir = result.from_dicomdir;
   listed.warnings.insert(listed.warnings.begin(), result.warnings.begin(), result.warnings.end());
@@ -333,8 +359,11 @@ ScanResult scanFiles(const std::vector<fs::path>& files, const ScanOptions& opti
       se.patient_name = h.patient_name;
       se.frame_of_reference_uid = h.frame_of_reference_uid;
     }
+    std::string notSlice;
     if (!isImageSop(h)) {
       se.others.push_back(std::move(h));
+    } else if (notSlice = notAVolumeSlice(h); !notSlice.empty()) {
+      se.other_images.push_back({std::move(h), notSlice});
     } else if (h.isLocalizer()) {
       se.localizers.push_back(std::move(h));
     } else {
@@ -343,6 +372,11 @@ ScanResult scanFiles(const std::vector<fs::path>& files, const ScanOptions& opti
   }
   for (auto& [uid, se] : series) {
     groupStacks(se);
+    if (setAsideImagesAtOnePosition(se)) {
+      se.stacks.clear();
+      se.warnings.clear();
+      groupStacks(se);
+    }
     const auto& [pid, suid] = seriesParents[uid];
     studies[pid][suid].series.push_back(std::move(se));
   }

@@ -378,8 +378,13 @@ SeriesLayout describeLayout(const SeriesInfo& series, std::size_t stack) {
 LoadedSeries loadSeries(const SeriesInfo& series, std::size_t stack, const LoadOptions& options,
                         ProgressDelegate* progress) {
   if (series.stacks.empty()) {
-    throw InputError("series " + series.series_uid + " (" + series.modality +
-                     ") has no images to load");
+    throw InputError(
+        "series " + series.series_uid + " (" + series.modality + ") has no images to load" +
+        (series.other_images.empty() ? std::string()
+                                     : "; its " + std::to_string(series.other_images.size()) +
+                                           " images are not slices of a volume (" +
+                                           series.other_images.front().header.file.string() + ": " +
+                                           series.other_images.front().reason + ")"));
   }
   if (stack >= series.stacks.size()) {
     throw InputError("series " + series.series_uid + " has " +
@@ -505,6 +510,11 @@ LoadedSeries loadFromScan(const ScanResult& scanned, const fs::path& path, const
         if (why.size() < 400) {
           why += "; " + h.file.string() + ": " + h.modality + " object that is not an image" +
                  (h.has_pixel_data ? " (no usable Rows/Columns)" : " (no PixelData)");
+        }
+      }
+      for (const OtherImage& o : other->other_images) {
+        if (why.size() < 400) {
+          why += "; " + o.header.file.string() + ": not a slice of a volume: " + o.reason;
         }
       }
     }

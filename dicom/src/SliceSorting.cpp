@@ -15,6 +15,46 @@ namespace idv::dicom {
 namespace {
 
 constexpr double kSamePosition = 0.01;  // mm
+constexpr double kFitSlack = 0.01;      // mm beyond the written precision (rule 4)
+
+/// Largest error along the unit vector u of a position whose values are written to `quantum`.
+double roundingAlong(const Vec3& u, const Vec3& quantum) {
+  return 0.5 *
+         (quantum[0] * std::abs(u[0]) + quantum[1] * std::abs(u[1]) + quantum[2] * std::abs(u[2]));
+}
+
+/// How far a slice may stray from the fitted grid beyond rounding: 0.01 mm or 0.5% of a gap.
+double residualSlack(double spacing) {
+  return std::max(kFitSlack, 0.005 * spacing);
+}
+
+/// y = a + b x by least squares (b = 0 when x does not vary).
+struct LineFit {
+  double a = 0.0;
+  double b = 0.0;
+};
+
+LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y) {
+  const auto n = static_cast<double>(x.size());
+  double mx = 0.0;
+  double my = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= n;
+  my /= n;
+  double sxx = 0.0;
+  double sxy = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  LineFit f;
+  f.b = sxx > 0.0 ? sxy / sxx : 0.0;
+  f.a = my - f.b * mx;
+  return f;
+}
 
 Vec3 normalOf(const FrameInfo& f) {
   return normalized(cross(f.row, f.col));
@@ -156,6 +196,7 @@ PhaseSplit splitPhases(const std::vector<FrameInfo>& frames) {
   }
   // Name two frames that collide.
   std::vector<std::pair<long long, std::size_t>> byPos;
+  byPos.reserve(all.size());
   for (std::size_t i : all) {
     byPos.emplace_back(std::llround(dot(frames[i].position, n) / kSamePosition), i);
   }
@@ -205,97 +246,156 @@ SortedStack sortStack(const std::vector<FrameInfo>& frames,
     }
   }
 
+  // The precision of each position value: the finest it was written with in this stack.
+  Vec3 quantum = frames[subset.front()].position_quantum;
+  for (std::size_t i : subset) {
+    for (int c = 0; c < 3; ++c) {
+      quantum[c] = std::min(quantum[c], frames[i].position_quantum[c]);
+    }
+  }
+  const double errAlong = roundingAlong(n, quantum);
+  const double errPlane =
+      std::max(roundingAlong(ref.row, quantum), roundingAlong(ref.col, quantum));
+
+  // Rule 4: slice numbers from the median gap, then a straight-line fit of depth.
   double spacing = ref.row_spacing;  // one slice: thickness unknown, use the in-plane spacing
+  std::vector<double> number(depth.size(), 0.0);
+  std::vector<double> gaps;
+  double median = spacing;
+  bool regular = true;
   if (depth.size() > 1) {
-    std::vector<double> gaps;
     for (std::size_t s = 1; s < depth.size(); ++s) {
       gaps.push_back(depth[s] - depth[s - 1]);
     }
     std::vector<double> sorted = gaps;
     std::nth_element(sorted.begin(),
                      sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    spacing = sorted[sorted.size() / 2];
-    for (std::size_t s = 0; s < gaps.size(); ++s) {
-      const double tol = std::max(0.01, 0.01 * spacing);
-      if (std::abs(gaps[s] - spacing) <= tol) {
-        continue;
-      }
-      const double ratio = gaps[s] / spacing;
-      const long m = std::lround(ratio);
-      if (m >= 2 && std::abs(ratio - static_cast<double>(m)) < 0.05) {
-        out.warnings.push_back(std::to_string(m - 1) + " missing slice(s) between " + mm(depth[s]) +
-                               " and " + mm(depth[s + 1]) + " mm (spacing " + mm(spacing) +
-                               " mm); interpolated");
-      } else {
-        out.warnings.push_back("irregular slice spacing: " + mm(gaps[s]) +
-                               " mm between positions " + mm(depth[s]) + " and " +
-                               mm(depth[s + 1]) + " mm (median " + mm(spacing) +
-                               " mm); resampled to the median");
-      }
+    median = sorted[sorted.size() / 2];
+    for (std::size_t s = 1; s < depth.size(); ++s) {
+      number[s] = number[s - 1] + std::max(1.0, std::round(gaps[s - 1] / median));
     }
+    const LineFit fit = fitLine(number, depth);
+    for (std::size_t s = 0; s < depth.size(); ++s) {
+      out.max_residual_mm =
+          std::max(out.max_residual_mm, std::abs(depth[s] - (fit.a + fit.b * number[s])));
+    }
+    regular = fit.b > 0.0 && out.max_residual_mm <= errAlong + residualSlack(fit.b);
+    spacing = regular ? fit.b : median;
   }
+  out.irregular = !regular;
 
-  // In-plane offsets of each slice relative to the first: non-zero means gantry tilt.
+  // Rule 5: in-plane offsets from the first slice, fitted as a line of depth.
   const Vec3 p0 = frames[out.order.front()].position;
-  std::vector<double> du(out.order.size());
-  std::vector<double> dv(out.order.size());
-  double maxShift = 0.0;
+  std::vector<double> alongRow(depth.size());
+  std::vector<double> alongCol(depth.size());
+  std::vector<double> rel(depth.size());
   for (std::size_t s = 0; s < out.order.size(); ++s) {
     const Vec3 d = frames[out.order[s]].position - p0;
     const Vec3 inPlane = d - dot(d, n) * n;
-    // The source pixel that lands on output pixel (i, j) is (i - du, j - dv).
-    du[s] = dot(inPlane, ref.row) / ref.col_spacing;
-    dv[s] = dot(inPlane, ref.col) / ref.row_spacing;
-    if (s > 0) {
-      maxShift = std::max(maxShift, norm(inPlane) / static_cast<double>(s));
-    }
+    alongRow[s] = dot(inPlane, ref.row);
+    alongCol[s] = dot(inPlane, ref.col);
+    rel[s] = depth[s] - depth.front();
   }
-  if (maxShift <= 0.01) {
-    // Rounding of the DS strings, not a tilt: no shear.
-    std::fill(du.begin(), du.end(), 0.0);
-    std::fill(dv.begin(), dv.end(), 0.0);
-  } else {
-    const double along = (depth.back() - depth.front()) /
-                         static_cast<double>(std::max<std::size_t>(1, depth.size() - 1));
-    out.tilt_deg = std::atan2(maxShift, along) * 180.0 / std::numbers::pi;
+  double slopeRow = 0.0;
+  double slopeCol = 0.0;
+  if (depth.size() > 1) {
+    slopeRow = fitLine(rel, alongRow).b;
+    slopeCol = fitLine(rel, alongCol).b;
+  }
+  const double shiftOverStack = std::hypot(slopeRow, slopeCol) * rel.back();
+  const bool tilted = shiftOverStack > 3.0 * errPlane + 2.0 * kFitSlack;
+  // The source pixel that lands on output pixel (i, j) is (i - du, j - dv).
+  std::vector<double> du(out.order.size(), 0.0);
+  std::vector<double> dv(out.order.size(), 0.0);
+  if (tilted) {
+    for (std::size_t s = 0; s < out.order.size(); ++s) {
+      du[s] = slopeRow * rel[s] / ref.col_spacing;
+      dv[s] = slopeCol * rel[s] / ref.row_spacing;
+    }
+    out.tilt_deg = std::atan(std::hypot(slopeRow, slopeCol)) * 180.0 / std::numbers::pi;
     out.warnings.push_back("gantry tilt of " + mm(out.tilt_deg) +
                            " degrees detected; slices sheared onto an orthogonal grid");
   }
 
-  const auto count =
-      depth.size() == 1
-          ? std::size_t{1}
-          : static_cast<std::size_t>(std::llround((depth.back() - depth.front()) / spacing)) + 1;
-  std::size_t s = 0;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double target = depth.front() + static_cast<double>(k) * spacing;
-    while (s + 1 < depth.size() && depth[s + 1] < target - kSamePosition) {
-      ++s;
-    }
+  auto recipeFrom = [&](std::size_t sa, std::size_t sb, double weight) {
     SliceRecipe r;
-    r.a = out.order[s];
-    r.du_a = du[s];
-    r.dv_a = dv[s];
-    if (std::abs(depth[s] - target) <= kSamePosition || s + 1 == depth.size()) {
-      r.b = r.a;
-      r.weight = 0.0;
-    } else if (std::abs(depth[s + 1] - target) <= kSamePosition) {
-      r.a = r.b = out.order[s + 1];
-      r.du_a = r.du_b = du[s + 1];
-      r.dv_a = r.dv_b = dv[s + 1];
-      r.weight = 0.0;
-    } else {
-      r.b = out.order[s + 1];
-      r.weight = (target - depth[s]) / (depth[s + 1] - depth[s]);
-      r.du_b = du[s + 1];
-      r.dv_b = dv[s + 1];
+    r.a = out.order[sa];
+    r.b = out.order[sb];
+    r.weight = sa == sb ? 0.0 : weight;
+    r.du_a = du[sa];
+    r.dv_a = dv[sa];
+    r.du_b = du[sb];
+    r.dv_b = dv[sb];
+    return r;
+  };
+  std::size_t count = 1;
+  if (depth.size() == 1) {
+    out.recipes.push_back(recipeFrom(0, 0, 0.0));
+  } else if (regular) {
+    // Every source slice is copied onto its number; skipped numbers are interpolated.
+    count = static_cast<std::size_t>(number.back()) + 1;
+    std::size_t s = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto kd = static_cast<double>(k);
+      while (s + 1 < number.size() && number[s + 1] <= kd) {
+        ++s;
+      }
+      out.recipes.push_back(
+          number[s] == kd ? recipeFrom(s, s, 0.0)
+                          : recipeFrom(s, s + 1, (kd - number[s]) / (number[s + 1] - number[s])));
     }
-    if (r.a == r.b) {
-      r.du_b = r.du_a;
-      r.dv_b = r.dv_a;
+    for (std::size_t g = 0; g < gaps.size(); ++g) {
+      const auto skipped = static_cast<long>(number[g + 1] - number[g]) - 1;
+      if (skipped > 0) {
+        out.warnings.push_back(std::to_string(skipped) + " missing slice(s) between " +
+                               mm(depth[g]) + " and " + mm(depth[g + 1]) + " mm (spacing " +
+                               mm(spacing) + " mm); interpolated");
+      }
     }
+  } else {
+    // Irregular: a grid of about the median spacing from the first to the last slice.
+    const double extent = depth.back() - depth.front();
+    count = static_cast<std::size_t>(std::max(1LL, std::llround(extent / median))) + 1;
+    spacing = extent / static_cast<double>(count - 1);
+    const double same = std::min(errAlong + kFitSlack, 0.25 * spacing);
+    std::size_t s = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double target =
+          k + 1 == count ? depth.back() : depth.front() + static_cast<double>(k) * spacing;
+      while (s + 1 < depth.size() && depth[s + 1] <= target) {
+        ++s;
+      }
+      if (std::abs(depth[s] - target) <= same || s + 1 == depth.size()) {
+        out.recipes.push_back(recipeFrom(s, s, 0.0));
+      } else if (std::abs(depth[s + 1] - target) <= same) {
+        out.recipes.push_back(recipeFrom(s + 1, s + 1, 0.0));
+      } else {
+        out.recipes.push_back(
+            recipeFrom(s, s + 1, (target - depth[s]) / (depth[s + 1] - depth[s])));
+      }
+    }
+    bool named = false;
+    for (std::size_t g = 0; g < gaps.size(); ++g) {
+      const double multiple = std::max(1.0, std::round(gaps[g] / median));
+      if (std::abs(gaps[g] - multiple * median) <= 2.0 * errAlong + residualSlack(median)) {
+        continue;
+      }
+      named = true;
+      out.warnings.push_back("irregular slice spacing: " + mm(gaps[g]) + " mm between positions " +
+                             mm(depth[g]) + " and " + mm(depth[g + 1]) + " mm (median " +
+                             mm(median) + " mm); resampled onto " + std::to_string(count) +
+                             " slices of " + mm(spacing) + " mm from the first to the last");
+    }
+    if (!named) {
+      out.warnings.push_back("slice positions stray up to " + mm(out.max_residual_mm) +
+                             " mm from a regular grid (beyond the " + mm(errAlong) +
+                             " mm their text was written to); resampled onto " +
+                             std::to_string(count) + " slices of " + mm(spacing) +
+                             " mm from the first to the last");
+    }
+  }
+  for (const SliceRecipe& r : out.recipes) {
     out.resampled = out.resampled || r.weight != 0.0 || r.du_a != 0.0 || r.dv_a != 0.0;
-    out.recipes.push_back(r);
   }
   const Mat3 direction{ref.row[0], ref.col[0], n[0],       ref.row[1], ref.col[1],
                        n[1],       ref.row[2], ref.col[2], n[2]};

@@ -13,7 +13,7 @@ target_link_libraries(idv_test_itk_reference PUBLIC idv_core_itk)
 idv_target_defaults(idv_test_itk_reference)
 
 idv_add_gtest(dicom_shared_data_tests LABELS realdata
-  SOURCES SharedDataTest.cpp
+  SOURCES SharedDataTest.cpp RealExportTest.cpp
   DEPS idv_test_dicom_fixtures idv_test_itk_reference)
 idv_add_gtest(dicom_itk_crosscheck_tests LABELS phantom
   SOURCES ItkCrossCheckTest.cpp

@@ -93,23 +93,47 @@ TEST_F(SharedData, LidcChestCtLoadsWithTheManifestGeometryAndPaddingHandled) {
   EXPECT_LT(*hi, 4000);
 }
 
+/// Voxels where idv and ITK-GDCM differ: those PixelPaddingValue explains (stored -2000 with
+/// intercept -1024: GDCM leaves -3024 HU, idv makes them -1024 HU) and any other.
+struct ItkDifference {
+  std::size_t padded = 0;
+  std::size_t other = 0;
+};
+
+ItkDifference compareWithItk(const dicom::LoadedSeries& ours, const CtVolume& itk) {
+  ItkDifference d;
+  const auto& a = ours.int16_phases.at(0).voxels();
+  const auto& b = itk.voxels();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] != b[i]) {
+      (a[i] == -1024 && b[i] == -3024) ? ++d.padded : ++d.other;
+    }
+  }
+  return d;
+}
+
 TEST_F(SharedData, LidcMatchesItkGdcmReaderExceptPadding) {
   const auto ours = dicom::loadPath(root() / "lidc-idri-0001");
   const CtVolume itk = test::readWithItkGdcm(root() / "lidc-idri-0001");
   ASSERT_TRUE(ours.geometry.sameGrid(itk.geometry(), 1e-4))
       << ours.geometry.describe() << " vs " << itk.geometry().describe();
-  const auto a = ours.int16_phases.at(0).voxels();
-  const auto b = itk.voxels();
-  std::size_t padded = 0;
-  std::size_t other = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] != b[i]) {
-      // GDCM does not apply PixelPaddingValue: stored -2000 -> -3024 HU there.
-      (a[i] == -1024 && b[i] == -3024) ? ++padded : ++other;
-    }
-  }
-  EXPECT_EQ(other, 0u);
-  EXPECT_EQ(padded, 0u);  // no pixel of this series carries the padding value
+  const ItkDifference d = compareWithItk(ours, itk);
+  EXPECT_EQ(d.other, 0u);
+  EXPECT_EQ(d.padded, 0u);  // no pixel of this series carries the padding value
+}
+
+TEST_F(SharedData, ThinSliceLidcMatchesItkGdcmReaderExceptPadding) {
+  const auto ours = dicom::loadPath(root() / "lidc-idri-0002");
+  EXPECT_EQ(ours.geometry.size(), (Size3{512, 512, 261}));
+  EXPECT_NEAR(ours.geometry.spacing()[2], 1.25, 1e-6);
+  EXPECT_NEAR(ours.geometry.spacing()[0], 0.681641, 1e-6);
+  EXPECT_TRUE(ours.warnings.empty()) << ours.warnings.front();
+  const CtVolume itk = test::readWithItkGdcm(root() / "lidc-idri-0002");
+  ASSERT_TRUE(ours.geometry.sameGrid(itk.geometry(), 1e-4))
+      << ours.geometry.describe() << " vs " << itk.geometry().describe();
+  const ItkDifference d = compareWithItk(ours, itk);
+  EXPECT_EQ(d.other, 0u);
+  EXPECT_GT(d.padded, 0u);  // this series does pad outside the reconstruction circle
 }
 
 TEST_F(SharedData, LungPetCtDxSecondVendorLoadsThroughFoldersWithSpaces) {
@@ -214,6 +238,8 @@ TEST_F(SharedData, EveryListedFileLoadsOrFailsWithItsStatedKindOfError) {
   const std::string kColour = "is a colour image";
   const std::string kNoGeometry = "has no ImagePositionPatient";
   const std::string kNotImage = "no image series found";
+  const std::string kScreen =
+      "not a slice of a volume: secondary capture that has no ImagePositionPatient";
   std::map<std::string, std::string> expected = {
       {"dcm_qa_enh/In/Philips/IM_0027_fMAP.dcm", "OK 64x64x32"},
       {"dcmqi/data/segmentations/ct-3slice/01.dcm", "OK 512x512x1"},
@@ -262,11 +288,16 @@ TEST_F(SharedData, EveryListedFileLoadsOrFailsWithItsStatedKindOfError) {
   while (std::getline(list, line)) {
     const std::string path = line.substr(0, line.find('|'));
     const std::string photometric = line.substr(line.rfind('|') + 1);
+    const std::string sopClass = line.substr(line.find('|', line.find('|') + 1) + 1);
     std::string want;
     if (expected.count(path)) {
       want = expected[path];
     } else if (path.find("liver") != std::string::npos) {
       want = kNotImage;  // SEG alone: no image series (the SEG test places them)
+    } else if (sopClass.rfind("=SecondaryCapture", 0) == 0) {
+      want = kScreen;  // listed apart as an other image, never decoded as a slice
+    } else if (line.find("|[US]|") != std::string::npos) {
+      want = kNoGeometry;  // ultrasound frames have no place in patient space: listed apart
     } else if (photometric.find("MONOCHROME") == std::string::npos) {
       want = kColour;  // RGB, YBR, PALETTE COLOR
     } else {

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include <dcmtk/dcmdata/dcddirif.h>
+#include <dcmtk/dcmdata/dcdicdir.h>
 #include <dcmtk/dcmdata/dcrleerg.h>
 #include <dcmtk/dcmjpeg/djencode.h>
 #include <dcmtk/dcmjpeg/djrplol.h>
@@ -35,6 +36,9 @@ void editFile(const fs::path& file, const std::function<void(DcmDataset&)>& edit
   if (ff.loadFile(file.c_str()).bad()) {
     throw std::runtime_error("cannot load " + file.string());
   }
+  // Large elements (PixelData) are read lazily from the file: read them now, before the file
+  // is overwritten.
+  ff.loadAllDataIntoMemory();
   edit(*ff.getDataset());
   const E_TransferSyntax xfer = ff.getDataset()->getOriginalXfer();
   if (ff.saveFile(file.c_str(), xfer).bad()) {
@@ -67,14 +71,47 @@ void reencode(const fs::path& file, E_TransferSyntax xfer) {
 }
 
 void writeDicomdir(const fs::path& dir, const std::vector<std::string>& relativeFiles) {
+  writeDirectoryFile(dir / "DICOMDIR", dir, relativeFiles);
+}
+
+void writeDirectoryOfDirectories(const fs::path& file, const std::string& type,
+                                 const std::vector<std::string>& fileIds, bool sayClass) {
+  fs::remove(file);
+  DcmDicomDir dir(file.c_str(), "IDVTEST");
+  for (const std::string& id : fileIds) {
+    // DCMTK refuses records that break the PATIENT/STUDY/SERIES hierarchy (as these exports
+    // do), so the record is made as a private one and its type written afterwards.
+    auto* rec = new DcmDirectoryRecord(ERT_Private, nullptr, OFFilename());
+    if (dir.getRootRecord().insertSub(rec).bad()) {
+      delete rec;
+      throw std::runtime_error("cannot add a record to " + file.string());
+    }
+    rec->putAndInsertString(DCM_DirectoryRecordType, type.c_str());
+    rec->findAndDeleteElement(DCM_PrivateRecordUID);
+    rec->putAndInsertString(DCM_ReferencedFileID, id.c_str());
+    if (sayClass) {
+      rec->putAndInsertString(DCM_ReferencedSOPClassUIDInFile, UID_MediaStorageDirectoryStorage);
+    }
+  }
+  if (dir.write().bad()) {
+    throw std::runtime_error("cannot write " + file.string());
+  }
+}
+
+void writeDirectoryFile(const fs::path& file, const fs::path& base,
+                        const std::vector<std::string>& relativeFiles) {
   DicomDirInterface dd;
-  const std::string dicomdir = (dir / "DICOMDIR").string();
+  // Real scans lack some attributes the General Purpose profile wants in its records (as
+  // dcmmkdir +I does, they are invented).
+  dd.enableInventMode(OFTrue);
+  dd.enableInventPatientIDMode(OFTrue);
+  const std::string dicomdir = file.string();
   if (dd.createNewDicomDir(DicomDirInterface::AP_GeneralPurpose, dicomdir.c_str(), "IDVTEST")
           .bad()) {
     throw std::runtime_error("cannot create " + dicomdir);
   }
   for (const std::string& f : relativeFiles) {
-    const OFCondition c = dd.addDicomFile(f.c_str(), dir.c_str());
+    const OFCondition c = dd.addDicomFile(f.c_str(), base.c_str());
     if (c.bad()) {
       throw std::runtime_error("cannot add " + f + " to DICOMDIR: " + c.text());
     }

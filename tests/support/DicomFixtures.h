@@ -33,4 +33,16 @@ void reencode(const std::filesystem::path& file, E_TransferSyntax xfer);
 /// Writes a DICOMDIR in `dir` indexing the given files (paths relative to `dir`).
 void writeDicomdir(const std::filesystem::path& dir, const std::vector<std::string>& relativeFiles);
 
+/// Writes a directory file `file` (any name, e.g. DIRFILE) with DCMTK's DicomDirInterface,
+/// indexing `relativeFiles`, named relative to `base` (its own folder or a file-set root).
+void writeDirectoryFile(const std::filesystem::path& file, const std::filesystem::path& base,
+                        const std::vector<std::string>& relativeFiles);
+
+/// Writes a directory file `file` whose top-level records, of DICOMDIR record type `type`
+/// ("STUDY", "SERIES", ...), each reference another directory file by the File ID given
+/// ("ST1\\DIRFILE"), as some vendors' CD exports nest them. `sayClass` = false leaves out
+/// ReferencedSOPClassUIDInFile, so a reader must look into the file to know what it is.
+void writeDirectoryOfDirectories(const std::filesystem::path& file, const std::string& type,
+                                 const std::vector<std::string>& fileIds, bool sayClass = true);
+
 }  // namespace idv::test

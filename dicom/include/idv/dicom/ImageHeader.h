@@ -71,6 +71,10 @@ struct ImageHeader {
 /// unusable (naming the file and the attribute).
 std::optional<ImageHeader> readImageHeader(const std::filesystem::path& file);
 
+/// The unit of the last digit of one DS value as written ("-80.1" -> 0.1, "12" -> 1,
+/// "1.5e-3" -> 1e-4); 0 when it holds no digit.
+double decimalQuantum(const std::string& value);
+
 /// Parses a DICOM TM value (HHMMSS.FFFFFF, HH:MM:SS too) into seconds; -1 when empty/invalid.
 double parseDicomTime(const std::string& tm);
 

@@ -4,7 +4,13 @@
 // patients -> studies -> series; within a series, images are grouped into stacks by Rows,
 // Columns, PixelSpacing, ImageOrientationPatient and NumberOfFrames (never mixed), and
 // localizers (ImageType LOCALIZER, or single images orthogonal to the series' main stack)
-// are listed apart. A file that cannot be read is skipped with a warning naming it.
+// are listed apart. Images that are not slices of a volume are listed apart as "other images"
+// and never make a series fail: secondary captures without a place in space, screen saves and
+// dose screens (ImageType SCREEN SAVE, DOSE INFO, DOSE REPORT), images without
+// ImagePositionPatient, and stacks whose images all share one position that no temporal
+// attribute tells apart (an exam summary). A file that cannot be read is skipped with a
+// warning naming it. A DICOMDIR is followed through nested directory files
+// (DicomdirReader.h); one that names no image falls back to scanning its folder, with a warning.
 #pragma once
 
 #include <filesystem>
@@ -22,6 +28,12 @@ struct StackSpec {
   std::string frame_type;           ///< empty: every frame of the images
 };
 
+/// An image of a series that is not a slice of a volume, and why (for `idv info` and errors).
+struct OtherImage {
+  ImageHeader header;
+  std::string reason;
+};
+
 struct SeriesInfo {
   std::string series_uid;
   std::string modality;
@@ -32,9 +44,10 @@ struct SeriesInfo {
   std::string patient_id;
   std::string patient_name;
   std::string frame_of_reference_uid;
-  std::vector<ImageHeader> images;      ///< image files of the stacks
-  std::vector<ImageHeader> localizers;  ///< listed apart, never stacked
-  std::vector<ImageHeader> others;      ///< SEG, RTSTRUCT, SR, ...: not images to stack
+  std::vector<ImageHeader> images;       ///< image files of the stacks
+  std::vector<ImageHeader> localizers;   ///< listed apart, never stacked
+  std::vector<ImageHeader> others;       ///< SEG, RTSTRUCT, SR, ...: not images to stack
+  std::vector<OtherImage> other_images;  ///< images that are not slices of a volume
   /// One stack per layout and frame type (largest first).
   std::vector<StackSpec> stacks;
   std::vector<std::string> warnings;

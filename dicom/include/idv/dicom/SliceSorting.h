@@ -10,16 +10,25 @@
 //    AcquisitionTime. Phases are ordered by time. No key fits -> duplicate positions (error).
 // 3. Order: by ImagePositionPatient projected on the slice normal n = row x column (never by
 //    file name or InstanceNumber). k grows along n.
-// 4. Spacing: the median gap along n. A gap that differs from it by more than
-//    max(0.01 mm, 1%) is reported; gaps of m times the median are reported as m - 1 missing
-//    slices with their positions. The output grid has the median spacing and covers the
-//    first to the last slice; slices in between are interpolated linearly along n (a regular
-//    series is copied exactly).
-// 5. Gantry tilt: when successive positions also move within the slice plane (by more than
-//    0.01 mm per slice), the stack was acquired with a tilted gantry. The output grid is kept
-//    orthonormal (row, column, n) and each slice is shifted in-plane by its offset (a shear,
-//    bilinear), with a warning giving the tilt angle.
-// Tolerances: positions within 0.01 mm along n are the same position.
+// 4. Spacing, from a least-squares fit of the positions along n. Positions are written as
+//    decimal text (DS), often to 0.1 mm, so each is known only to half a unit of its last digit
+//    (FrameInfo::position_quantum, q per value: the finest seen over the stack); projected on n
+//    that is e = (q_x |n_x| + q_y |n_y| + q_z |n_z|) / 2.
+//    Each slice gets a slice number from the median gap (a gap of m medians skips m - 1
+//    numbers), and depth = a + spacing * number is fitted. When every residual lies within
+//    e + max(0.01 mm, 0.5% of the spacing), the series is regular: the spacing is the fitted
+//    slope, every slice is copied as it is, and skipped numbers are reported as missing slices
+//    (with their positions) and interpolated linearly along n. Rounding alone never warns or
+//    resamples. Otherwise the spacing is irregular (e.g. 1 / 4 / 7 mm steps): each gap that is
+//    not a multiple of the median is reported, and the stack is resampled linearly along n onto
+//    a grid of about the median spacing whose first and last slices lie on the first and last
+//    source slice.
+// 5. Gantry tilt: the in-plane offsets of the slices from the first are fitted as a line of
+//    depth; when that line moves the last slice in-plane by more than 3 e_plane + 0.02 mm (e_plane
+//    the rounding bound of an in-plane coordinate), the stack was acquired with a tilted gantry.
+//    The output grid is kept orthonormal (row, column, n) and each slice is shifted in-plane by
+//    its fitted offset (a shear, bilinear), with a warning giving the tilt angle.
+// Tolerances: positions within 0.01 mm along n are the same position (a duplicate).
 //
 // Tests: tests/unit/SliceSortingTest.cpp (pure), tests/dicom/ (files written with DCMTK).
 #pragma once
@@ -48,6 +57,10 @@ struct FrameInfo {
   double trigger_time_ms = -1.0;
   int acquisition_number = -1;
   double acquisition_time_s = -1.0;  ///< seconds since midnight
+  /// mm, per value of ImagePositionPatient: the unit of the last digit it was written with
+  /// (0.1 for "-12.3"); 0 = exact. Rules 4 and 5 judge residuals against the finest of each
+  /// value over the stack (a writer that drops trailing zeros writes "-12" for -12.000).
+  Vec3 position_quantum{0.0, 0.0, 0.0};
 };
 
 /// Output slice k = (1 - weight) * source a + weight * source b, each shifted in-plane by
@@ -68,6 +81,9 @@ struct SortedStack {
   std::vector<SliceRecipe> recipes;   ///< one per output slice (indices into the input)
   std::vector<std::string> warnings;  ///< irregular spacing, missing slices, tilt
   double tilt_deg = 0.0;
+  /// mm: the largest distance of a slice from the fitted regular grid along n (rule 4).
+  double max_residual_mm = 0.0;
+  bool irregular = false;  ///< rule 4 found the spacing irregular (resampled onto a new grid)
   bool resampled = false;  ///< true when any output slice is not an exact copy
 };
 
