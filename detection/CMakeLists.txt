@@ -9,6 +9,7 @@ idv_add_module(detection
     src/HessianScaleSpace.cpp
     src/LungMask.cpp
     src/NoduleDetector.cpp
+    src/NoduleMeasurements.cpp
     src/NoduleModel.cpp
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS idv_core_itk TBB::tbb)

@@ -136,10 +136,13 @@ void runDetect(const DetectArgs& a) {
     }
   }
   for (const auto& f : r.findings) {
-    std::printf("  %s  p=%.2f  %5.1f mm  %-11s %-5s  (%.1f, %.1f, %.1f) mm LPS\n", f.id.c_str(),
-                f.probability, f.diameter_mm, std::string(toString(f.type)).c_str(),
-                std::string(toString(f.side)).c_str(), f.center_lps[0], f.center_lps[1],
-                f.center_lps[2]);
+    std::printf(
+        "  %s  p=%.2f  %5.1f x %4.1f mm (mean %4.1f)  %6.0f mm3  %-12s %-14s %-5s  "
+        "(%.1f, %.1f, %.1f) mm LPS\n",
+        f.id.c_str(), f.probability, f.long_axis.length_mm, f.short_axis.length_mm,
+        0.5 * (f.long_axis.length_mm + f.short_axis.length_mm), f.volume_mm3,
+        std::string(toString(f.type)).c_str(), std::string(toString(f.attachment)).c_str(),
+        std::string(toString(f.side)).c_str(), f.center_lps[0], f.center_lps[1], f.center_lps[2]);
   }
   double total = 0.0;
   for (const auto& s : r.stages) {

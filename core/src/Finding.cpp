@@ -45,4 +45,28 @@ std::string_view toString(BodySide s) {
   return "unknown";
 }
 
+std::string_view toString(Attachment a) {
+  switch (a) {
+    case Attachment::Isolated:
+      return "isolated";
+    case Attachment::JuxtaVascular:
+      return "juxta-vascular";
+    case Attachment::JuxtaPleural:
+      return "juxta-pleural";
+    case Attachment::Unknown:
+      break;
+  }
+  return "unknown";
+}
+
+Attachment attachmentFromString(std::string_view s) {
+  for (const Attachment a :
+       {Attachment::Isolated, Attachment::JuxtaVascular, Attachment::JuxtaPleural}) {
+    if (toString(a) == s) {
+      return a;
+    }
+  }
+  return Attachment::Unknown;
+}
+
 }  // namespace idv

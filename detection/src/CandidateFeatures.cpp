@@ -31,7 +31,7 @@ FindingType classifyNodule(double solid_fraction) {
 }
 
 CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
-                                   const BlobCandidate& blob) {
+                                   const BlobCandidate& blob, std::optional<double> threshold_hu) {
   const Geometry& g = ct.geometry();
   const auto& mask = lungs.voxels();
   CandidateFeatures f;
@@ -85,7 +85,7 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
   }
   f.background_hu = median(shell, -850.0);
   f.core_hu = median(core, hu(ct, ct.offset(ci.i, ci.j, ci.k)));
-  f.threshold_hu = f.background_hu + 0.5 * (f.core_hu - f.background_hu);
+  f.threshold_hu = threshold_hu.value_or(f.background_hu + 0.5 * (f.core_hu - f.background_hu));
 
   // Region growing (6-connected) inside the cap and the lung mask.
   const Size3 box{hi.i - lo.i, hi.j - lo.j, hi.k - lo.k};

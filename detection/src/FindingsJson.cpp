@@ -9,16 +9,58 @@
 
 namespace idv::detection {
 
+namespace {
+
+nlohmann::json diameterJson(const Diameter& d) {
+  return {{"length_mm", d.length_mm},
+          {"from_lps", {d.from_lps[0], d.from_lps[1], d.from_lps[2]}},
+          {"to_lps", {d.to_lps[0], d.to_lps[1], d.to_lps[2]}}};
+}
+
+Diameter diameterFromJson(const nlohmann::json& j, const std::string& what) {
+  Diameter d;
+  d.length_mm = j.at("length_mm").get<double>();
+  const auto a = j.at("from_lps").get<std::vector<double>>();
+  const auto b = j.at("to_lps").get<std::vector<double>>();
+  if (a.size() != 3 || b.size() != 3) {
+    throw InputError(what + ": from_lps and to_lps need 3 numbers each");
+  }
+  d.from_lps = {a[0], a[1], a[2]};
+  d.to_lps = {b[0], b[1], b[2]};
+  for (const double v : {d.length_mm, a[0], a[1], a[2], b[0], b[1], b[2]}) {
+    if (!std::isfinite(v)) {
+      throw InputError(what + ": numbers must be finite");
+    }
+  }
+  if (d.length_mm < 0.0) {
+    throw InputError(what + ": length_mm must not be negative");
+  }
+  return d;
+}
+
+}  // namespace
+
 nlohmann::json findingsToJson(const std::string& series_uid, const std::vector<Finding>& findings) {
   nlohmann::json list = nlohmann::json::array();
   for (const Finding& f : findings) {
-    list.push_back({{"id", f.id},
-                    {"center_lps", {f.center_lps[0], f.center_lps[1], f.center_lps[2]}},
-                    {"diameter_mm", f.diameter_mm},
-                    {"volume_mm3", f.volume_mm3},
-                    {"probability", f.probability},
-                    {"type", std::string(toString(f.type))},
-                    {"side", std::string(toString(f.side))}});
+    nlohmann::json e = {{"id", f.id},
+                        {"center_lps", {f.center_lps[0], f.center_lps[1], f.center_lps[2]}},
+                        {"diameter_mm", f.diameter_mm},
+                        {"volume_mm3", f.volume_mm3},
+                        {"probability", f.probability},
+                        {"type", std::string(toString(f.type))},
+                        {"side", std::string(toString(f.side))}};
+    if (f.long_axis.length_mm > 0.0) {
+      e["long_axis"] = diameterJson(f.long_axis);
+      e["short_axis"] = diameterJson(f.short_axis);
+      e["mean_diameter_mm"] = 0.5 * (f.long_axis.length_mm + f.short_axis.length_mm);
+      e["attachment"] = std::string(toString(f.attachment));
+    }
+    if (f.solid_long_axis.length_mm > 0.0) {
+      e["solid_long_axis"] = diameterJson(f.solid_long_axis);
+      e["solid_volume_mm3"] = f.solid_volume_mm3;
+    }
+    list.push_back(e);
   }
   return {{"series_uid", series_uid}, {"findings", list}};
 }
@@ -41,6 +83,15 @@ std::vector<Finding> findingsFromJson(const nlohmann::json& j, const std::string
       f.volume_mm3 = e.value("volume_mm3", 0.0);
       f.probability = e.at("probability").get<double>();
       f.type = findingTypeFromString(e.value("type", "unknown")).value_or(FindingType::Unknown);
+      for (const auto& [key, axis] : {std::pair<const char*, Diameter*>{"long_axis", &f.long_axis},
+                                      {"short_axis", &f.short_axis},
+                                      {"solid_long_axis", &f.solid_long_axis}}) {
+        if (e.contains(key)) {
+          *axis = diameterFromJson(e[key], source + ": finding " + f.id + ": " + key);
+        }
+      }
+      f.solid_volume_mm3 = e.value("solid_volume_mm3", 0.0);
+      f.attachment = attachmentFromString(e.value("attachment", "unknown"));
       const std::string side = e.value("side", "unknown");
       f.side = side == "left"    ? BodySide::Left
                : side == "right" ? BodySide::Right

@@ -1,5 +1,7 @@
 #include "idv/detection/NoduleDetector.h"
 
+#include "idv/detection/NoduleMeasurements.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -170,6 +172,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     f.probability = c.probability;
     f.type = c.type;
     f.side = c.side;
+    applyMeasurements(measureNodule(ct, out.lungs.labels, c), f);
     for (const std::int64_t v : c.voxels) {
       std::uint16_t& l = regions.data()[v];
       if (l == 0) {

@@ -122,5 +122,45 @@ TEST(FindingsJson, RoundTripAndBadEntries) {
   EXPECT_THROW(findingsFromJson(bad, "x.json"), InputError);
 }
 
+TEST(FindingsJson, MeasurementsRoundTripWithTheirEndpointsAndBadOnesAreNamed) {
+  Finding f;
+  f.id = "F02";
+  f.probability = 0.7;
+  f.type = FindingType::PartSolid;
+  f.long_axis = {{10.0, 20.0, -50.0}, {22.5, 20.0, -50.0}, 12.5};
+  f.short_axis = {{16.0, 15.5, -50.0}, {16.0, 24.0, -50.0}, 8.5};
+  f.solid_long_axis = {{14.0, 20.0, -50.0}, {18.0, 20.0, -50.0}, 4.0};
+  f.solid_volume_mm3 = 33.0;
+  f.attachment = Attachment::JuxtaVascular;
+  const nlohmann::json j = findingsToJson("1.2.3", {f});
+  EXPECT_DOUBLE_EQ(j["findings"][0]["mean_diameter_mm"].get<double>(), 10.5);
+  EXPECT_EQ(j["findings"][0]["attachment"], "juxta-vascular");
+  const auto back = findingsFromJson(j, "test");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_DOUBLE_EQ(back[0].long_axis.length_mm, 12.5);
+  EXPECT_DOUBLE_EQ(back[0].long_axis.to_lps[0], 22.5);
+  EXPECT_DOUBLE_EQ(back[0].short_axis.from_lps[1], 15.5);
+  EXPECT_DOUBLE_EQ(back[0].solid_long_axis.length_mm, 4.0);
+  EXPECT_DOUBLE_EQ(back[0].solid_volume_mm3, 33.0);
+  EXPECT_EQ(back[0].attachment, Attachment::JuxtaVascular);
+  // A finding without measurements (an older file) reads with empty axes.
+  nlohmann::json old = j;
+  old["findings"][0].erase("long_axis");
+  old["findings"][0].erase("short_axis");
+  EXPECT_EQ(findingsFromJson(old, "old.json")[0].long_axis.length_mm, 0.0);
+  nlohmann::json bad = j;
+  bad["findings"][0]["long_axis"]["length_mm"] = -1.0;
+  try {
+    findingsFromJson(bad, "x.json");
+    ADD_FAILURE() << "a negative axis was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.json: finding F02: long_axis"), std::string::npos)
+        << e.what();
+  }
+  bad = j;
+  bad["findings"][0]["short_axis"]["to_lps"] = {1.0, 2.0};
+  EXPECT_THROW(findingsFromJson(bad, "x.json"), InputError);
+}
+
 }  // namespace
 }  // namespace idv::detection

@@ -29,12 +29,16 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
         return index.row();
       case Probability:
         return f.probability;
+      case Axes:
+        return f.long_axis.length_mm;
       case Diameter:
         return f.diameter_mm;
       case Volume:
         return f.volume_mm3;
       case Type:
         return QString::fromUtf8(toString(f.type).data());
+      case Attachment:
+        return QString::fromUtf8(toString(f.attachment).data());
       case Side:
         return QString::fromUtf8(toString(f.side).data());
       case Position:
@@ -44,7 +48,8 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
     }
   }
   if (role == Qt::TextAlignmentRole) {
-    return index.column() == Type || index.column() == Side || index.column() == Id
+    return index.column() == Type || index.column() == Side || index.column() == Id ||
+                   index.column() == Attachment
                ? QVariant(Qt::AlignLeft | Qt::AlignVCenter)
                : QVariant(Qt::AlignRight | Qt::AlignVCenter);
   }
@@ -56,12 +61,19 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
       return QString::fromStdString(f.id);
     case Probability:
       return QString::number(f.probability, 'f', 2);
+    case Axes:
+      return f.long_axis.length_mm > 0.0 ? QStringLiteral("%1 × %2")
+                                               .arg(f.long_axis.length_mm, 0, 'f', 1)
+                                               .arg(f.short_axis.length_mm, 0, 'f', 1)
+                                         : QStringLiteral("-");
     case Diameter:
       return QString::number(f.diameter_mm, 'f', 1);
     case Volume:
       return QString::number(f.volume_mm3, 'f', 0);
     case Type:
       return QString::fromUtf8(toString(f.type).data());
+    case Attachment:
+      return QString::fromUtf8(toString(f.attachment).data());
     case Side:
       return QString::fromUtf8(toString(f.side).data());
     case Position:
@@ -83,12 +95,16 @@ QVariant FindingsModel::headerData(int section, Qt::Orientation orientation, int
       return QStringLiteral("ID");
     case Probability:
       return QStringLiteral("p");
+    case Axes:
+      return QStringLiteral("Long × short (mm)");
     case Diameter:
-      return QStringLiteral("Diameter (mm)");
+      return QStringLiteral("Sphere-eq. (mm)");
     case Volume:
       return QStringLiteral("Volume (mm³)");
     case Type:
       return QStringLiteral("Type");
+    case Attachment:
+      return QStringLiteral("Attachment");
     case Side:
       return QStringLiteral("Side");
     case Position:

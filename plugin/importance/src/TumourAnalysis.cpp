@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "idv/core/Errors.h"
+#include "idv/core/RegionAxes.h"
 #include "idv/phantoms/Kinetics.h"
 
 namespace idv::plugin {
@@ -32,18 +33,6 @@ EnhancementCurve finishCurve(const Dataset& dce, std::vector<double> sums, std::
     }
   }
   return c;
-}
-
-/// A voxel's extent (mm) along the unit LPS direction u: the spacing for a grid axis, the
-/// ellipsoidal mean sqrt(sum (u_a s_a)^2) in between (the box's full projection would count a
-/// diagonal's corners, which a digitised surface does not reach).
-double voxelWidthAlong(const Geometry& g, const Vec3& u) {
-  double w2 = 0.0;
-  for (int a = 0; a < 3; ++a) {
-    const double c = dot(column(g.direction(), a), u) * g.spacing()[static_cast<std::size_t>(a)];
-    w2 += c * c;
-  }
-  return std::sqrt(w2);
 }
 
 /// Otsu's threshold over a 256-bin histogram of the volume.

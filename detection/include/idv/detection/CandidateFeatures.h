@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,9 +41,12 @@ struct CandidateFeatures {
   std::vector<std::int64_t> voxels;  ///< offsets of the region in the CT's grid
 };
 
-/// Measures one candidate. `lungs` is the lung mask on the CT's grid.
+/// Measures one candidate. `lungs` is the lung mask on the CT's grid. `threshold_hu`, when
+/// given, replaces the half-contrast threshold of the region growing (NoduleMeasurements grows
+/// a part-solid nodule's ground-glass component with it).
 CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
-                                   const BlobCandidate& blob);
+                                   const BlobCandidate& blob,
+                                   std::optional<double> threshold_hu = std::nullopt);
 
 /// Solid / part-solid / ground-glass from the solid fraction.
 FindingType classifyNodule(double solid_fraction);

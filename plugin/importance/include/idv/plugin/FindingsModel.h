@@ -14,7 +14,20 @@ class FindingsModel : public QAbstractTableModel {
   Q_OBJECT
 
  public:
-  enum Column { Id, Probability, Diameter, Volume, Type, Side, Position, ColumnCount };
+  /// Axes: long x short axis (mm) as radiologists report them (sorted by the long axis);
+  /// Diameter: the segmentation's equivalent-sphere diameter.
+  enum Column {
+    Id,
+    Probability,
+    Axes,
+    Diameter,
+    Volume,
+    Type,
+    Attachment,
+    Side,
+    Position,
+    ColumnCount
+  };
 
   explicit FindingsModel(QObject* parent = nullptr);
 

@@ -1,0 +1,197 @@
+#include "idv/detection/NoduleMeasurements.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+#include <unordered_set>
+
+namespace idv::detection {
+
+namespace {
+
+constexpr double kSolidHu = -300.0;       // solid component (as CandidateFeatures)
+constexpr double kPleuralContact = 0.10;  // share of surface voxels at the mask border
+constexpr double kLeakForSegmentation = 0.05;
+constexpr double kSettled = 1.6;  // a larger cap that adds under 60% has found the nodule's size
+constexpr double kGroundGlassHu = -600.0;   // the ground-glass level a part-solid nodule's rim has
+constexpr double kPartSolidMarginMm = 3.0;  // rim at least this much wider than the solid core
+constexpr double kVesselRadiusMm = 1.5;     // opening radius: vessels up to about 3 mm are left out
+
+/// The region opened in each slice by a disc of `radius_mm` (erosion, then dilation): vessels
+/// and pleural tags thinner than the disc leave it, so they do not lengthen the axes, as a
+/// reader leaves them out of the outline. Slices the opening empties keep their pixels.
+std::vector<Index3> openedInSlices(const Geometry& g, const std::vector<Index3>& voxels,
+                                   double radius_mm) {
+  const auto ri = static_cast<std::int64_t>(std::floor(radius_mm / g.spacing()[0]));
+  const auto rj = static_cast<std::int64_t>(std::floor(radius_mm / g.spacing()[1]));
+  std::vector<std::pair<std::int64_t, std::int64_t>> disc;
+  for (std::int64_t dj = -rj; dj <= rj; ++dj) {
+    for (std::int64_t di = -ri; di <= ri; ++di) {
+      const double x = static_cast<double>(di) * g.spacing()[0];
+      const double y = static_cast<double>(dj) * g.spacing()[1];
+      if (x * x + y * y <= radius_mm * radius_mm) {
+        disc.emplace_back(di, dj);
+      }
+    }
+  }
+  std::map<std::int64_t, std::set<std::pair<std::int64_t, std::int64_t>>> slices;
+  for (const Index3& v : voxels) {
+    slices[v.k].insert({v.i, v.j});
+  }
+  std::vector<Index3> out;
+  for (const auto& slice : slices) {
+    const std::int64_t k = slice.first;
+    const auto& pixels = slice.second;
+    std::set<std::pair<std::int64_t, std::int64_t>> eroded;
+    for (const auto& [i, j] : pixels) {
+      if (std::all_of(disc.begin(), disc.end(), [&pixels, i = i, j = j](const auto& d) {
+            return pixels.count({i + d.first, j + d.second}) != 0;
+          })) {
+        eroded.insert({i, j});
+      }
+    }
+    if (eroded.empty()) {
+      for (const auto& [i, j] : pixels) {
+        out.push_back({i, j, k});
+      }
+      continue;
+    }
+    std::set<std::pair<std::int64_t, std::int64_t>> opened;
+    for (const auto& [i, j] : eroded) {
+      for (const auto& [di, dj] : disc) {
+        if (pixels.count({i + di, j + dj}) != 0) {
+          opened.insert({i + di, j + dj});
+        }
+      }
+    }
+    for (const auto& [i, j] : opened) {
+      out.push_back({i, j, k});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
+                                 const CandidateFeatures& solidOrWhole) {
+  const Geometry& g = ct.geometry();
+  const Size3 n = g.size();
+  NoduleMeasurements m;
+  if (solidOrWhole.voxels.empty()) {
+    return m;
+  }
+  // A solid core grown at half its contrast leaves a ground-glass rim out: grown again at half
+  // the ground-glass contrast, a region clearly wider than the core (and not leaking) is the
+  // whole part-solid nodule, which is what the axes measure.
+  const CandidateFeatures* chosen = &solidOrWhole;
+  CandidateFeatures rim;
+  m.type = solidOrWhole.type;
+  if (solidOrWhole.core_hu > kSolidHu) {
+    const double threshold =
+        solidOrWhole.background_hu + 0.5 * (kGroundGlassHu - solidOrWhole.background_hu);
+    BlobCandidate wider = solidOrWhole.blob;
+    for (int step = 0; step < 5; ++step, wider.sigma_mm *= 1.5) {
+      rim = measureCandidate(ct, lungs, wider, threshold);
+      if (rim.voxels.empty() || rim.leak_fraction < kLeakForSegmentation) {
+        break;
+      }
+    }
+    if (!rim.voxels.empty() && rim.leak_fraction < kLeakForSegmentation &&
+        rim.diameter_mm > solidOrWhole.diameter_mm + kPartSolidMarginMm) {
+      chosen = &rim;
+      m.type = FindingType::PartSolid;
+    }
+  }
+  const CandidateFeatures& candidate = *chosen;
+  const std::unordered_set<std::int64_t> region(candidate.voxels.begin(), candidate.voxels.end());
+  std::vector<Index3> all;
+  std::vector<Index3> solid;
+  all.reserve(candidate.voxels.size());
+  std::size_t surface = 0;
+  std::size_t atBorder = 0;
+  const auto& mask = lungs.voxels();
+  for (const std::int64_t o : candidate.voxels) {
+    const std::int64_t i = o % n.x;
+    const std::int64_t j = (o / n.x) % n.y;
+    const std::int64_t k = o / (n.x * n.y);
+    const Index3 v{i, j, k};
+    all.push_back(v);
+    if (static_cast<double>(ct.data()[o]) > kSolidHu) {
+      solid.push_back(v);
+    }
+    bool onSurface = false;
+    bool touchesBorder = false;
+    const Index3 nb[6] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k},
+                          {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+    for (const Index3& q : nb) {
+      if (!g.contains(q)) {
+        onSurface = touchesBorder = true;
+        continue;
+      }
+      const auto qo = static_cast<std::int64_t>(ct.offset(q.i, q.j, q.k));
+      if (region.count(qo) == 0) {
+        onSurface = true;
+        touchesBorder = touchesBorder || mask.at(q) == 0;
+      }
+    }
+    surface += onSurface ? 1 : 0;
+    atBorder += touchesBorder ? 1 : 0;
+  }
+  m.axes = planarAxes(g, openedInSlices(g, all, kVesselRadiusMm));
+  m.volume_mm3 = static_cast<double>(all.size()) * g.voxelVolumeMm3();
+  m.solid_volume_mm3 = static_cast<double>(solid.size()) * g.voxelVolumeMm3();
+  if (m.type == FindingType::PartSolid) {
+    m.solid_axes = planarAxes(g, openedInSlices(g, solid, kVesselRadiusMm));
+  }
+  m.pleural_contact =
+      surface > 0 ? static_cast<double>(atBorder) / static_cast<double>(surface) : 0.0;
+  m.attachment = m.pleural_contact > kPleuralContact ? Attachment::JuxtaPleural
+                 : candidate.exits > 0               ? Attachment::JuxtaVascular
+                                                     : Attachment::Isolated;
+  return m;
+}
+
+void applyMeasurements(const NoduleMeasurements& m, Finding& f) {
+  f.long_axis = m.axes.long_axis;
+  f.short_axis = m.axes.short_axis;
+  f.solid_long_axis = m.solid_axes.long_axis;
+  f.solid_volume_mm3 = m.solid_volume_mm3;
+  f.attachment = m.attachment;
+  if (m.type != FindingType::Unknown) {
+    f.type = m.type;
+  }
+  if (m.volume_mm3 > 0.0) {
+    f.volume_mm3 = m.volume_mm3;
+    f.diameter_mm = std::cbrt(6.0 * m.volume_mm3 / std::numbers::pi);
+  }
+}
+
+CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
+                                  const Vec3& point_lps) {
+  // Growth caps of increasing radius: while the cap cuts the nodule the region grows with it
+  // (about as r^3); once the nodule fits, only vessels and walls it touches grow with the cap.
+  CandidateFeatures previous;
+  for (const double radius : {2.0, 3.0, 4.5, 6.5, 9.0, 12.5, 17.5, 24.0, 30.0}) {
+    BlobCandidate blob;
+    blob.center_lps = point_lps;
+    blob.sigma_mm = radius / std::sqrt(3.0);
+    CandidateFeatures c = measureCandidate(ct, lungs, blob);
+    if (c.voxels.empty()) {
+      continue;
+    }
+    if (c.leak_fraction < kLeakForSegmentation) {
+      return c;
+    }
+    if (!previous.voxels.empty() && static_cast<double>(c.voxels.size()) <
+                                        kSettled * static_cast<double>(previous.voxels.size())) {
+      return previous;
+    }
+    previous = std::move(c);
+  }
+  return previous;
+}
+
+}  // namespace idv::detection
