@@ -17,6 +17,8 @@ constexpr double kLeakForSegmentation = 0.05;
 constexpr double kSettled = 1.6;  // a larger cap that adds under 60% has found the nodule's size
 constexpr double kGroundGlassHu = -600.0;   // the ground-glass level a part-solid nodule's rim has
 constexpr double kPartSolidMarginMm = 3.0;  // rim at least this much wider than the solid core
+constexpr int kRimSteps = 3;                // rim caps up to 1.5^2 the core's growth radius
+constexpr double kRimMeanHu = -750.0;       // a rim of ground glass, not of lung
 constexpr double kVesselRadiusMm = 1.5;     // opening radius: vessels up to about 3 mm are left out
 
 /// The region opened in each slice by a disc of `radius_mm` (erosion, then dilation): vessels
@@ -93,14 +95,15 @@ NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
     const double threshold =
         solidOrWhole.background_hu + 0.5 * (kGroundGlassHu - solidOrWhole.background_hu);
     BlobCandidate wider = solidOrWhole.blob;
-    for (int step = 0; step < 5; ++step, wider.sigma_mm *= 1.5) {
+    for (int step = 0; step < kRimSteps; ++step, wider.sigma_mm *= 1.5) {
       rim = measureCandidate(ct, lungs, wider, threshold);
       if (rim.voxels.empty() || rim.leak_fraction < kLeakForSegmentation) {
         break;
       }
     }
     if (!rim.voxels.empty() && rim.leak_fraction < kLeakForSegmentation &&
-        rim.diameter_mm > solidOrWhole.diameter_mm + kPartSolidMarginMm) {
+        rim.diameter_mm > solidOrWhole.diameter_mm + kPartSolidMarginMm &&
+        rim.mean_hu >= kRimMeanHu) {
       chosen = &rim;
       m.type = FindingType::PartSolid;
     }

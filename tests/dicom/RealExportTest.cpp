@@ -124,6 +124,13 @@ TEST_F(RealExport, ANestedDicomdirOfStudyAndSeriesDirectoryFilesListsEverySeries
   EXPECT_NE(text.find("(from DICOMDIR)"), std::string::npos) << text;
   EXPECT_NE(text.find("grid 512x512x10"), std::string::npos) << text;
   EXPECT_NE(text.find("grid 512x512x5"), std::string::npos) << text;
+  // And so does the program a user runs.
+  std::string out;
+  ASSERT_EQ(test::run(std::string(IDV_CLI) + " info '" + cd.path().string() + "' 2>&1", &out), 0)
+      << out;
+  EXPECT_NE(out.find("15 DICOM files (from DICOMDIR)"), std::string::npos) << out;
+  EXPECT_NE(out.find("grid 512x512x10"), std::string::npos) << out;
+  EXPECT_NE(out.find("grid 512x512x5"), std::string::npos) << out;
 }
 
 TEST_F(RealExport, DirectoryFilesWrittenByDcmmkdirAreFollowedFromARootOfDirectoryFiles) {

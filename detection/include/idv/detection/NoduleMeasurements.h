@@ -31,8 +31,9 @@ struct NoduleMeasurements {
 
 /// Measures the candidate's region on `ct` (HU) with the lung mask `lungs` on the same grid.
 /// A candidate with a solid core (above -300 HU) is grown once more at half the contrast of
-/// ground glass (-600 HU) to its lung background; a region at least 3 mm wider in equivalent
-/// diameter that does not leak is a part-solid nodule, measured whole, its solid component apart.
+/// ground glass (-600 HU) to its lung background, in caps up to 2.25 times the core's: a region
+/// at least 3 mm wider in equivalent diameter that does not leak and whose mean is ground glass
+/// (-750 HU or denser) is a part-solid nodule, measured whole, its solid component apart.
 NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
                                  const CandidateFeatures& candidate);
 
