@@ -10,6 +10,7 @@ idv_add_module(detection
     src/LungMask.cpp
     src/NoduleDetector.cpp
     src/NoduleMeasurements.cpp
+    src/ScanSuitability.cpp
     src/NoduleModel.cpp
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS idv_core_itk TBB::tbb)

@@ -102,7 +102,8 @@ void runDetect(const DetectArgs& a) {
   for (const auto& w : r.warnings) {
     std::cerr << "warning: " << w << "\n";
   }
-  detection::writeFindingsFile(a.out, series ? series->series_uid : std::string(), r.findings);
+  detection::writeFindingsFile(a.out, series ? series->series_uid : std::string(), r.findings,
+                               r.warnings);
   std::cout << "wrote " << a.out << ": " << r.findings.size() << " findings ("
             << r.candidates.size() << " candidates)\n";
   if (!a.prob.empty()) {

@@ -40,7 +40,8 @@ Diameter diameterFromJson(const nlohmann::json& j, const std::string& what) {
 
 }  // namespace
 
-nlohmann::json findingsToJson(const std::string& series_uid, const std::vector<Finding>& findings) {
+nlohmann::json findingsToJson(const std::string& series_uid, const std::vector<Finding>& findings,
+                              const std::vector<std::string>& warnings) {
   nlohmann::json list = nlohmann::json::array();
   for (const Finding& f : findings) {
     nlohmann::json e = {{"id", f.id},
@@ -62,7 +63,7 @@ nlohmann::json findingsToJson(const std::string& series_uid, const std::vector<F
     }
     list.push_back(e);
   }
-  return {{"series_uid", series_uid}, {"findings", list}};
+  return {{"series_uid", series_uid}, {"findings", list}, {"warnings", warnings}};
 }
 
 std::vector<Finding> findingsFromJson(const nlohmann::json& j, const std::string& source) {
@@ -125,11 +126,12 @@ std::vector<Finding> readFindingsFile(const std::filesystem::path& file) {
 }
 
 void writeFindingsFile(const std::filesystem::path& file, const std::string& series_uid,
-                       const std::vector<Finding>& findings) {
+                       const std::vector<Finding>& findings,
+                       const std::vector<std::string>& warnings) {
   StagedPath staged(file);
   {
     std::ofstream out(staged.temp());
-    out << findingsToJson(series_uid, findings).dump(2) << '\n';
+    out << findingsToJson(series_uid, findings, warnings).dump(2) << '\n';
     if (!out) {
       throw InputError(file.string() + ": cannot write the findings file");
     }

@@ -366,7 +366,8 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
   Mask lung(cg, 0);
   if (order.empty()) {
     out.warnings.push_back("no lungs found (no air component inside the body of at least " +
-                           std::to_string(o.min_lung_ml) + " mL)");
+                           std::to_string(std::lround(o.min_lung_ml)) +
+                           " mL): is this a chest CT?");
     return out;
   }
   // Two lungs when the second component is at least a fifth of the first; else one component

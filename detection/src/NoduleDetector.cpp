@@ -1,6 +1,7 @@
 #include "idv/detection/NoduleDetector.h"
 
 #include "idv/detection/NoduleMeasurements.h"
+#include "idv/detection/ScanSuitability.h"
 
 #include <tbb/parallel_for.h>
 
@@ -48,8 +49,20 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   Stopwatch clock;
   const Geometry& g = ct.geometry();
 
+  const ScanSuitability suitability = assessScan(g);
+  out.warnings = suitability.warnings;
+  if (!suitability.usable) {
+    out.regions = LabelVolume(g);
+    if (o.probability_volume) {
+      out.probability = FloatVolume(g, 0.0F);
+    }
+    out.lungs.labels = LabelVolume(g);
+    out.stages.push_back({"lung_mask", 0.0});
+    scope.update(1.0);
+    return out;
+  }
   out.lungs = segmentLungs(ct, o.lung, nullptr);
-  out.warnings = out.lungs.warnings;
+  out.warnings.insert(out.warnings.end(), out.lungs.warnings.begin(), out.lungs.warnings.end());
   out.stages.push_back({"lung_mask", clock.lap()});
   scope.update(0.15);
   out.regions = LabelVolume(g);
@@ -163,6 +176,10 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
         c.voxels.empty()) {
       continue;
     }
+    const NoduleMeasurements measured = measureNodule(ct, out.lungs.labels, c);
+    if (measured.axes.long_axis.length_mm < suitability.smallest_nodule_mm) {
+      continue;  // below what these slices can tell from a vessel
+    }
     Finding f;
     f.label = static_cast<std::uint16_t>(out.findings.size() + 1);
     f.id = findingId(f.label);
@@ -172,7 +189,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     f.probability = c.probability;
     f.type = c.type;
     f.side = c.side;
-    applyMeasurements(measureNodule(ct, out.lungs.labels, c), f);
+    applyMeasurements(measured, f);
     for (const std::int64_t v : c.voxels) {
       std::uint16_t& l = regions.data()[v];
       if (l == 0) {

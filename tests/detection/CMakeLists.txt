@@ -1,5 +1,5 @@
 idv_add_gtest(detection_unit_tests LABELS unit
-  SOURCES EigenAndBlobTest.cpp ScaleSpaceTest.cpp ModelAndFrocTest.cpp
+  SOURCES EigenAndBlobTest.cpp ScaleSpaceTest.cpp ModelAndFrocTest.cpp ScanSuitabilityTest.cpp
   DEPS idv_detection)
 idv_add_gtest(detection_phantom_tests LABELS phantom
   SOURCES LungMaskTest.cpp

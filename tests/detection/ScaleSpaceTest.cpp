@@ -120,7 +120,8 @@ DetectionOptions optionsWithModel() {
 
 TEST(DetectionHardCases, ConstantVolumesHaveNoLungsAndNoFindings) {
   for (const std::int16_t value : {std::int16_t{-1000}, std::int16_t{0}, std::int16_t{3071}}) {
-    const CtVolume ct(Geometry({48, 48, 12}, {0.7, 0.7, 2.0}, {0.0, 0.0, 0.0}), value);
+    // 16 slices of 2 mm: enough chest (30 mm) to be searched, so the lung mask runs.
+    const CtVolume ct(Geometry({48, 48, 16}, {0.7, 0.7, 2.0}, {0.0, 0.0, 0.0}), value);
     const DetectionResult r = detectNodules(ct, optionsWithModel());
     EXPECT_TRUE(r.findings.empty());
     EXPECT_TRUE(r.lungs.bbox.empty());
@@ -157,9 +158,9 @@ namespace idv::detection {
 namespace {
 
 TEST(DetectionProgress, ReportsProgressAndCancelsThroughTheDelegate) {
-  const Geometry g({64, 64, 12}, {0.8, 0.8, 2.0}, {0.0, 0.0, 0.0});
+  const Geometry g({64, 64, 16}, {0.8, 0.8, 2.0}, {0.0, 0.0, 0.0});  // 32 mm: searched
   CtVolume ct(g, 0);
-  for (std::int64_t k = 0; k < 12; ++k) {
+  for (std::int64_t k = 0; k < 16; ++k) {
     for (std::int64_t j = 8; j < 56; ++j) {
       for (std::int64_t i = 8; i < 56; ++i) {
         ct.at(i, j, k) = -850;

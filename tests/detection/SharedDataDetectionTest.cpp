@@ -3,6 +3,7 @@
 // candidates, nothing outside the lungs, finite probabilities.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -44,6 +45,42 @@ TEST(SharedDataDetection, LidcChestCt) {
   for (const auto& f : r.findings) {
     EXPECT_NE(f.side, BodySide::Unknown);
   }
+}
+
+TEST(SharedDataDetection, TenMillimetreAndSingleSliceCutsOfARealChestSayWhatTheyCannotShow) {
+  const fs::path dir = fs::path(IDV_SHARED_DATA_DIR) / "lidc-idri-0001";
+  if (!fs::exists(dir)) {
+    GTEST_SKIP() << "shared data not found at " << dir << "; skipping the thick-slice test";
+  }
+  // Every fourth 2.5 mm slice: the same chest at 10 mm, as an old or a scout-like series.
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<fs::path> every4;
+  for (std::size_t n = 0; n < files.size(); n += 4) {
+    every4.push_back(files[n]);
+  }
+  const dicom::LoadedSeries thick = dicom::loadFiles(every4);
+  ASSERT_NEAR(thick.geometry.spacing()[2], 10.0, 1e-6);
+  DetectionOptions o;
+  o.model =
+      NoduleModel::readFile(std::string(IDV_SOURCE_DIR) + "/resources/detection/nodule-model.json");
+  const DetectionResult r = detectNodules(thick.int16_phases.front(), o);
+  bool warned = false;
+  for (const auto& w : r.warnings) {
+    warned = warned || w.find("too thick for nodules under 20 mm") != std::string::npos;
+  }
+  EXPECT_TRUE(warned);
+  for (const auto& f : r.findings) {
+    EXPECT_GE(f.long_axis.length_mm, 20.0) << f.id;
+  }
+  const dicom::LoadedSeries one = dicom::loadFiles({files[66]});
+  const DetectionResult none = detectNodules(one.int16_phases.front(), o);
+  EXPECT_TRUE(none.findings.empty());
+  ASSERT_FALSE(none.warnings.empty());
+  EXPECT_NE(none.warnings.front().find("1 slice(s)"), std::string::npos) << none.warnings.front();
 }
 
 }  // namespace
