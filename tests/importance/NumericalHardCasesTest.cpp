@@ -22,8 +22,9 @@ using namespace idv;
 using namespace idv::importance;
 using namespace idv::importance::test;
 
-/// Every channel finite and in [0, 1]; returns the summed alpha.
-double checkImage(const RgbaImage& img) {
+/// Every channel finite and in [0, 1]; returns the summed alpha, which every caller checks (a
+/// renderer that turned every hard case into a blank image would pass the range checks alone).
+[[nodiscard]] double checkImage(const RgbaImage& img) {
   double alpha = 0.0;
   for (const Rgba& p : img.pixels) {
     for (const float c : {p.r, p.g, p.b, p.a}) {
@@ -88,7 +89,7 @@ TEST(NumericalHardCases, ZeroImportanceSumOnARayKeepsEveryObjectDense) {
   Renderer plain(dvr);
   const RgbaImage a = aimc.render();
   const RgbaImage b = plain.render();
-  checkImage(a);
+  EXPECT_GT(checkImage(a), 0.0);
   const auto c = s.camera.project({-12, 0, 0});
   const int x = static_cast<int>((*c)[0]);
   const int y = static_cast<int>((*c)[1]);
@@ -100,9 +101,19 @@ TEST(NumericalHardCases, ZeroImportanceSumOnARayKeepsEveryObjectDense) {
 TEST(NumericalHardCases, FullyOpaqueAndFullyTransparentTransferFunctions) {
   Renderer opaque(cube(100, TransferFunction({{-1e6, 1, 1, 1, 1.0}, {1e6, 1, 1, 1, 1.0}}, 1.0)));
   const RgbaImage o = opaque.render();
-  checkImage(o);
-  // The centre ray meets 24 mm of fully opaque material: opaque within early termination.
+  // The centre ray meets 24 mm of fully opaque material: opaque within early termination; and
+  // so is every pixel that sees the cube at all (no partly transparent ray through it).
   EXPECT_GE(o.at(16, 16).a, kEarlyTerminationOpacity);
+  std::size_t seen = 0;
+  for (const Rgba& p : o.pixels) {
+    if (p.a > 0.0F) {
+      ++seen;
+      EXPECT_GE(p.a, kEarlyTerminationOpacity);
+    }
+  }
+  EXPECT_GT(seen, o.pixels.size() / 4);
+  EXPECT_GE(checkImage(o),
+            static_cast<double>(seen) * static_cast<double>(kEarlyTerminationOpacity));
   Renderer clear(cube(100, TransferFunction({{-1e6, 1, 1, 1, 0.0}, {1e6, 1, 1, 1, 0.0}}, 1.0)));
   EXPECT_EQ(checkImage(clear.render()), 0.0);
 }
@@ -117,7 +128,7 @@ TEST(NumericalHardCases, GrazingTheCornerAndStartingInsideTheVolume) {
   s.camera.focal_point = {edge, 0, edge};
   Renderer graze(s);
   const RgbaImage g = graze.render();
-  checkImage(g);
+  EXPECT_GT(checkImage(g), 0.0);
   // Pixel (16, 15) looks along x = z = -11.375 mm, 0.625 mm inside both faces of the corner;
   // pixel (15, 16) along x = -12.625 mm, just outside; (0, 0) far outside.
   EXPECT_NEAR(g.at(16, 15).a, 1.0 - std::pow(0.8, 24.0), 0.02);
@@ -131,7 +142,7 @@ TEST(NumericalHardCases, GrazingTheCornerAndStartingInsideTheVolume) {
   in.camera.view_angle_deg = 60;
   Renderer inside(in);
   const RgbaImage i = inside.render();
-  checkImage(i);
+  EXPECT_GT(checkImage(i), 0.0);
   // 12 mm of material at 0.2 per mm in front of the eye: 1 - 0.8^12 = 0.93.
   EXPECT_NEAR(i.at(16, 16).a, 1.0 - std::pow(0.8, 12.0), 0.02);
 }
@@ -170,10 +181,10 @@ TEST(NumericalHardCases, OneVoxelThickVolume) {
   // The slab is 1 mm thick in z: rays at z = 0 cross 16 mm of material, rays above miss.
   EXPECT_GT(a.at(8, 8).a, 0.9F);
   EXPECT_EQ(a.at(8, 0).a, 0.0F);
-  checkImage(a);
+  EXPECT_GT(checkImage(a), 0.0);
   Camera top = Camera::framing(s.geometry(), {0, 0, 1}, {0, 1, 0}, 16, 16, true);
   const RgbaImage b = side.render(&top);  // straight through 1 mm of it: 0.5 per mm
-  checkImage(b);
+  EXPECT_GT(checkImage(b), 0.0);
   EXPECT_NEAR(b.at(8, 8).a, 0.5F, 0.05F);
 }
 
@@ -206,7 +217,9 @@ TEST(NumericalHardCases, Float32ExtremesInTheVolume) {
     Scene v = s;
     v.objects[0].shaded = shaded;
     Renderer r(v);
-    checkImage(r.render());
+    // A sixth of the slices hold 100 (above the step): the image is not blank, and what the
+    // extremes contribute stays finite.
+    EXPECT_GT(checkImage(r.render()), 0.0) << (shaded ? "shaded" : "unshaded");
   }
 }
 
