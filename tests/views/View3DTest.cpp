@@ -48,18 +48,33 @@ TEST(View3D, HundredSceneSwitchesDoNotGrowMemory) {
   View3D v;
   v.resize(128, 128);
   static_cast<QWidget&>(v).show();
-  importance::Scene a = nestedSpheres();
+  const importance::Scene a = nestedSpheres();
   importance::Scene b = a;
   b.compositing = importance::Compositing::None;
   b.objects.front().style = importance::Style::MIP;
+  // Each switch gets volumes of its own, watched through weak pointers: once the next scene's
+  // frame is shown, nothing may still hold an earlier scene's data (a leaked or cached scene
+  // fails here whatever its size, where the resident-memory check below needs a large leak).
+  std::vector<std::weak_ptr<const CtVolume>> volumes;
+  std::vector<std::weak_ptr<const LabelVolume>> labels;
   long after10 = 0;
   for (int i = 0; i < 100; ++i) {
-    v.setScene(i % 2 == 0 ? a : b);
+    importance::Scene s = nestedSpheres();  // new volumes, the scene of a or of b
+    s.compositing = (i % 2 == 0 ? a : b).compositing;
+    s.objects = (i % 2 == 0 ? a : b).objects;
+    volumes.push_back(std::get<std::shared_ptr<const CtVolume>>(s.volumes.front()));
+    labels.push_back(s.labels);
+    v.setScene(std::move(s));
     ASSERT_TRUE(waitForFinal(v, 20000)) << "switch " << i;
     if (i == 9) {
       after10 = residentKb();
     }
+    for (std::size_t earlier = 0; earlier + 1 < volumes.size(); ++earlier) {
+      ASSERT_TRUE(volumes[earlier].expired() && labels[earlier].expired())
+          << "scene " << earlier << " is still held after switch " << i;
+    }
   }
+  EXPECT_FALSE(volumes.back().expired());  // the scene shown is alive
   const long growth = residentKb() - after10;
   // One renderer's per-scene data here is ~0.5 MB; 90 more switches may not keep any of it.
   EXPECT_LT(growth, 8 * 1024) << "resident memory grew by " << growth << " kB over 90 switches";
