@@ -13,6 +13,12 @@ constexpr std::array<std::pair<FindingType, std::string_view>, 5> kTypes{{
     {FindingType::Tumour, "tumour"},
     {FindingType::Unknown, "unknown"},
 }};
+constexpr std::array<std::pair<Attachment, std::string_view>, 4> kAttachments{{
+    {Attachment::Isolated, "isolated"},
+    {Attachment::JuxtaVascular, "juxta-vascular"},
+    {Attachment::JuxtaPleural, "juxta-pleural"},
+    {Attachment::Unknown, "unknown"},
+}};
 }  // namespace
 
 std::string_view toString(FindingType t) {
@@ -46,24 +52,18 @@ std::string_view toString(BodySide s) {
 }
 
 std::string_view toString(Attachment a) {
-  switch (a) {
-    case Attachment::Isolated:
-      return "isolated";
-    case Attachment::JuxtaVascular:
-      return "juxta-vascular";
-    case Attachment::JuxtaPleural:
-      return "juxta-pleural";
-    case Attachment::Unknown:
-      break;
+  for (const auto& [attachment, name] : kAttachments) {
+    if (attachment == a) {
+      return name;
+    }
   }
   return "unknown";
 }
 
 Attachment attachmentFromString(std::string_view s) {
-  for (const Attachment a :
-       {Attachment::Isolated, Attachment::JuxtaVascular, Attachment::JuxtaPleural}) {
-    if (toString(a) == s) {
-      return a;
+  for (const auto& [attachment, name] : kAttachments) {
+    if (name == s) {
+      return attachment;
     }
   }
   return Attachment::Unknown;

@@ -49,13 +49,17 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   Stopwatch clock;
   const Geometry& g = ct.geometry();
 
-  const ScanSuitability suitability = assessScan(g);
-  out.warnings = suitability.warnings;
-  if (!suitability.usable) {
+  // The outputs on the CT's grid, allocated after the lung mask (its peak) or for an early end.
+  const auto allocateOutputs = [&] {
     out.regions = LabelVolume(g);
     if (o.probability_volume) {
       out.probability = FloatVolume(g, 0.0F);
     }
+  };
+  const ScanSuitability suitability = assessScan(g);
+  out.warnings = suitability.warnings;
+  if (!suitability.usable) {
+    allocateOutputs();
     out.lungs.labels = LabelVolume(g);
     out.stages.push_back({"lung_mask", 0.0});
     scope.update(1.0);
@@ -65,10 +69,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   out.warnings.insert(out.warnings.end(), out.lungs.warnings.begin(), out.lungs.warnings.end());
   out.stages.push_back({"lung_mask", clock.lap()});
   scope.update(0.15);
-  out.regions = LabelVolume(g);
-  if (o.probability_volume) {
-    out.probability = FloatVolume(g, 0.0F);
-  }
+  allocateOutputs();
   out.sigmas_mm = o.scales.sigmas_mm.empty() ? defaultSigmas(g)
                                              : clampSigmas(o.scales.sigmas_mm, g, out.warnings);
   if (out.lungs.bbox.empty()) {
