@@ -5,7 +5,6 @@ idv_add_module(detection
     src/BlobCandidates.cpp
     src/CandidateFeatures.cpp
     src/Froc.cpp
-    src/FindingsJson.cpp
     src/HessianScaleSpace.cpp
     src/LungMask.cpp
     src/NoduleDetector.cpp

@@ -54,6 +54,7 @@ struct Case {
   std::uint64_t seed;
   std::string effects;
   bool training = false;  ///< training phantoms carry extra attached nodules (see below)
+  bool subsolid = false;  ///< the sub-solid set (ThoraxSpec::subsolidNodules) on seed + 1000
 };
 
 /// Training phantoms: the default 14 nodules plus attached ones (juxta-vascular and
@@ -77,9 +78,11 @@ struct Run {
 
 Run detect(const Case& c, const DetectionOptions& o) {
   phantoms::ThoraxSpec spec;
-  spec.seed = c.seed;
+  spec.seed = c.subsolid ? c.seed + 1000 : c.seed;
   spec.effects = phantoms::EffectSpec::parse(c.effects);
-  if (c.training) {
+  if (c.subsolid) {
+    spec.nodules = phantoms::ThoraxSpec::subsolidNodules();
+  } else if (c.training) {
     spec.nodules = trainingNodules();
   }
   const phantoms::ThoraxPhantom ph = phantoms::makeThorax(spec);
@@ -150,6 +153,18 @@ bool solidTarget(const TruthLesion& t) {
   return t.type == FindingType::Solid && t.diameter_mm >= 4.0;
 }
 
+bool anyTarget(const TruthLesion& t) {
+  return t.type != FindingType::Solid || t.diameter_mm >= 4.0;
+}
+
+/// The classes the FROC is reported for.
+std::vector<std::pair<const char*, LesionFilter>> targetClasses() {
+  return {
+      {"solid>=4mm", solidTarget},
+      {"part-solid", [](const TruthLesion& t) { return t.type == FindingType::PartSolid; }},
+      {"ground-glass", [](const TruthLesion& t) { return t.type == FindingType::GroundGlass; }}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -183,8 +198,9 @@ int main(int argc, char** argv) {
       std::vector<std::vector<double>> x;
       std::vector<int> y;
       for (const auto seed : parseSeeds(train)) {
-        for (const std::string effects : {"none", "noise,pve"}) {
-          const Case c{seed, effects, true};
+        for (const auto& [effects, subsolid] : std::vector<std::pair<std::string, bool>>{
+                 {"none", false}, {"noise,pve", false}, {"none", true}, {"noise,pve", true}}) {
+          const Case c{seed, effects, true, subsolid};
           const Run r = detect(c, o);
           if (verbose) {
             dump(r, c);
@@ -209,8 +225,9 @@ int main(int argc, char** argv) {
             y.push_back(hit ? 1 : 0);
             positives += hit ? 1 : 0;
           }
-          std::printf("train seed %llu %-9s: %zu candidates, %d on nodules, %.1f s\n",
-                      static_cast<unsigned long long>(seed), effects.c_str(),
+          std::printf("train seed %llu %-9s %-9s: %zu candidates, %d on nodules, %.1f s\n",
+                      static_cast<unsigned long long>(c.subsolid ? seed + 1000 : seed),
+                      effects.c_str(), subsolid ? "sub-solid" : "default",
                       r.result.candidates.size(), positives, r.ms / 1000.0);
         }
       }
@@ -218,7 +235,8 @@ int main(int argc, char** argv) {
       model = NoduleModel::fit(x, y, l2, &rep);
       model.provenance =
           "idv-fit-nodule-model --train " + train + " --l2 " + std::to_string(l2) +
-          " (thorax phantoms 512x512x160 with 20 nodules, effects none and noise,pve)";
+          " (thorax phantoms 512x512x160: 20 nodules on the seed, the 13 sub-solid ones on seed + "
+          "1000; effects none and noise,pve)";
       std::printf("fit: %zu samples, %d iterations, %s, log loss %.4f\n", x.size(), rep.iterations,
                   rep.converged ? "converged" : "iteration cap", rep.log_loss);
       for (std::size_t i = 0; i < model.names.size(); ++i) {
@@ -233,60 +251,70 @@ int main(int argc, char** argv) {
       model = NoduleModel::readFile(evaluate);
     }
     o.model = model;
+    if (!froc_csv.empty()) {
+      std::ofstream(froc_csv, std::ios::trunc)
+          << "effects,class,threshold,fp_per_scan,sensitivity\n";
+    }
     for (const std::string effects : {"none", "noise,pve"}) {
+      // Both sets of each test seed: the default phantom and the sub-solid one; one operating
+      // point per FP rate over all of them, sensitivity per class.
       std::vector<ScanOutcome> scans;
+      std::vector<Case> cases;
       double ms = 0.0;
       for (const auto seed : parseSeeds(test)) {
-        const Case c{seed, effects};
-        const Run r = detect(c, o);
-        if (verbose) {
-          dump(r, c);
+        for (const bool subsolid : {false, true}) {
+          const Case c{seed, effects, false, subsolid};
+          const Run r = detect(c, o);
+          if (verbose) {
+            dump(r, c);
+          }
+          scans.push_back(outcome(r));
+          cases.push_back(c);
+          ms += r.ms;
         }
-        scans.push_back(outcome(r));
-        ms += r.ms;
       }
-      const auto curve = frocCurve(scans, solidTarget);
-      std::printf("test %-9s (%zu scans, %.1f s per scan): solid >= 4 mm\n", effects.c_str(),
-                  scans.size(), ms / 1000.0 / static_cast<double>(scans.size()));
-      std::printf("  FP/scan  sensitivity\n");
-      for (const double fp : {0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
-        const FrocPoint p = operatingPoint(curve, fp);
-        std::printf("  %7.3f  %.3f (%d/%d, threshold %.3f)\n", fp, p.sensitivity, p.hits, p.targets,
-                    p.threshold);
+      std::printf("test %-9s (%zu scans, %.1f s per scan)\n", effects.c_str(), scans.size(),
+                  ms / 1000.0 / static_cast<double>(scans.size()));
+      std::printf("  %-16s %s\n", "class", "sensitivity at 0.5 / 1 / 2 / 4 / 8 FP per scan");
+      for (const auto& [name, target] : targetClasses()) {
+        const auto curve = frocCurve(scans, target);
+        std::printf("  %-16s", name);
+        for (const double fp : {0.5, 1.0, 2.0, 4.0, 8.0}) {
+          const FrocPoint p = operatingPoint(curve, fp);
+          std::printf(" %.3f (%d/%d)", p.sensitivity, p.hits, p.targets);
+        }
+        std::printf("\n");
+        if (!froc_csv.empty()) {
+          std::ofstream csv(froc_csv, std::ios::app);
+          for (const auto& p : curve) {
+            csv << '"' << effects << "\"," << name << ',' << p.threshold << ',' << p.fp_per_scan
+                << ',' << p.sensitivity << '\n';
+          }
+        }
       }
-      const FrocPoint at2 = operatingPoint(curve, 2.0);
-      // What the operating point misses, and the best candidate on it.
-      std::size_t scanIndex = 0;
-      for (const auto seed : parseSeeds(test)) {
-        for (const auto& t : scans[scanIndex].truth) {
+      // What the 2 FP/scan operating point misses, and the best candidate on it.
+      const FrocPoint at2 = operatingPoint(frocCurve(scans, anyTarget), 2.0);
+      for (std::size_t n = 0; n < scans.size(); ++n) {
+        for (const auto& t : scans[n].truth) {
           double best = -1.0;
-          for (const auto& c : scans[scanIndex].candidates) {
+          for (const auto& c : scans[n].candidates) {
             if (hits(c, t)) {
               best = std::max(best, c.probability);
             }
           }
-          if (solidTarget(t) && best < at2.threshold) {
-            std::printf("  missed: seed %llu %s %s %.1f mm (best candidate p=%.3f)\n",
-                        static_cast<unsigned long long>(seed), t.name.c_str(), t.context.c_str(),
-                        t.diameter_mm, best);
+          if (anyTarget(t) && best < at2.threshold) {
+            std::printf("  missed: %s seed %llu %s %s %s %.1f mm (best candidate p=%.3f)\n",
+                        cases[n].subsolid ? "sub-solid" : "default",
+                        static_cast<unsigned long long>(cases[n].seed), t.name.c_str(),
+                        std::string(toString(t.type)).c_str(), t.context.c_str(), t.diameter_mm,
+                        best);
           }
         }
-        ++scanIndex;
       }
       auto err = diameterErrors(scans, solidTarget, at2.threshold);
       std::sort(err.begin(), err.end());
-      std::printf("  diameter error at 2 FP/scan: median %.2f mm (n=%zu)\n",
+      std::printf("  solid diameter error at 2 FP/scan: median %.2f mm (n=%zu)\n",
                   err.empty() ? 0.0 : err[err.size() / 2], err.size());
-      if (!froc_csv.empty()) {
-        std::ofstream csv(froc_csv, effects == "none" ? std::ios::trunc : std::ios::app);
-        if (effects == "none") {
-          csv << "effects,threshold,fp_per_scan,sensitivity\n";
-        }
-        for (const auto& p : curve) {
-          csv << '"' << effects << "\"," << p.threshold << ',' << p.fp_per_scan << ','
-              << p.sensitivity << '\n';
-        }
-      }
     }
   } catch (const std::exception& e) {
     std::cerr << "idv-fit-nodule-model: " << e.what() << '\n';

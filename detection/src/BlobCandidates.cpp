@@ -85,16 +85,18 @@ std::vector<BlobCandidate> mergeAcrossScales(std::vector<BlobMaximum> maxima,
   });
   const double root3 = std::sqrt(3.0);
   std::vector<BlobCandidate> out;
+  std::size_t plainCount = 0;
+  std::size_t subsolidCount = 0;
   for (const BlobMaximum& m : maxima) {
-    const double rm = root3 * sigmas_mm[static_cast<std::size_t>(m.scale)];
     bool merged = false;
     for (BlobCandidate& c : out) {
       const double rc = root3 * sigmas_mm[static_cast<std::size_t>(c.scale)];
       const Vec3 d = m.center_lps - c.center_lps;
-      const double limit = std::max(rm, rc);
-      if (dot(d, d) < limit * limit) {
-        double& best = c.scale_response[static_cast<std::size_t>(m.scale)];
-        best = std::max(best, m.response);
+      if (dot(d, d) < rc * rc) {
+        if (c.subsolid == m.subsolid) {
+          double& best = c.scale_response[static_cast<std::size_t>(m.scale)];
+          best = std::max(best, m.response);
+        }
         merged = true;
         break;
       }
@@ -102,14 +104,17 @@ std::vector<BlobCandidate> mergeAcrossScales(std::vector<BlobMaximum> maxima,
     if (merged) {
       continue;
     }
-    if (out.size() >= max_count) {
+    std::size_t& count = m.subsolid ? subsolidCount : plainCount;
+    if (count >= max_count) {
       continue;
     }
+    ++count;
     BlobCandidate c;
     c.center_lps = m.center_lps;
     c.scale = m.scale;
     c.response = m.response;
     c.eigen = m.eigen;
+    c.subsolid = m.subsolid;
     c.scale_response.assign(sigmas_mm.size(), 0.0);
     c.scale_response[static_cast<std::size_t>(m.scale)] = m.response;
     out.push_back(c);

@@ -106,7 +106,34 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     std::snprintf(name, sizeof name, "hessian_sigma_%.2f", out.sigmas_mm[s]);
     out.stages.push_back({name, clock.lap()});
     scope.update(0.15 +
-                 0.7 * static_cast<double>(s + 1) / static_cast<double>(out.sigmas_mm.size()));
+                 0.55 * static_cast<double>(s + 1) / static_cast<double>(out.sigmas_mm.size()));
+  }
+  if (o.subsolid.enabled) {
+    // The lungs alone in the window, in place: the plain path is done with the HU crop.
+    const auto lo = static_cast<float>(o.subsolid.window_low_hu);
+    const auto hi = static_cast<float>(o.subsolid.window_high_hu);
+    tbb::parallel_for(std::size_t{0}, hu.voxelCount(), [&](std::size_t v) {
+      float& x = hu.data()[v];
+      x = mask.data()[v] != 0 ? std::clamp(x, lo, hi) : lo;
+    });
+    for (std::size_t s = 0; s < out.sigmas_mm.size(); ++s) {
+      if (out.sigmas_mm[s] < o.subsolid.min_sigma_mm) {
+        continue;
+      }
+      const ScaleLevel level =
+          blobResponse(hu, mask, out.sigmas_mm[s], o.subsolid.min_level_sigma_vox);
+      std::vector<BlobMaximum> m =
+          localMaxima(level, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
+      for (BlobMaximum& b : m) {
+        b.subsolid = true;
+      }
+      maxima.insert(maxima.end(), m.begin(), m.end());
+      char name[48];
+      std::snprintf(name, sizeof name, "subsolid_sigma_%.2f", out.sigmas_mm[s]);
+      out.stages.push_back({name, clock.lap()});
+      scope.update(0.7 +
+                   0.15 * static_cast<double>(s + 1) / static_cast<double>(out.sigmas_mm.size()));
+    }
   }
   hu = FloatVolume();
   mask = Volume<std::uint8_t>();
@@ -177,21 +204,30 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
         c.voxels.empty()) {
       continue;
     }
-    const NoduleMeasurements measured = measureNodule(ct, out.lungs.labels, c);
+    // A finding is segmented as a reader's click on its centre is (segmentNoduleAt): the
+    // growth cap follows the nodule, not the blob's scale (an elongated ground-glass nodule
+    // outgrows 1.5 r along its long axis: LIDC-IDRI-0002's 5385 mm3 region becomes 6823, its
+    // readers outlined 7168 and 8536). What grows to more than twice the candidate's region has
+    // run into vessels or the wall (measured: 10x on false positives), and keeps the candidate's.
+    CandidateFeatures grown = segmentNoduleAt(ct, out.lungs.labels, c.center_lps);
+    const bool plausible = !grown.voxels.empty() &&
+                           grown.voxels.size() <= 2 * std::max<std::size_t>(c.voxels.size(), 1);
+    const CandidateFeatures& region = plausible ? grown : c;
+    const NoduleMeasurements measured = measureNodule(ct, out.lungs.labels, region);
     if (measured.axes.long_axis.length_mm < suitability.smallest_nodule_mm) {
       continue;  // below what these slices can tell from a vessel
     }
     Finding f;
     f.label = static_cast<std::uint16_t>(out.findings.size() + 1);
     f.id = findingId(f.label);
-    f.center_lps = c.center_lps;
-    f.diameter_mm = c.diameter_mm;
-    f.volume_mm3 = c.volume_mm3;
+    f.center_lps = c.center_lps;  // the seed: segmentNoduleAt from it gives this region again
+    f.diameter_mm = region.diameter_mm;
+    f.volume_mm3 = region.volume_mm3;
     f.probability = c.probability;
-    f.type = c.type;
+    f.type = region.type;
     f.side = c.side;
     applyMeasurements(measured, f);
-    for (const std::int64_t v : c.voxels) {
+    for (const std::int64_t v : measured.voxels) {  // the whole part-solid nodule too
       std::uint16_t& l = regions.data()[v];
       if (l == 0) {
         l = f.label;

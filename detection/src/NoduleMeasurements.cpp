@@ -154,6 +154,7 @@ NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
   m.attachment = m.pleural_contact > kPleuralContact ? Attachment::JuxtaPleural
                  : candidate.exits > 0               ? Attachment::JuxtaVascular
                                                      : Attachment::Isolated;
+  m.voxels = candidate.voxels;
   return m;
 }
 
@@ -161,6 +162,7 @@ void applyMeasurements(const NoduleMeasurements& m, Finding& f) {
   f.long_axis = m.axes.long_axis;
   f.short_axis = m.axes.short_axis;
   f.solid_long_axis = m.solid_axes.long_axis;
+  f.solid_short_axis = m.solid_axes.short_axis;
   f.solid_volume_mm3 = m.solid_volume_mm3;
   f.attachment = m.attachment;
   if (m.type != FindingType::Unknown) {
@@ -173,11 +175,14 @@ void applyMeasurements(const NoduleMeasurements& m, Finding& f) {
 }
 
 CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
-                                  const Vec3& point_lps) {
+                                  const Vec3& point_lps, double max_radius_mm) {
   // Growth caps of increasing radius: while the cap cuts the nodule the region grows with it
   // (about as r^3); once the nodule fits, only vessels and walls it touches grow with the cap.
   CandidateFeatures previous;
   for (const double radius : {2.0, 3.0, 4.5, 6.5, 9.0, 12.5, 17.5, 24.0, 30.0}) {
+    if (radius > max_radius_mm && !previous.voxels.empty()) {
+      break;
+    }
     BlobCandidate blob;
     blob.center_lps = point_lps;
     blob.sigma_mm = radius / std::sqrt(3.0);

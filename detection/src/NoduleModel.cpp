@@ -8,9 +8,27 @@
 
 namespace idv::detection {
 
+namespace {
+
+const std::vector<std::string>& baseFeatureNames() {
+  static const std::vector<std::string> names{
+      "log_response", "ratio31",    "sphericity",         "log_volume", "contrast",
+      "leak",         "vesselness", "log_diameter_ratio", "exits"};
+  return names;
+}
+
+}  // namespace
+
+// The sub-solid path's candidates come from another image (the windowed lungs), so the same
+// feature means something else there: each base feature also enters times the path flag (its
+// own weight for that path), and the flag itself (its own bias).
 std::vector<std::string> modelFeatureNames() {
-  return {"log_response", "ratio31",    "sphericity",         "log_volume", "contrast",
-          "leak",         "vesselness", "log_diameter_ratio", "exits"};
+  std::vector<std::string> names = baseFeatureNames();
+  for (const std::string& n : baseFeatureNames()) {
+    names.push_back("subsolid_" + n);
+  }
+  names.emplace_back("subsolid_path");
+  return names;
 }
 
 std::vector<double> modelFeatures(const CandidateFeatures& f) {
@@ -19,15 +37,22 @@ std::vector<double> modelFeatures(const CandidateFeatures& f) {
   const double dr = f.scale_diameter_mm > 0.0 && f.diameter_mm > 0.0
                         ? std::log(f.diameter_mm / f.scale_diameter_mm)
                         : -3.0;
-  return {std::log1p(std::max(0.0, f.blob.response)),
-          ratio31,
-          f.sphericity,
-          std::log1p(f.volume_mm3),
-          (f.core_hu - f.background_hu) / 1000.0,
-          f.leak_fraction,
-          f.vesselness,
-          dr,
-          static_cast<double>(std::min(f.exits, 6))};
+  std::vector<double> x{std::log1p(std::max(0.0, f.blob.response)),
+                        ratio31,
+                        f.sphericity,
+                        std::log1p(f.volume_mm3),
+                        (f.core_hu - f.background_hu) / 1000.0,
+                        f.leak_fraction,
+                        f.vesselness,
+                        dr,
+                        static_cast<double>(std::min(f.exits, 6))};
+  const double path = f.blob.subsolid ? 1.0 : 0.0;
+  const std::size_t base = x.size();
+  for (std::size_t i = 0; i < base; ++i) {
+    x.push_back(path * x[i]);
+  }
+  x.push_back(path);
+  return x;
 }
 
 double NoduleModel::probability(const std::vector<double>& x) const {

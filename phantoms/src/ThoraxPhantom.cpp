@@ -212,6 +212,25 @@ std::vector<NoduleRequest> ThoraxSpec::defaultNodules() {
   };
 }
 
+std::vector<NoduleRequest> ThoraxSpec::subsolidNodules() {
+  using T = FindingType;
+  return {
+      {T::GroundGlass, 6.0, "sphere", "isolated"},
+      {T::GroundGlass, 10.0, "sphere", "isolated"},
+      {T::GroundGlass, 15.0, "sphere", "isolated"},
+      {T::GroundGlass, 20.0, "sphere", "isolated"},
+      {T::GroundGlass, 30.0, "sphere", "isolated"},
+      {T::GroundGlass, 8.0, "sphere", "juxta-vascular"},
+      {T::GroundGlass, 12.0, "sphere", "juxta-vascular"},
+      {T::GroundGlass, 10.0, "sphere", "juxta-pleural"},
+      {T::PartSolid, 8.0, "sphere", "isolated"},
+      {T::PartSolid, 14.0, "sphere", "isolated"},
+      {T::PartSolid, 20.0, "sphere", "isolated"},
+      {T::PartSolid, 25.0, "sphere", "isolated"},
+      {T::PartSolid, 12.0, "sphere", "juxta-vascular"},
+  };
+}
+
 ThoraxPhantom makeThorax(const ThoraxSpec& spec) {
   if (spec.effects.motion || spec.effects.bias_field) {
     throw InputError("effects 'motion' and 'bias' apply to the breast DCE-MRI phantom, not to CT");

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "idv/core/Errors.h"
-#include "idv/detection/FindingsJson.h"
+#include "idv/core/FindingsJson.h"
 #include "idv/detection/Froc.h"
 #include "idv/detection/NoduleModel.h"
 

@@ -3,7 +3,7 @@
 // valid report, never a crash.
 #include <gtest/gtest.h>
 
-#include "idv/detection/FindingsJson.h"
+#include "idv/core/FindingsJson.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/detection/ScanSuitability.h"
 

@@ -33,7 +33,7 @@ TEST(SharedDataDetection, LidcChestCt) {
   EXPECT_GT(r.lungs.left_ml, 800.0);
   EXPECT_LT(r.lungs.right_ml + r.lungs.left_ml, 9000.0);
   EXPECT_GT(r.candidates.size(), 0u);
-  EXPECT_LE(r.candidates.size(), o.max_candidates);
+  EXPECT_LE(r.candidates.size(), 2 * o.max_candidates);  // each path has its own cap
   EXPECT_LE(r.findings.size(), 50u);
   const Geometry& g = ct.geometry();
   for (const auto& c : r.candidates) {

@@ -35,10 +35,11 @@ struct Finding {
   /// Equivalent-sphere diameter of the segmentation, (6 V / pi)^(1/3): a size for sorting and
   /// for importance, not the diameter a radiologist reports (that is long_axis / short_axis).
   double diameter_mm = 0.0;
-  double volume_mm3 = 0.0;   ///< of the segmentation
-  Diameter long_axis;        ///< axial slice of largest extent; empty when not measured
-  Diameter short_axis;       ///< longest chord perpendicular to the long axis, same slice
-  Diameter solid_long_axis;  ///< part-solid only: the solid component's (> -300 HU) long axis
+  double volume_mm3 = 0.0;    ///< of the segmentation
+  Diameter long_axis;         ///< axial slice of largest extent; empty when not measured
+  Diameter short_axis;        ///< longest chord perpendicular to the long axis, same slice
+  Diameter solid_long_axis;   ///< part-solid only: the solid component's (> -300 HU) long axis
+  Diameter solid_short_axis;  ///< part-solid only: its short axis (same slice)
   double solid_volume_mm3 = 0.0;
   Attachment attachment = Attachment::Unknown;
   double probability = 0.0;  ///< [0, 1]

@@ -1,5 +1,6 @@
 // Lung nodule detection on a chest CT (HU, LPS mm): lung mask -> crop to the lungs' bounding
-// box -> multi-scale Hessian blob response -> candidates merged across scales -> features ->
+// box -> multi-scale Hessian blob response, on the HU image and (the sub-solid path) on the
+// lungs alone in a ground-glass window -> candidates merged across scales -> features ->
 // probability from the calibrated model -> findings (sorted by probability, highest first),
 // a probability volume and a label volume of the findings' regions. Progress is reported and
 // the job can be cancelled (idv::Cancelled) through the delegate.
@@ -20,9 +21,23 @@
 
 namespace idv::detection {
 
+/// The sub-solid path. Ground-glass and part-solid nodules (-750..-300 HU in -850 HU lung) are
+/// weak against vessels, and at the large scales they need the chest wall's +40 HU, spread into
+/// the lung by the smoothing, buries them. A second scale space on the lungs alone (outside
+/// them: the window's low end), HU clamped to a window, finds them; its candidates carry
+/// `subsolid` (a model feature). Its large scales run subsampled (see HessianScaleSpace.h).
+struct SubsolidOptions {
+  bool enabled = true;
+  double window_low_hu = -900.0;
+  double window_high_hu = -300.0;
+  double min_sigma_mm = 1.7;         ///< scales below are not searched (r = 3 mm)
+  double min_level_sigma_vox = 1.5;  ///< subsampling of its levels; 0: native resolution
+};
+
 struct DetectionOptions {
   LungMaskOptions lung;
   ScaleSpaceOptions scales;
+  SubsolidOptions subsolid;
   double crop_margin_mm = 10.0;  ///< around the lungs' bounding box
   double min_response_hu = 8.0;  ///< local maxima below are not candidates
   std::size_t max_maxima_per_scale = 4000;

@@ -8,6 +8,8 @@
 // region runs out of its growth cap along a vessel (CandidateFeatures::exits > 0), else isolated.
 #pragma once
 
+#include <limits>
+
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +29,8 @@ struct NoduleMeasurements {
   Attachment attachment = Attachment::Unknown;
   /// The candidate's type, or PartSolid when a ground-glass rim was found around a solid core.
   FindingType type = FindingType::Unknown;
+  /// The region measured (CT grid offsets): the candidate's, or the whole part-solid nodule.
+  std::vector<std::int64_t> voxels;
 };
 
 /// Measures the candidate's region on `ct` (HU) with the lung mask `lungs` on the same grid.
@@ -46,8 +50,10 @@ void applyMeasurements(const NoduleMeasurements& m, Finding& f);
 /// candidate region of measureCandidate for growth radii of 2 to 30 mm: the smallest whose region
 /// no longer reaches its cap (under 5% of its voxels there), or, for a nodule a vessel or wall
 /// runs out of, the last before a larger cap adds less than 60% (the nodule fits; what still
-/// grows is the vessel). The point must lie in the lung mask; no voxels otherwise.
+/// grows is the vessel). The point must lie in the lung mask; no voxels otherwise. Caps beyond
+/// `max_radius_mm` are not tried (a known nodule's size bounds its segmentation).
 CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
-                                  const Vec3& point_lps);
+                                  const Vec3& point_lps,
+                                  double max_radius_mm = std::numeric_limits<double>::infinity());
 
 }  // namespace idv::detection

@@ -32,6 +32,9 @@ struct ThoraxSpec {
 
   /// 14 nodules from 3 to 30 mm covering every type and context.
   static std::vector<NoduleRequest> defaultNodules();
+  /// 13 sub-solid nodules, the set the sub-solid detection is fitted and tested on: ground-glass
+  /// 6-30 mm and part-solid 8-25 mm, isolated, against a vessel and against the pleura.
+  static std::vector<NoduleRequest> subsolidNodules();
 };
 
 struct ThoraxPhantom {
