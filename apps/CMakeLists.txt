@@ -12,12 +12,15 @@ add_executable(idv
   idv/DemoCommand.cpp
   idv/DetectCommand.cpp
   idv/InfoCommand.cpp
+  idv/NumberList.cpp
   idv/PhantomCommand.cpp
   idv/RenderCommand.cpp
+  idv/ReportCommand.cpp
+  idv/SliceCommand.cpp
   idv/SceneResolver.cpp
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
-target_link_libraries(idv PRIVATE idv_bench_scenes idv_views_logic idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_link_libraries(idv PRIVATE idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}"
   IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv)

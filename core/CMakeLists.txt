@@ -1,8 +1,9 @@
-# core: the volume model (Geometry, Volume<T>, LabelVolume, Volume4D, Finding). No Qt, no DCMTK.
+# core: the volume model (Geometry, Volume<T>, LabelVolume, Volume4D, Finding and its JSON file).
+# No Qt, no DCMTK.
 idv_add_module(core
-  SOURCES src/Geometry.cpp src/LabelVolume.cpp src/Finding.cpp src/StagedPath.cpp src/Progress.cpp
-          src/RegionAxes.cpp
-  PUBLIC_DEPS TBB::tbb)
+  SOURCES src/Geometry.cpp src/LabelVolume.cpp src/Finding.cpp src/FindingsJson.cpp
+          src/StagedPath.cpp src/Progress.cpp src/RegionAxes.cpp
+  PUBLIC_DEPS TBB::tbb nlohmann_json::nlohmann_json)
 
 # Zero-copy adapters, kept as separate targets so modules that need neither toolkit do not
 # pay for their headers.

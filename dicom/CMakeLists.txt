@@ -12,8 +12,9 @@ idv_add_module(dicom
     src/SliceSorting.cpp
     src/MaskReader.cpp
     src/SegWriter.cpp
+    src/MeasurementReport.cpp
     src/SeriesMetadata.cpp
     src/SeriesWriter.cpp
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb DCMTK::dcmdata DCMTK::dcmimgle DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::dcmseg
-               DCMTK::dcmfg DCMTK::dcmiod DCMTK::dcmrt)
+               DCMTK::dcmfg DCMTK::dcmiod DCMTK::dcmrt DCMTK::dcmsr DCMTK::cmr)

@@ -30,7 +30,7 @@ add_library(idv_importance_plugin_ui STATIC
   importance/include/idv/plugin/ImportancePlugin.h)
 target_include_directories(idv_importance_plugin_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/importance/include)
 target_link_libraries(idv_importance_plugin_ui
-  PUBLIC idv_plugin_api idv_views idv_importance Qt6::Charts
+  PUBLIC idv_plugin_api idv_views idv_importance idv_reading Qt6::Charts
   PRIVATE idv_detection idv_phantoms VTK::FiltersGeneral VTK::FiltersCore VTK::IOGeometry)
 set_target_properties(idv_importance_plugin_ui PROPERTIES AUTOMOC ON)
 idv_target_defaults(idv_importance_plugin_ui)

@@ -1,9 +1,11 @@
 # GoogleTest suites. Labels: unit, phantom, gui, realdata, slow (ctest -L <label>).
 include(GoogleTest)
 
-# idv_add_gtest(<name> LABELS ... SOURCES ... DEPS ...)
+# idv_add_gtest(<name> LABELS ... SOURCES ... DEPS ... [NOT_SANITIZED])
+# NOT_SANITIZED: a unit or phantom suite the sanitizer stage does not build (CI time: the
+# suite's Qt widget library costs minutes to build instrumented; the release stage runs it).
 function(idv_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "LABELS;SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NOT_SANITIZED" "" "LABELS;SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -13,7 +15,8 @@ function(idv_add_gtest name)
     IDV_CLI="$<TARGET_FILE:idv>")
   idv_target_defaults(${name})
   # The sanitizer preset builds only the suites it runs (unit and phantom, not slow).
-  if(("unit" IN_LIST ARG_LABELS OR "phantom" IN_LIST ARG_LABELS) AND NOT "slow" IN_LIST ARG_LABELS)
+  if(("unit" IN_LIST ARG_LABELS OR "phantom" IN_LIST ARG_LABELS) AND NOT "slow" IN_LIST ARG_LABELS
+     AND NOT ARG_NOT_SANITIZED)
     set_property(GLOBAL APPEND PROPERTY IDV_SANITIZER_SUITES ${name})
   endif()
   gtest_discover_tests(${name}
@@ -27,6 +30,7 @@ add_subdirectory(cli)
 add_subdirectory(dicom)
 add_subdirectory(importance)
 add_subdirectory(detection)
+add_subdirectory(reading)
 add_subdirectory(views)
 add_subdirectory(plugin)
 

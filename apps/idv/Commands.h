@@ -19,5 +19,9 @@ void addRenderCommand(CLI::App& app);
 void addDetectCommand(CLI::App& app);
 /// `idv bench [--quick] --out DIR`
 void addBenchCommand(CLI::App& app);
+/// `idv report`: SR, SEG and HTML report of a reading (ReportCommand.cpp).
+void addReportCommand(CLI::App& app);
+/// `idv slice`: a slice or thick slab as PNG (SliceCommand.cpp).
+void addSliceCommand(CLI::App& app);
 
 }  // namespace idv::cli

@@ -12,7 +12,7 @@
 #include "Summary.h"
 #include "TerminalProgress.h"
 #include "idv/core/Errors.h"
-#include "idv/detection/FindingsJson.h"
+#include "idv/core/FindingsJson.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/importance/FindingImportance.h"
 #include "idv/importance/Renderer.h"
@@ -56,10 +56,7 @@ void writeSlices(const CtVolume& ct, const LabelVolume& regions, const Vec3& cen
     const std::vector<std::uint16_t> labels = views::resliceLabels(regions, f);
     const std::vector<std::uint8_t> rgb =
         views::paintSlice(views::resliceValues(ct, f), lung, &labels, &regions, 0.4);
-    importance::RgbaImage img(f.width, f.height);
-    for (std::size_t i = 0; i < img.pixels.size(); ++i) {
-      img.pixels[i] = {rgb[3 * i] / 255.0F, rgb[3 * i + 1] / 255.0F, rgb[3 * i + 2] / 255.0F, 1.0F};
-    }
+    importance::RgbaImage img = importance::fromRgb8(rgb, f.width, f.height);
     const std::filesystem::path file = out / ("thorax-" + std::string(name) + ".png");
     importance::writePng(img, file);
     std::cout << "  wrote " << file.string() << " (" << lung.name
@@ -93,7 +90,7 @@ void runDemo(const DemoArgs& a) {
   TerminalProgress progress;
   const detection::DetectionResult found = detection::detectNodules(p.hu, options, &progress);
   const fs::path report = fs::path(a.out) / "findings.json";
-  detection::writeFindingsFile(report, w.series.front().series_uid, found.findings);
+  writeFindingsFile(report, w.series.front().series_uid, found.findings);
   double detectMs = 0.0;
   for (const auto& st : found.stages) {
     detectMs += st.ms;

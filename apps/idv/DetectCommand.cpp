@@ -2,14 +2,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "Commands.h"
+#include "NumberList.h"
 #include "SceneResolver.h"
 #include "TerminalProgress.h"
 #include "idv/core/Errors.h"
+#include "idv/core/FindingsJson.h"
 #include "idv/core/ItkImageIo.h"
-#include "idv/detection/FindingsJson.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/dicom/SegWriter.h"
 #include "idv/dicom/SeriesLoader.h"
@@ -32,25 +32,6 @@ struct DetectArgs {
   bool fast = false;
 };
 
-std::vector<double> parseScales(const std::string& list) {
-  std::vector<double> out;
-  std::stringstream in(list);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(item, &used);
-      if (used != item.size()) {
-        throw std::invalid_argument(item);
-      }
-      out.push_back(v);
-    } catch (const std::logic_error&) {
-      throw InputError("--scales: '" + item + "' is not a number (sigmas in mm, e.g. 1,1.5,2.5,4)");
-    }
-  }
-  return out;
-}
-
 void runDetect(const DetectArgs& a) {
   if (!a.prob.empty() && !isVolumeFile(a.prob)) {
     throw InputError(a.prob +
@@ -64,7 +45,7 @@ void runDetect(const DetectArgs& a) {
   o.model = detection::NoduleModel::readFile(
       a.model.empty() ? resourceDir() / "detection" / "nodule-model.json" : fs::path(a.model));
   if (!a.scales.empty()) {
-    o.scales.sigmas_mm = parseScales(a.scales);
+    o.scales.sigmas_mm = parseNumberList(a.scales, "--scales (sigmas in mm, e.g. 1,1.5,2.5,4)");
   }
   if (a.fast) {
     o.scales.min_level_sigma_vox = 1.5;
@@ -102,8 +83,7 @@ void runDetect(const DetectArgs& a) {
   for (const auto& w : r.warnings) {
     std::cerr << "warning: " << w << "\n";
   }
-  detection::writeFindingsFile(a.out, series ? series->series_uid : std::string(), r.findings,
-                               r.warnings);
+  writeFindingsFile(a.out, series ? series->series_uid : std::string(), r.findings, r.warnings);
   std::cout << "wrote " << a.out << ": " << r.findings.size() << " findings ("
             << r.candidates.size() << " candidates)\n";
   if (!a.prob.empty()) {

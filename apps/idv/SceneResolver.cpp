@@ -1,6 +1,6 @@
 #include "SceneResolver.h"
 
-#include "idv/detection/FindingsJson.h"
+#include "idv/core/FindingsJson.h"
 #include "idv/detection/NoduleDetector.h"
 
 #include <cstdlib>
@@ -147,7 +147,7 @@ importance::Scene resolveScene(importance::SceneFile file, const fs::path& dir) 
     std::vector<Finding> findings;
     LabelVolume regions;
     if (file.findings.contains("file")) {
-      findings = detection::readFindingsFile(dir / file.findings["file"].get<std::string>());
+      findings = readFindingsFile(dir / file.findings["file"].get<std::string>());
     } else {
       if (ct == nullptr) {
         throw InputError("findings 'detect' needs a CT volume (HU) as the scene's first volume");

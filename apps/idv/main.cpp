@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   idv::cli::addRenderCommand(app);
   idv::cli::addDetectCommand(app);
   idv::cli::addBenchCommand(app);
+  idv::cli::addReportCommand(app);
+  idv::cli::addSliceCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

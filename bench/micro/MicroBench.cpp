@@ -1,6 +1,7 @@
 // Google Benchmark micro-benchmarks of the inner loops: trilinear interpolation (int16 and
 // float), front-to-back compositing, the cut-out's nearest-seed distance transform, the 3x3
-// eigen-solver, and one Hessian scale (native and fast path).
+// eigen-solver, one Hessian scale (native and fast path), and a slice viewer's frame: a
+// 512x512 axial or coronal reslice, plain or as a 10 mm slab, scrolled a slice per frame.
 //   build/release/bin/idv_micro_bench [--benchmark_format=csv]
 #include <benchmark/benchmark.h>
 
@@ -12,6 +13,8 @@
 #include "idv/detection/SymmetricEigen.h"
 #include "idv/importance/Compositing.h"
 #include "idv/importance/CutoutBuffer.h"
+#include "idv/views/SliceCursor.h"
+#include "idv/views/SliceImage.h"
 
 namespace {
 
@@ -122,6 +125,48 @@ BENCHMARK(BM_HessianScale)
     ->Args({30, 15})
     ->Args({87, 0})
     ->Args({87, 15})
+    ->Unit(benchmark::kMillisecond);
+
+// A thin-slice chest CT's grid (512 x 512 x 261 at 0.68 x 0.68 x 1.25 mm, as LIDC-IDRI-0002);
+// args: plane (0 axial, 1 coronal), slab thickness (mm), mode (0 MIP, 1 mean). Each frame
+// scrolls one slice, as a reader paging through does, so no frame repeats the last.
+void BM_SliceSlab(benchmark::State& state) {
+  static const CtVolume ct = [] {
+    CtVolume v(Geometry({512, 512, 261}, {0.68, 0.68, 1.25}, {-174.0, -174.0, -330.0}));
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> hu(-1000, 400);
+    for (auto& x : v.voxels()) {
+      x = static_cast<std::int16_t>(hu(rng));
+    }
+    return v;
+  }();
+  const auto plane =
+      state.range(0) == 0 ? views::SliceOrientation::Axial : views::SliceOrientation::Coronal;
+  const views::Slab slab{static_cast<double>(state.range(1)),
+                         state.range(2) == 0 ? views::SlabMode::Mip : views::SlabMode::Mean};
+  views::SliceCursor cursor(ct.geometry());
+  const Vec3 start = cursor.position();
+  int step = 0;
+  for (auto _ : state) {
+    const double along = plane == views::SliceOrientation::Axial ? 1.25 : 0.68;
+    const Vec3 move =
+        plane == views::SliceOrientation::Axial ? Vec3{0.0, 0.0, along} : Vec3{0.0, along, 0.0};
+    cursor.setPosition(start + static_cast<double>(step++ % 40 - 20) * move);
+    const views::SliceFrame f = cursor.frame(plane, 0.68);
+    benchmark::DoNotOptimize(views::resliceValues(ct, f, -1024.0F, slab));
+  }
+  // A label, not a counter: the CSV reporter wants every counter in every benchmark.
+  state.SetLabel(
+      std::to_string(views::slabSamples(ct.geometry(), cursor.frame(plane, 0.68), slab)) +
+      " samples");
+}
+BENCHMARK(BM_SliceSlab)
+    ->ArgNames({"coronal", "slab_mm", "mean"})
+    ->Args({0, 0, 0})
+    ->Args({0, 10, 0})
+    ->Args({0, 10, 1})
+    ->Args({1, 0, 0})
+    ->Args({1, 10, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

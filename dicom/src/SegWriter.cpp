@@ -99,9 +99,9 @@ std::unique_ptr<DcmSegment> makeSegment(const LabelInfo& info, const SegmentCodi
 
 }  // namespace
 
-void writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
-                       const SeriesMetadata& meta, const fs::path& file,
-                       const SegmentCoding& coding) {
+WrittenSegmentation writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
+                                      const SeriesMetadata& meta, const fs::path& file,
+                                      const SegmentCoding& coding) {
   detail::requireDictionary();
   const Geometry& g = labels.geometry();
   if (src.sop_instance_uids.size() != static_cast<std::size_t>(g.size().z)) {
@@ -118,6 +118,12 @@ void writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
         file.string() + ": cannot create segmentation");
   std::unique_ptr<DcmSegmentation> seg(raw);
   setIdentity(*seg, src, meta);
+  WrittenSegmentation written;
+  written.sop_instance_uid = newUid();
+  written.series_uid = newUid();
+  check(seg->getSOPCommon().setSOPInstanceUID(written.sop_instance_uid.c_str()),
+        "SEG SOPInstanceUID");
+  check(seg->getSeries().setSeriesInstanceUID(written.series_uid.c_str()), "SEG SeriesInstanceUID");
   addSharedGroups(*seg, g);
   addDimensions(*seg);
 
@@ -132,6 +138,7 @@ void writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
     auto segment = makeSegment(info, coding);
     check(seg->addSegment(segment.get(), segmentNumber), "SEG add segment");
     static_cast<void>(segment.release());  // owned by the segmentation now
+    written.segments.emplace_back(info.id, segmentNumber);
     for (std::int64_t k = 0; k < g.size().z; ++k) {
       const auto slice = labels.voxels().slice(k);
       bool any = false;
@@ -190,6 +197,7 @@ void writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
   check(seg->saveFile(staged.temp().c_str(), EXS_LittleEndianExplicit),
         file.string() + ": cannot write segmentation");
   staged.commit();
+  return written;
 }
 
 }  // namespace idv::dicom

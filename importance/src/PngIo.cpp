@@ -16,6 +16,20 @@ namespace idv::importance {
 
 namespace fs = std::filesystem;
 
+RgbaImage fromRgb8(const std::vector<std::uint8_t>& rgb, int width, int height) {
+  RgbaImage img(width, height);
+  if (rgb.size() != 3 * img.pixels.size()) {
+    throw InputError("fromRgb8: " + std::to_string(rgb.size()) + " values for a " +
+                     std::to_string(width) + "x" + std::to_string(height) + " RGB image");
+  }
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    img.pixels[i] = {static_cast<float>(rgb[3 * i]) / 255.0F,
+                     static_cast<float>(rgb[3 * i + 1]) / 255.0F,
+                     static_cast<float>(rgb[3 * i + 2]) / 255.0F, 1.0F};
+  }
+  return img;
+}
+
 void writePng(const RgbaImage& image, const fs::path& file, std::array<double, 3> bg) {
   vtkNew<vtkImageData> data;
   data->SetDimensions(image.width, image.height, 1);

@@ -29,3 +29,8 @@ if(IDV_BUILD_BENCH)
     add_dependencies(bench_smoke_tests idv-plot)
   endif()
 endif()
+# The reading flow on LIDC-IDRI-0001: detect, decide, report (SR, SEG, HTML), bad readings.
+idv_add_gtest(report_flow_tests LABELS realdata
+  SOURCES ReportFlowTest.cpp ../support/TestSupport.cpp
+  DEPS idv_reading idv_dicom)
+add_dependencies(report_flow_tests idv)

@@ -5,7 +5,7 @@ idv_target_defaults(idv_test_dicom_fixtures)
 
 idv_add_gtest(dicom_sorting_tests LABELS unit SOURCES SliceSortingTest.cpp DEPS idv_dicom)
 idv_add_gtest(dicom_import_tests LABELS unit
-  SOURCES DicomImportTest.cpp MaskReaderTest.cpp BadInputTest.cpp
+  SOURCES DicomImportTest.cpp MaskReaderTest.cpp BadInputTest.cpp MeasurementReportTest.cpp
   DEPS idv_test_dicom_fixtures)
 add_library(idv_test_itk_reference STATIC ../support/ItkReference.cpp)
 target_include_directories(idv_test_itk_reference PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)

@@ -1,7 +1,7 @@
 # The workstation's plugin layer: the importance plugin's logic (unit), the host's plugin
 # discovery and job runner with deliberately bad plugins, and the plugin in the real host
 # window (gui, offscreen).
-idv_add_gtest(plugin_logic_tests LABELS unit
+idv_add_gtest(plugin_logic_tests LABELS unit NOT_SANITIZED
   SOURCES WorkstationSceneTest.cpp TumourAnalysisTest.cpp SurfaceExportTest.cpp
     ../support/TestSupport.cpp
   DEPS idv_importance_plugin_ui idv_phantoms)

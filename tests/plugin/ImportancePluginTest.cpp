@@ -8,6 +8,8 @@
 
 #include <QComboBox>
 #include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
 #include <QSlider>
 #include <QTableView>
 #include <QTest>
@@ -39,12 +41,12 @@ struct Workstation {
   }
   /// Opens the demo CT and waits for detection and the first finding's best view; returns the
   /// number of findings.
-  int openThoraxAndWait() {
+  int openThoraxAndWait(std::shared_ptr<Dataset> dataset = thoraxDemo()) {
     int detected = -1;
     int bestView = -1;
     QObject::connect(plugin, &ImportancePlugin::detectionFinished, [&](int n) { detected = n; });
     QObject::connect(plugin, &ImportancePlugin::bestViewApplied, [&](int f) { bestView = f; });
-    window.setDataset(thoraxDemo());
+    window.setDataset(std::move(dataset));
     EXPECT_TRUE(waitFor([&] { return detected >= 0 && bestView >= 0 && !window.busy(); }));
     EXPECT_EQ(bestView, 0);
     return detected;
@@ -102,6 +104,59 @@ TEST(ImportancePlugin, DetectionFocusesTheFirstFindingAndSelectionChangesTheFocu
     EXPECT_GE(d, prev);
     prev = d;
   }
+}
+
+// The reader's decisions: A and the Reject button decide, the note is kept, a rejected finding
+// is never the focus even when selected; the reading file lands in the user's data folder (not
+// beside the data) and reopening the series restores every decision.
+TEST(ImportancePlugin, DecisionsAreSavedPerSeriesAndRestoredOnReopen) {
+  test::TempDir data("reading-data");
+  ASSERT_EQ(::setenv("XDG_DATA_HOME", data.path().c_str(), 1), 0);
+  const std::string uid = "1.2.826.0.1.3680043.8.498.20261217";
+  const auto open = [&](Workstation& ws) {
+    auto d = thoraxDemo();
+    d->series_uid = uid;
+    return ws.openThoraxAndWait(d);
+  };
+  std::vector<std::string> ids;
+  {
+    Workstation ws;
+    ASSERT_GE(open(ws), 2);
+    FindingsPanel* panel = ws.plugin->findingsPanel();
+    const auto& f = ws.plugin->workspace()->findings();
+    ids = {f[0].id, f[1].id};
+    panel->select({0});
+    QTest::keyClick(&ws.window, Qt::Key_A);
+    EXPECT_EQ(panel->model().reading().decisionOf(ids[0]).decision, reading::Decision::Accepted);
+    panel->select({1});
+    QTest::mouseClick(panel->findChild<QPushButton*>("rejectFinding"), Qt::LeftButton);
+    auto* note = panel->findChild<QLineEdit*>("findingNote");
+    ASSERT_NE(note, nullptr);
+    note->setFocus();
+    QTest::keyClicks(note, "vessel branch");
+    QTest::keyClick(note, Qt::Key_Return);
+    EXPECT_EQ(panel->model().reading().decisionOf(ids[1]).decision, reading::Decision::Rejected)
+        << "typing R in the note must not reject";
+    EXPECT_EQ(panel->model().reading().decisionOf(ids[1]).note, "vessel branch");
+    // Selected together, only the accepted one is the focus.
+    panel->select({0, 1});
+    EXPECT_EQ(ws.plugin->workspace()->focusFindings(), std::vector<int>{0});
+    const auto table = panel->table()->model();
+    EXPECT_EQ(table->index(0, FindingsModel::Decision).data().toString().toStdString(), "accepted");
+  }
+  const std::filesystem::path file = data.path() / "idv" / "readings" / uid / "decisions.json";
+  ASSERT_TRUE(std::filesystem::exists(file)) << file;
+  {
+    Workstation ws;
+    ASSERT_GE(open(ws), 2);
+    FindingsPanel* panel = ws.plugin->findingsPanel();
+    EXPECT_EQ(panel->model().reading().decisionOf(ids[0]).decision, reading::Decision::Accepted);
+    EXPECT_EQ(panel->model().reading().decisionOf(ids[1]).decision, reading::Decision::Rejected);
+    EXPECT_EQ(panel->model().reading().decisionOf(ids[1]).note, "vessel branch");
+    panel->select({1});
+    EXPECT_TRUE(ws.plugin->workspace()->focusFindings().empty()) << "a rejected finding is focus";
+  }
+  ::unsetenv("XDG_DATA_HOME");
 }
 
 TEST(ImportancePlugin, ModeChangesReachTheRendererAndPickingMovesTheCursor) {

@@ -3,6 +3,7 @@
 // window presets and percentiles; label overlays.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "idv/views/SliceImage.h"
@@ -77,6 +78,76 @@ TEST(SliceImage, WindowPresetsPercentilesAndOverlay) {
   EXPECT_EQ(o[3 + 1],
             static_cast<std::uint8_t>(std::lround(0.5 * 127.5 + 0.5 * 255)));  // green channel
   EXPECT_EQ(o[1], 128);
+}
+
+// Thin slabs. On the oblique anisotropic grid a linear field's mean over a slab centred on the
+// plane is the plane's value (the samples are symmetric), its MIP and MinIP the values half a
+// thickness either side along the normal (the field is linear along it).
+TEST(SliceImage, SlabMeanMipAndMinIpOfALinearFieldOnAnObliqueGrid) {
+  const Geometry g = oblique();
+  Volume<float> v(g);
+  const auto field = [](const Vec3& p) { return 2.0 * p[0] - 1.0 * p[1] + 3.0 * p[2] + 100.0; };
+  for (std::int64_t k = 0; k < 20; ++k)
+    for (std::int64_t j = 0; j < 48; ++j)
+      for (std::int64_t i = 0; i < 64; ++i)
+        v.at(i, j, k) = static_cast<float>(field(g.indexToLps(Index3{i, j, k})));
+  const SliceCursor c(g);
+  const double t = 10.0;
+  for (const SliceOrientation o :
+       {SliceOrientation::Axial, SliceOrientation::Coronal, SliceOrientation::Sagittal}) {
+    const SliceFrame f = c.frame(o, 0.7);
+    // Samples at most a voxel apart: axial crosses 2.5 mm slices (10 mm: 4 voxels, 5 samples);
+    // coronal and sagittal cross the 0.8 and 1.1 mm rows of the rotated grid.
+    const int n = slabSamples(g, f, {t, SlabMode::Mip});
+    const Vec3 step = g.lpsToIndex(f.origin + f.normal) - g.lpsToIndex(f.origin);
+    const double perMm = std::max({std::abs(step[0]), std::abs(step[1]), std::abs(step[2])});
+    EXPECT_LE(t * perMm / (n - 1), 1.0 + 1e-9) << "samples further apart than a voxel";
+    EXPECT_GE(n, 3);
+    const auto mean = resliceValues(v, f, -9999.0F, {t, SlabMode::Mean});
+    const auto mip = resliceValues(v, f, -9999.0F, {t, SlabMode::Mip});
+    const auto minip = resliceValues(v, f, -9999.0F, {t, SlabMode::MinIp});
+    const double slope = std::abs(2.0 * f.normal[0] - 1.0 * f.normal[1] + 3.0 * f.normal[2]);
+    int inside = 0;
+    for (int y = 0; y < f.height; y += 3) {
+      for (int x = 0; x < f.width; x += 3) {
+        const Vec3 p = SliceCursor::pixelToLps(f, x, y);
+        bool in = true;
+        for (const double s : {-0.5 * t, 0.0, 0.5 * t}) {
+          const Vec3 q = g.lpsToIndex(p + s * f.normal);
+          in = in && q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] <= 63 && q[1] <= 47 && q[2] <= 19;
+        }
+        const auto at = static_cast<std::size_t>(x + f.width * y);
+        if (!in || mean[at] == -9999.0F) {
+          continue;
+        }
+        ++inside;
+        EXPECT_NEAR(mean[at], field(p), 2e-2) << "view " << static_cast<int>(o);
+        EXPECT_NEAR(mip[at], field(p) + 0.5 * t * slope, 2e-2) << "view " << static_cast<int>(o);
+        EXPECT_NEAR(minip[at], field(p) - 0.5 * t * slope, 2e-2) << "view " << static_cast<int>(o);
+      }
+    }
+    EXPECT_GT(inside, 20) << "view " << static_cast<int>(o);
+  }
+}
+
+// A MIP slab finds a bright voxel 3.75 mm off the plane that the plain slice misses, on an
+// anisotropic grid (1.25 mm slices); a 0 mm slab is the plain slice.
+TEST(SliceImage, MipSlabShowsANoduleOffThePlane) {
+  const Geometry g({40, 40, 24}, {0.7, 0.7, 1.25}, {0.0, 0.0, 0.0});
+  Volume<float> v(g, -850.0F);
+  v.at(20, 20, 15) = 40.0F;  // z = 18.75 mm; the plane at k = 12 (15 mm)
+  SliceCursor c(g);
+  c.setPosition(g.indexToLps(Index3{20, 20, 12}));
+  const SliceFrame f = c.frame(SliceOrientation::Axial, 0.7);
+  const auto plain = resliceValues(v, f, -1024.0F);
+  EXPECT_EQ(plain, resliceValues(v, f, -1024.0F, {0.0, SlabMode::Mip}));
+  EXPECT_EQ(*std::max_element(plain.begin(), plain.end()), -850.0F);
+  const auto thin = resliceValues(v, f, -1024.0F, {4.0, SlabMode::Mip});
+  EXPECT_EQ(*std::max_element(thin.begin(), thin.end()), -850.0F) << "2 mm either side: not yet";
+  const auto slab = resliceValues(v, f, -1024.0F, {10.0, SlabMode::Mip});
+  EXPECT_NEAR(*std::max_element(slab.begin(), slab.end()), 40.0F, 0.5F);
+  EXPECT_EQ(slabModeFromString("minip"), SlabMode::MinIp);
+  EXPECT_FALSE(slabModeFromString("max").has_value());
 }
 
 }  // namespace

@@ -97,5 +97,41 @@ TEST(SliceViewer, WindowPresetsAndLabelsReachThePicture) {
   EXPECT_GT(c.green(), c.red() + 60);
 }
 
+// Key S toggles the thin slab: a bright voxel two slices off the plane shows in the 10 mm MIP
+// and not in the plain slice; the slab follows scrolling.
+TEST(SliceViewer, KeySTogglesTheTenMillimetreMipSlab) {
+  auto v = std::make_shared<CtVolume>(
+      Geometry({64, 64, 16}, {0.8, 0.8, 2.0}, {-25.2, -25.2, -15.0}), -850);
+  v->at(32, 32, 10) = 200;
+  auto cursor = std::make_shared<SliceCursor>(v->geometry());
+  cursor->setPosition(v->geometry().indexToLps(Index3{32, 32, 8}));
+  SliceViewer axial(SliceOrientation::Axial);
+  axial.resize(300, 300);
+  axial.setVolume(v, cursor);
+  axial.setWindow({"W", 0.0, 2000.0});
+  const auto brightest = [&] {
+    int best = 0;
+    const QImage& img = axial.sliceImage();
+    for (int y = 0; y < img.height(); ++y) {
+      for (int x = 0; x < img.width(); ++x) {
+        best = std::max(best, qRed(img.pixel(x, y)));
+      }
+    }
+    return best;
+  };
+  const int lung = brightest();
+  EXPECT_FALSE(axial.slabOn());
+  EXPECT_DOUBLE_EQ(axial.slab().thickness_mm, 10.0);
+  EXPECT_EQ(axial.slab().mode, SlabMode::Mip);
+  QTest::keyClick(&axial, Qt::Key_S);
+  EXPECT_TRUE(axial.slabOn());
+  EXPECT_GT(brightest(), lung + 50) << "the voxel 4 mm off the plane is not in the MIP";
+  QTest::keyClick(&axial, Qt::Key_PageUp);  // k = 9: the voxel still inside the slab
+  EXPECT_GT(brightest(), lung + 50);
+  QTest::keyClick(&axial, Qt::Key_S);
+  EXPECT_FALSE(axial.slabOn());
+  EXPECT_LE(brightest(), lung + 1) << "plain slice at k = 9 shows the voxel at k = 10";
+}
+
 }  // namespace
 }  // namespace idv::views

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "idv/core/VtkView.h"
 
@@ -56,7 +57,99 @@ std::vector<float> reslice(const Volume<T>& volume, const SliceFrame& f, float o
   return {p, p + static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height)};
 }
 
+/// A slab as the combination of plain reslices of planes along the normal: each plane takes
+/// VTK's fast path (vtkImageReslice's own slab mode runs its general path, about 50 times the
+/// cost of a plain slice for 9 samples).
+template <typename T>
+std::vector<float> resliceSlab(const Volume<T>& volume, const SliceFrame& f, float outside,
+                               const Slab& slab) {
+  const int samples = slabSamples(volume.geometry(), f, slab);
+  if (samples <= 1) {
+    return reslice(volume, f, outside, false);
+  }
+  const double step = slab.thickness_mm / static_cast<double>(samples - 1);
+  // NaN marks what lies beyond the volume (a real value may equal `outside`); max and min
+  // keep their first argument against NaN, so those samples drop out without a branch.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> out;
+  std::vector<std::uint16_t> count;  // samples inside the volume, per pixel (the mean)
+  for (int s = 0; s < samples; ++s) {
+    SliceFrame plane = f;
+    plane.origin = f.origin + (step * static_cast<double>(s) - 0.5 * slab.thickness_mm) * f.normal;
+    const std::vector<float> v = reslice(volume, plane, nan, false);
+    if (out.empty()) {
+      out.assign(v.size(), slab.mode == SlabMode::Mip     ? -inf
+                           : slab.mode == SlabMode::MinIp ? inf
+                                                          : 0.0F);
+      count.assign(slab.mode == SlabMode::Mean ? v.size() : 0, 0);
+    }
+    float* o = out.data();
+    const float* x = v.data();
+    const std::size_t n = v.size();
+    switch (slab.mode) {
+      case SlabMode::Mip:
+        for (std::size_t i = 0; i < n; ++i) {
+          o[i] = std::max(o[i], x[i]);
+        }
+        break;
+      case SlabMode::MinIp:
+        for (std::size_t i = 0; i < n; ++i) {
+          o[i] = std::min(o[i], x[i]);
+        }
+        break;
+      case SlabMode::Mean:
+        for (std::size_t i = 0; i < n; ++i) {
+          const bool in = !std::isnan(x[i]);
+          o[i] += in ? x[i] : 0.0F;
+          count[i] = static_cast<std::uint16_t>(count[i] + (in ? 1 : 0));
+        }
+        break;
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (slab.mode == SlabMode::Mean) {
+      out[i] = count[i] > 0 ? out[i] / static_cast<float>(count[i]) : outside;
+    } else if (std::isinf(out[i])) {
+      out[i] = outside;  // no sample inside the volume
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string_view toString(SlabMode m) {
+  switch (m) {
+    case SlabMode::Mip:
+      return "mip";
+    case SlabMode::MinIp:
+      return "minip";
+    case SlabMode::Mean:
+      return "mean";
+  }
+  return "mip";
+}
+
+std::optional<SlabMode> slabModeFromString(std::string_view s) {
+  for (const SlabMode m : {SlabMode::Mip, SlabMode::MinIp, SlabMode::Mean}) {
+    if (toString(m) == s) {
+      return m;
+    }
+  }
+  return std::nullopt;
+}
+
+int slabSamples(const Geometry& g, const SliceFrame& f, const Slab& slab) {
+  if (!(slab.thickness_mm > 0.0) || !std::isfinite(slab.thickness_mm)) {
+    return 1;
+  }
+  // Index step per mm along the normal: samples at most one voxel apart on every axis.
+  const Vec3 step = g.lpsToIndex(f.origin + f.normal) - g.lpsToIndex(f.origin);
+  const double perMm = std::max({std::abs(step[0]), std::abs(step[1]), std::abs(step[2]), 1e-9});
+  const double voxels = slab.thickness_mm * perMm;
+  return std::max(2, static_cast<int>(std::ceil(voxels - 1e-9)) + 1);
+}
 
 std::vector<WindowLevel> ctWindowPresets() {
   return {{"Lung", -600.0, 1500.0},
@@ -86,13 +179,14 @@ WindowLevel percentileWindow(const Volume<float>& volume, double lo_pct, double 
   return {"Percentiles", 0.5 * (lo + hi), std::max(hi - lo, 1e-6)};
 }
 
-std::vector<float> resliceValues(const CtVolume& volume, const SliceFrame& frame, float outside) {
-  return reslice(volume, frame, outside, false);
+std::vector<float> resliceValues(const CtVolume& volume, const SliceFrame& frame, float outside,
+                                 const Slab& slab) {
+  return resliceSlab(volume, frame, outside, slab);
 }
 
 std::vector<float> resliceValues(const Volume<float>& volume, const SliceFrame& frame,
-                                 float outside) {
-  return reslice(volume, frame, outside, false);
+                                 float outside, const Slab& slab) {
+  return resliceSlab(volume, frame, outside, slab);
 }
 
 std::vector<std::uint16_t> resliceLabels(const LabelVolume& labels, const SliceFrame& frame) {

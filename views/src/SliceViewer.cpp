@@ -43,6 +43,18 @@ void SliceViewer::setWindow(const WindowLevel& window) {
   refresh();
 }
 
+void SliceViewer::setSlab(const Slab& slab) {
+  slab_ = slab;
+  slab_.thickness_mm =
+      std::clamp(std::isfinite(slab.thickness_mm) ? slab.thickness_mm : 0.0, 0.0, 100.0);
+  refresh();
+}
+
+void SliceViewer::setSlabOn(bool on) {
+  slabOn_ = on;
+  refresh();
+}
+
 void SliceViewer::refresh() {
   if (!volume_ || !cursor_) {
     image_ = QImage();
@@ -51,7 +63,8 @@ void SliceViewer::refresh() {
   }
   const Vec3& s = volume_->geometry().spacing();
   frame_ = cursor_->frame(orientation_, std::min({s[0], s[1], s[2]}));
-  const std::vector<float> values = resliceValues(*volume_, frame_);
+  const std::vector<float> values =
+      resliceValues(*volume_, frame_, -1024.0F, slabOn_ ? slab_ : Slab{});
   std::vector<std::uint16_t> labels;
   if (labels_) {
     labels = resliceLabels(*labels_, frame_);
@@ -141,12 +154,19 @@ void SliceViewer::paintEvent(QPaintEvent* /*event*/) {
   const char* axis = orientation_ == SliceOrientation::Axial     ? "S"
                      : orientation_ == SliceOrientation::Coronal ? "P"
                                                                  : "L";
-  p.drawText(QPointF(6, 16), QString("%1 %2 mm  %3 %4/%5")
+  QString slab;
+  if (slabOn_ && slab_.thickness_mm > 0.0) {
+    slab = QString("  %1 %2 mm")
+               .arg(QString::fromUtf8(toString(slab_.mode).data()).toUpper())
+               .arg(slab_.thickness_mm, 0, 'f', 0);
+  }
+  p.drawText(QPointF(6, 16), QString("%1 %2 mm  %3 %4/%5%6")
                                  .arg(axis)
                                  .arg(cursor_->slicePositionMm(orientation_), 0, 'f', 1)
                                  .arg(QString::fromStdString(window_.name))
                                  .arg(window_.width, 0, 'f', 0)
-                                 .arg(window_.center, 0, 'f', 0));
+                                 .arg(window_.center, 0, 'f', 0)
+                                 .arg(slab));
   // Scale bar: 10 or 50 mm, whichever fits a quarter of the width.
   const double mmPerPixel = norm(frame_.right) / s;
   const double bar = 50.0 / mmPerPixel < 0.25 * width() ? 50.0 : 10.0;
@@ -180,6 +200,8 @@ void SliceViewer::keyPressEvent(QKeyEvent* event) {
     scroll(1);
   } else if (event->key() == Qt::Key_PageDown) {
     scroll(-1);
+  } else if (event->key() == Qt::Key_S) {
+    setSlabOn(!slabOn_);  // thin-slab reading on and off
   } else if (event->key() >= Qt::Key_1 && event->key() <= Qt::Key_4) {
     // 1 Lung, 2 Mediastinum, 3 Bone, 4 Soft tissue.
     setWindow(ctWindowPresets()[static_cast<std::size_t>(event->key() - Qt::Key_1)]);

@@ -25,6 +25,7 @@ std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series) {
   }
   auto d = std::make_shared<Dataset>();
   d->modality = series.modality;
+  d->series_uid = series.series_uid;
   d->phase_times_s = series.phase_times_s;
   d->warnings = series.warnings;
   if (series.isFloat()) {

@@ -10,6 +10,32 @@ void FindingsModel::setFindings(std::vector<Finding> findings) {
   endResetModel();
 }
 
+void FindingsModel::setReading(reading::Reading r) {
+  beginResetModel();
+  reading_ = std::move(r);
+  endResetModel();
+}
+
+void FindingsModel::decide(int row, reading::Decision d) {
+  if (row < 0 || row >= rowCount()) {
+    return;
+  }
+  reading_.decide(findings_[static_cast<std::size_t>(row)].id, d);
+  changedRow(row);
+}
+
+void FindingsModel::setNote(int row, const QString& note) {
+  if (row < 0 || row >= rowCount()) {
+    return;
+  }
+  reading_.setNote(findings_[static_cast<std::size_t>(row)].id, note.toStdString());
+  changedRow(row);
+}
+
+void FindingsModel::changedRow(int row) {
+  emit dataChanged(index(row, 0), index(row, ColumnCount - 1));
+}
+
 int FindingsModel::rowCount(const QModelIndex& parent) const {
   return parent.isValid() ? 0 : static_cast<int>(findings_.size());
 }
@@ -23,10 +49,15 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
     return {};
   }
   const Finding& f = findings_[static_cast<std::size_t>(index.row())];
+  const reading::FindingDecision decision = reading_.decisionOf(f.id);
   if (role == Qt::UserRole) {
     switch (index.column()) {
       case Id:
         return index.row();
+      case Decision:
+        return static_cast<int>(decision.decision);
+      case Note:
+        return QString::fromStdString(decision.note);
       case Probability:
         return f.probability;
       case Axes:
@@ -49,7 +80,8 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
   }
   if (role == Qt::TextAlignmentRole) {
     return index.column() == Type || index.column() == Side || index.column() == Id ||
-                   index.column() == Attachment
+                   index.column() == Attachment || index.column() == Decision ||
+                   index.column() == Note
                ? QVariant(Qt::AlignLeft | Qt::AlignVCenter)
                : QVariant(Qt::AlignRight | Qt::AlignVCenter);
   }
@@ -59,6 +91,12 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
   switch (index.column()) {
     case Id:
       return QString::fromStdString(f.id);
+    case Decision:
+      return decision.decision == reading::Decision::Pending
+                 ? QStringLiteral("-")
+                 : QString::fromUtf8(reading::toString(decision.decision).data());
+    case Note:
+      return QString::fromStdString(decision.note);
     case Probability:
       return QString::number(f.probability, 'f', 2);
     case Axes:
@@ -93,6 +131,10 @@ QVariant FindingsModel::headerData(int section, Qt::Orientation orientation, int
   switch (section) {
     case Id:
       return QStringLiteral("ID");
+    case Decision:
+      return QStringLiteral("Decision");
+    case Note:
+      return QStringLiteral("Note");
     case Probability:
       return QStringLiteral("p");
     case Axes:

@@ -4,10 +4,13 @@
 #include <QHeaderView>
 #include <QItemSelectionModel>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QSortFilterProxyModel>
 #include <QTableView>
 #include <QVBoxLayout>
+
+#include <tuple>
 
 namespace idv::plugin {
 
@@ -35,10 +38,51 @@ FindingsPanel::FindingsPanel(QWidget* parent) : QWidget(parent) {
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(next);
   buttons->addWidget(go);
+  // The reader's decision (the plugin gives them the keys A, R and U, as N and G).
+  auto* decisions = new QHBoxLayout;
+  for (const auto& [d, text, name] :
+       {std::tuple{reading::Decision::Accepted, tr("Accept"), "acceptFinding"},
+        std::tuple{reading::Decision::Rejected, tr("Reject"), "rejectFinding"},
+        std::tuple{reading::Decision::Uncertain, tr("Uncertain"), "uncertainFinding"}}) {
+    auto* b = new QPushButton(text, this);
+    b->setObjectName(name);
+    decisions->addWidget(b);
+    const reading::Decision decision = d;
+    connect(b, &QPushButton::clicked, this, [this, decision] { decideSelected(decision); });
+  }
+  note_ = new QLineEdit(this);
+  note_->setObjectName("findingNote");
+  note_->setPlaceholderText(tr("Note on the selected finding"));
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(status_);
   layout->addWidget(table_);
   layout->addLayout(buttons);
+  layout->addLayout(decisions);
+  layout->addWidget(note_);
+  connect(note_, &QLineEdit::editingFinished, this, [this] {
+    const std::vector<int> s = selected();
+    if (s.empty()) {
+      return;
+    }
+    const QString text = note_->text();
+    if (QString::fromStdString(
+            model_->reading()
+                .decisionOf(model_->findings()[static_cast<std::size_t>(s.front())].id)
+                .note) == text) {
+      return;
+    }
+    model_->setNote(s.front(), text);
+    emit readingChanged();
+  });
+  connect(table_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] {
+    const std::vector<int> s = selected();
+    note_->setText(
+        s.empty() ? QString()
+                  : QString::fromStdString(
+                        model_->reading()
+                            .decisionOf(model_->findings()[static_cast<std::size_t>(s.front())].id)
+                            .note));
+  });
   connect(table_->selectionModel(), &QItemSelectionModel::selectionChanged, this,
           [this] { emit selectionChanged(selected()); });
   connect(next, &QPushButton::clicked, this, &FindingsPanel::nextFinding);
@@ -51,6 +95,24 @@ FindingsPanel::FindingsPanel(QWidget* parent) : QWidget(parent) {
   connect(table_, &QTableView::doubleClicked, this, [this](const QModelIndex& index) {
     emit goToRequested(proxy_->mapToSource(index).row());
   });
+}
+
+void FindingsPanel::setReading(reading::Reading r) {
+  model_->setReading(std::move(r));
+}
+
+void FindingsPanel::decideSelected(reading::Decision d) {
+  std::vector<int> rows = selected();
+  if (rows.empty() && table_->currentIndex().isValid()) {
+    rows.push_back(proxy_->mapToSource(table_->currentIndex()).row());
+  }
+  if (rows.empty()) {
+    return;
+  }
+  for (const int row : rows) {
+    model_->decide(row, d);
+  }
+  emit readingChanged();
 }
 
 void FindingsPanel::setFindings(std::vector<Finding> findings, const QString& status) {

@@ -5,12 +5,15 @@
 #include <QDockWidget>
 #include <QFileDialog>
 
+#include <tuple>
+
 #include "idv/core/Errors.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/importance/BestView.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/VisibilityBalance.h"
 #include "idv/plugin/SurfaceExport.h"
+#include "idv/reading/ReadingJson.h"
 
 namespace idv::plugin {
 namespace {
@@ -63,16 +66,32 @@ void ImportancePlugin::attach(PluginHost& host) {
     }
   });
   host.addAction(tr("Findings"), goAction);
+  for (const auto& [d, text, key] :
+       {std::tuple{reading::Decision::Accepted, tr("Accept finding"), Qt::Key_A},
+        std::tuple{reading::Decision::Rejected, tr("Reject finding"), Qt::Key_R},
+        std::tuple{reading::Decision::Uncertain, tr("Mark finding uncertain"), Qt::Key_U}}) {
+    auto* action = new QAction(text, workspace_);
+    action->setShortcut(QKeySequence(key));
+    const reading::Decision decision = d;
+    connect(action, &QAction::triggered, this,
+            [this, decision] { findings_->decideSelected(decision); });
+    host.addAction(tr("Findings"), action);
+  }
 
   connect(findings_, &FindingsPanel::selectionChanged, workspace_,
           &ImportanceWorkspace::setFocusFindings);
   connect(findings_, &FindingsPanel::goToRequested, this, &ImportancePlugin::goToFinding);
+  connect(findings_, &FindingsPanel::readingChanged, this, [this] {
+    applyRejections();
+    saveReading();
+  });
   connect(rendering_, &RenderingPanel::settingsChanged, workspace_,
           &ImportanceWorkspace::setSettings);
   connect(rendering_, &RenderingPanel::sliceWindowChanged, workspace_,
           &ImportanceWorkspace::setSliceWindow);
   connect(rendering_, &RenderingPanel::overlayChanged, workspace_,
           &ImportanceWorkspace::setOverlayOpacity);
+  connect(rendering_, &RenderingPanel::slabChanged, workspace_, &ImportanceWorkspace::setSlab);
   connect(workspace_, &ImportanceWorkspace::sceneChanged, this, &ImportancePlugin::balanceIfGlobal);
   connect(workspace_, &ImportanceWorkspace::sceneFailed, this,
           [this](const QString& m) { host_->showStatus(tr("3D view: %1").arg(m)); });
@@ -174,6 +193,7 @@ void ImportancePlugin::detect() {
             workspace_->setFindings(result->findings, regions, probability);
             findings_->setFindings(result->findings,
                                    tr("%1 findings (p >= 0.25)").arg(result->findings.size()));
+            restoreReading();
             if (!result->findings.empty()) {
               findings_->select({0});
               goToFinding(0);
@@ -183,6 +203,62 @@ void ImportancePlugin::detect() {
           [this](const std::string& why) {
             findings_->setFindings({}, tr("detection: %1").arg(QString::fromStdString(why)));
           }});
+}
+
+std::filesystem::path ImportancePlugin::readingFile() const {
+  const std::shared_ptr<const Dataset> d = host_->dataset();
+  if (!d || d->series_uid.empty()) {
+    return {};
+  }
+  try {
+    return reading::readingFileFor(d->series_uid);
+  } catch (const InputError&) {
+    return {};  // no data folder (neither XDG_DATA_HOME nor HOME): decisions stay in memory
+  }
+}
+
+void ImportancePlugin::restoreReading() {
+  const std::shared_ptr<const Dataset> d = host_->dataset();
+  const std::string uid = d ? d->series_uid : std::string();
+  reading::Reading r(uid);
+  const std::filesystem::path file = readingFile();
+  if (!file.empty() && std::filesystem::exists(file)) {
+    try {
+      r = reading::loadReading(uid, file.parent_path().parent_path().parent_path());
+      r.checkAgainst(uid, workspace_->findings());
+      host_->showStatus(
+          tr("Decisions restored from %1").arg(QString::fromStdString(file.string())));
+    } catch (const InputError& e) {
+      // Kept as it is on disk until the reader decides again; shown, never silently dropped.
+      host_->showStatus(tr("Reading file: %1").arg(QString::fromUtf8(e.what())));
+    }
+  }
+  findings_->setReading(std::move(r));
+  applyRejections();
+}
+
+void ImportancePlugin::applyRejections() {
+  std::vector<int> rejected;
+  const std::vector<Finding>& all = workspace_->findings();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (findings_->model().reading().decisionOf(all[i].id).decision ==
+        reading::Decision::Rejected) {
+      rejected.push_back(static_cast<int>(i));
+    }
+  }
+  workspace_->setRejectedFindings(std::move(rejected));
+}
+
+void ImportancePlugin::saveReading() {
+  const std::filesystem::path file = readingFile();
+  if (file.empty()) {
+    return;
+  }
+  try {
+    reading::writeReadingFile(file, findings_->model().reading());
+  } catch (const InputError& e) {
+    host_->showStatus(tr("Decisions not saved: %1").arg(QString::fromUtf8(e.what())));
+  }
 }
 
 void ImportancePlugin::goToFinding(int index) {

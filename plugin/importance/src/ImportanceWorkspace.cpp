@@ -1,5 +1,7 @@
 #include "idv/plugin/ImportanceWorkspace.h"
 
+#include <algorithm>
+
 #include <QEvent>
 #include <QGridLayout>
 
@@ -104,6 +106,7 @@ void ImportanceWorkspace::setFindings(std::vector<Finding> findings,
   regions_ = std::move(regions);
   probability_ = std::move(probability);
   focus_.clear();
+  rejected_.clear();
   for (views::SliceViewer* v : slices_) {
     if (regions_ && !dataset_->mask) {
       v->setLabels(regions_, maskOpacity_);
@@ -114,8 +117,25 @@ void ImportanceWorkspace::setFindings(std::vector<Finding> findings,
 }
 
 void ImportanceWorkspace::setFocusFindings(const std::vector<int>& indices) {
-  focus_ = validFindingIndices(indices, findings_.size());
+  focus_.clear();
+  for (const int i : validFindingIndices(indices, findings_.size())) {
+    if (std::find(rejected_.begin(), rejected_.end(), i) == rejected_.end()) {
+      focus_.push_back(i);
+    }
+  }
   rebuild();
+}
+
+void ImportanceWorkspace::setSlab(bool on, const views::Slab& slab) {
+  for (views::SliceViewer* v : slices_) {
+    v->setSlab(slab);
+    v->setSlabOn(on);
+  }
+}
+
+void ImportanceWorkspace::setRejectedFindings(std::vector<int> indices) {
+  rejected_ = std::move(indices);
+  setFocusFindings(std::vector<int>(focus_));
 }
 
 void ImportanceWorkspace::setMaskFocus(bool on) {

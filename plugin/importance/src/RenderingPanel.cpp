@@ -73,6 +73,30 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   probabilityOpacity_->setRange(0, 100);
   probabilityOpacity_->setValue(50);
   form->addRow(tr("Slice window"), window_);
+  // Thin slabs: 10 mm MIP by default, the way lungs are searched for nodules.
+  slabOn_ = new QCheckBox(tr("Slab (key S in a view)"), this);
+  slabOn_->setObjectName("slabOn");
+  slabMm_ = new QDoubleSpinBox(this);
+  slabMm_->setObjectName("slabThickness");
+  slabMm_->setRange(1.0, 50.0);
+  slabMm_->setSuffix(tr(" mm"));
+  slabMm_->setValue(10.0);
+  slabMode_ = new QComboBox(this);
+  slabMode_->setObjectName("slabMode");
+  slabMode_->addItem(tr("MIP"), static_cast<int>(views::SlabMode::Mip));
+  slabMode_->addItem(tr("MinIP"), static_cast<int>(views::SlabMode::MinIp));
+  slabMode_->addItem(tr("Mean"), static_cast<int>(views::SlabMode::Mean));
+  form->addRow(slabOn_);
+  form->addRow(tr("Slab thickness"), slabMm_);
+  form->addRow(tr("Slab mode"), slabMode_);
+  const auto slab = [this] {
+    emit slabChanged(slabOn_->isChecked(),
+                     views::Slab{slabMm_->value(),
+                                 static_cast<views::SlabMode>(slabMode_->currentData().toInt())});
+  };
+  connect(slabOn_, &QCheckBox::toggled, this, slab);
+  connect(slabMm_, &QDoubleSpinBox::valueChanged, this, slab);
+  connect(slabMode_, &QComboBox::currentIndexChanged, this, slab);
   form->addRow(tr("Mask overlay"), maskOpacity_);
   form->addRow(tr("Probability overlay"), probabilityOpacity_);
   connect(window_, &QComboBox::currentIndexChanged, this, [this](int i) {

@@ -3,7 +3,11 @@
 // placed by PlanePositionSequence (LPS mm) and linked to its source slice.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "idv/core/LabelVolume.h"
 #include "idv/dicom/SeriesMetadata.h"
@@ -21,9 +25,18 @@ struct SegmentCoding {
   std::string algorithm_family_meaning = "Multi-Scale/Resolution Filtering";
 };
 
+/// What a SEG written holds: its UIDs and the segment number of each label written (labels
+/// with no voxel get none).
+struct WrittenSegmentation {
+  std::string sop_instance_uid;
+  std::string series_uid;
+  std::vector<std::pair<std::uint16_t, std::uint16_t>> segments;  ///< (label, segment number)
+};
+
 /// `labels` must share the grid of the source series. Written atomically (temp + rename).
-void writeSegmentation(const LabelVolume& labels, const WrittenSeries& source,
-                       const SeriesMetadata& sourceMeta, const std::filesystem::path& file,
-                       const SegmentCoding& coding = {});
+WrittenSegmentation writeSegmentation(const LabelVolume& labels, const WrittenSeries& source,
+                                      const SeriesMetadata& sourceMeta,
+                                      const std::filesystem::path& file,
+                                      const SegmentCoding& coding = {});
 
 }  // namespace idv::dicom

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -27,6 +28,10 @@ struct RgbaImage {
   Rgba& at(int x, int y) { return pixels[index(x, y)]; }
   [[nodiscard]] const Rgba& at(int x, int y) const { return pixels[index(x, y)]; }
 };
+
+/// An opaque image from 8-bit RGB pixels, row-major (w * h * 3 values, as views::paintSlice
+/// paints them).
+RgbaImage fromRgb8(const std::vector<std::uint8_t>& rgb, int width, int height);
 
 /// Writes `image` over `background` as an 8-bit RGB PNG (atomically); throws InputError.
 void writePng(const RgbaImage& image, const std::filesystem::path& file,

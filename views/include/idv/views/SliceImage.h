@@ -6,7 +6,9 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "idv/core/LabelVolume.h"
@@ -28,11 +30,26 @@ std::vector<WindowLevel> ctWindowPresets();
 WindowLevel percentileWindow(const Volume<float>& volume, double lo_pct = 1.0,
                              double hi_pct = 99.0);
 
+/// A thick slab along the view's normal, centred on its plane: maximum (MIP: vessels stay
+/// tubes, nodules blobs), minimum (MinIP: airways, emphysema) or mean intensity of samples at
+/// most one voxel apart along the normal (in index space, so oblique and anisotropic grids come
+/// out right). thickness_mm 0: the plain slice.
+enum class SlabMode { Mip, MinIp, Mean };
+struct Slab {
+  double thickness_mm = 0.0;
+  SlabMode mode = SlabMode::Mip;
+};
+std::string_view toString(SlabMode m);
+/// "mip", "minip", "mean"; nullopt for anything else.
+std::optional<SlabMode> slabModeFromString(std::string_view s);
+/// Samples along the normal a slab takes on this grid (1 for a plain slice).
+int slabSamples(const Geometry& grid, const SliceFrame& frame, const Slab& slab);
+
 /// Values (volume units) of the view's pixels, row-major; `outside` beyond the volume.
 std::vector<float> resliceValues(const CtVolume& volume, const SliceFrame& frame,
-                                 float outside = -1024.0F);
+                                 float outside = -1024.0F, const Slab& slab = {});
 std::vector<float> resliceValues(const Volume<float>& volume, const SliceFrame& frame,
-                                 float outside = 0.0F);
+                                 float outside = 0.0F, const Slab& slab = {});
 
 /// Nearest-neighbour labels of the view's pixels (0 outside).
 std::vector<std::uint16_t> resliceLabels(const LabelVolume& labels, const SliceFrame& frame);

@@ -35,6 +35,12 @@ class SliceViewer : public QWidget {
   [[nodiscard]] double labelOpacity() const { return labelOpacity_; }
   void setWindow(const WindowLevel& window);
   [[nodiscard]] const WindowLevel& window() const { return window_; }
+  /// The slab the view shows when slabs are on (default 10 mm MIP, how lungs are searched for
+  /// nodules), and whether they are on (key S toggles).
+  void setSlab(const Slab& slab);
+  void setSlabOn(bool on);
+  [[nodiscard]] const Slab& slab() const { return slab_; }
+  [[nodiscard]] bool slabOn() const { return slabOn_; }
   [[nodiscard]] SliceOrientation orientation() const { return orientation_; }
   [[nodiscard]] double zoom() const { return zoom_; }
   /// The slice picture last built (before scaling to the widget), RGB.
@@ -72,6 +78,8 @@ class SliceViewer : public QWidget {
   std::shared_ptr<SliceCursor> cursor_;
   SliceFrame frame_;
   WindowLevel window_{"Lung", -600.0, 1500.0};
+  Slab slab_{10.0, SlabMode::Mip};
+  bool slabOn_ = false;
   double labelOpacity_ = 0.4;
   QImage image_;
   double zoom_ = 1.0;

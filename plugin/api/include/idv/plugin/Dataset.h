@@ -14,8 +14,10 @@
 namespace idv::plugin {
 
 struct Dataset {
-  std::string title;     ///< e.g. "CT thorax phantom 256x256x80" (no PHI)
-  std::string modality;  ///< CT | MR
+  std::string title;       ///< e.g. "CT thorax phantom 256x256x80" (no PHI)
+  std::string modality;    ///< CT | MR
+  std::string series_uid;  ///< SeriesInstanceUID of a DICOM series (the reading file's key); empty
+                           ///< for data with none (phantoms made in memory)
   std::vector<std::shared_ptr<const CtVolume>> phases;  ///< >= 1, one grid
   std::vector<double> phase_times_s;                    ///< one per phase (3D: {0})
   std::shared_ptr<const LabelVolume> mask;              ///< optional, same grid

@@ -1,6 +1,8 @@
 // The findings panel: the sortable table of suspicious regions, multi-selection (the selected
-// findings become the focus), "next finding" (selects the next row in the table's order) and
-// "go to finding" (asks to move the slices and turn the 3D view to the best view).
+// findings become the focus), "next finding" (selects the next row in the table's order, key N),
+// "go to finding" (asks to move the slices and turn the 3D view to the best view), and the
+// reader's decision on the selected findings: accept, reject, uncertain (the plugin's keys A, R,
+// U), with a note.
 #pragma once
 
 #include <QWidget>
@@ -9,6 +11,7 @@
 #include "idv/plugin/FindingsModel.h"
 
 class QLabel;
+class QLineEdit;
 class QSortFilterProxyModel;
 class QTableView;
 
@@ -29,16 +32,23 @@ class FindingsPanel : public QWidget {
   void nextFinding();
   [[nodiscard]] QTableView* table() const { return table_; }
   [[nodiscard]] const FindingsModel& model() const { return *model_; }
+  /// Shows a reading of these findings (restored from its file, or new).
+  void setReading(reading::Reading r);
+  /// The decision for every selected finding (the current one when none is selected).
+  void decideSelected(reading::Decision d);
 
  signals:
   void selectionChanged(const std::vector<int>& indices);
   void goToRequested(int index);
+  /// A decision or note changed (the plugin saves the reading and updates the focus).
+  void readingChanged();
 
  private:
   FindingsModel* model_ = nullptr;
   QSortFilterProxyModel* proxy_ = nullptr;
   QTableView* table_ = nullptr;
   QLabel* status_ = nullptr;
+  QLineEdit* note_ = nullptr;
 };
 
 }  // namespace idv::plugin

@@ -35,6 +35,8 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
 
   /// Runs detection on the open CT dataset (a host job).
   void detect();
+  /// Where this dataset's decisions are kept (empty for data with no series UID).
+  [[nodiscard]] std::filesystem::path readingFile() const;
   /// Cursor to the finding's centre and the 3D view to its best view (a host job).
   void goToFinding(int index);
   /// Writes the mask's surface (the tumour) as STL (a host job).
@@ -54,6 +56,10 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void surfaceExported(const QString& file);
 
  private:
+  void restoreReading();
+  void saveReading();
+  void applyRejections();
+
   void updateCurve();
   void balanceIfGlobal();
 

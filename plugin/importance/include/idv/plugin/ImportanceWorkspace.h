@@ -34,6 +34,10 @@ class ImportanceWorkspace : public QWidget {
                    std::shared_ptr<const FloatVolume> probability);
   /// The findings (indices into the findings) that are the focus; empty: none.
   void setFocusFindings(const std::vector<int>& indices);
+  /// The slab of every slice viewer.
+  void setSlab(bool on, const views::Slab& slab);
+  /// Findings the reader rejected: never the focus of the 3D view, even when selected.
+  void setRejectedFindings(std::vector<int> indices);
   /// The dataset's mask as focus (MR tumour).
   void setMaskFocus(bool on);
   void setSettings(const RenderSettings& settings);
@@ -77,6 +81,7 @@ class ImportanceWorkspace : public QWidget {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  std::vector<int> rejected_;
   void rebuild();
   void layoutViews();
 

@@ -5,6 +5,8 @@
 // percentile window) and the opacity of the mask and probability overlays.
 #pragma once
 
+#include "idv/views/SliceImage.h"
+
 #include <QWidget>
 
 #include "idv/plugin/WorkstationScene.h"
@@ -36,10 +38,15 @@ class RenderingPanel : public QWidget {
   void sliceWindowChanged(int preset);
   /// Opacity in [0, 1] of the mask (or findings' regions) and of the probability overlay.
   void overlayChanged(double mask, double probability);
+  /// The slice viewers' slab: on or off, thickness (mm) and mode (key S in a viewer toggles it).
+  void slabChanged(bool on, const idv::views::Slab& slab);
 
  private:
   void emitChange();
 
+  QCheckBox* slabOn_ = nullptr;
+  QDoubleSpinBox* slabMm_ = nullptr;
+  QComboBox* slabMode_ = nullptr;
   QComboBox* mode_ = nullptr;
   QDoubleSpinBox* slope_ = nullptr;
   QComboBox* sparseness_ = nullptr;

@@ -1,0 +1,109 @@
+#include "idv/report/KeyImages.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "idv/importance/FindingImportance.h"
+#include "idv/importance/Image.h"
+#include "idv/importance/Renderer.h"
+#include "idv/importance/SceneJson.h"
+#include "idv/views/SliceCursor.h"
+#include "idv/views/SliceImage.h"
+
+namespace idv::report {
+namespace {
+
+/// Pixel coordinates of an LPS point on a frame (right and down are per-pixel steps).
+std::array<double, 2> pixelOf(const views::SliceFrame& f, const Vec3& p) {
+  const Vec3 d = p - f.origin;
+  return {dot(d, f.right) / dot(f.right, f.right), dot(d, f.down) / dot(f.down, f.down)};
+}
+
+void drawLine(importance::RgbaImage& img, const std::array<double, 2>& a,
+              const std::array<double, 2>& b, const importance::Rgba& colour) {
+  const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+  const int steps = std::max(1, static_cast<int>(std::ceil(2.0 * len)));
+  for (int s = 0; s <= steps; ++s) {
+    const double t = static_cast<double>(s) / steps;
+    const int x = static_cast<int>(std::lround(a[0] + t * (b[0] - a[0])));
+    const int y = static_cast<int>(std::lround(a[1] + t * (b[1] - a[1])));
+    if (x >= 0 && y >= 0 && x < img.width && y < img.height) {
+      img.at(x, y) = colour;
+    }
+  }
+}
+
+}  // namespace
+
+void writeAxialKeyImage(const CtVolume& ct, const LabelVolume& regions, const Finding& f,
+                        const std::filesystem::path& png) {
+  const double pixel = 0.5;
+  const double fov = std::max(60.0, 4.0 * f.long_axis.length_mm);
+  const int n = static_cast<int>(std::lround(fov / pixel));
+  const Vec3 centre = f.long_axis.length_mm > 0.0
+                          ? 0.5 * (f.long_axis.from_lps + f.long_axis.to_lps)
+                          : f.center_lps;
+  // An axial frame centred on the nodule: LPS x to the right of the screen is the patient's
+  // left as radiologists view it (patient's right on the screen's left).
+  views::SliceFrame frame;
+  frame.orientation = views::SliceOrientation::Axial;
+  frame.right = {pixel, 0.0, 0.0};
+  frame.down = {0.0, pixel, 0.0};
+  frame.normal = {0.0, 0.0, 1.0};
+  frame.width = n;
+  frame.height = n;
+  frame.origin = centre - (0.5 * (n - 1)) * frame.right - (0.5 * (n - 1)) * frame.down;
+  const views::WindowLevel lung = views::ctWindowPresets().front();
+  const std::vector<std::uint16_t> labels = views::resliceLabels(regions, frame);
+  const std::vector<std::uint8_t> rgb =
+      views::paintSlice(views::resliceValues(ct, frame), lung, &labels, &regions, 0.25);
+  importance::RgbaImage img = importance::fromRgb8(rgb, n, n);
+  if (f.long_axis.length_mm > 0.0) {
+    drawLine(img, pixelOf(frame, f.long_axis.from_lps), pixelOf(frame, f.long_axis.to_lps),
+             {1.0F, 0.9F, 0.1F, 1.0F});
+  }
+  if (f.short_axis.length_mm > 0.0) {
+    drawLine(img, pixelOf(frame, f.short_axis.from_lps), pixelOf(frame, f.short_axis.to_lps),
+             {0.1F, 0.9F, 1.0F, 1.0F});
+  }
+  importance::writePng(img, png);
+}
+
+void writeImportanceView(const CtVolume& ct, const LabelVolume& regions,
+                         const std::vector<Finding>& findings,
+                         const std::filesystem::path& resources, const std::filesystem::path& png) {
+  importance::Scene scene;
+  // The renderer keeps the volume; a copy (the report runs once, the CT stays the caller's).
+  const auto volume = std::make_shared<const CtVolume>(ct.clone());
+  scene.volumes.emplace_back(volume);
+  auto preset = [&](const char* name) {
+    return importance::transferFunctionFromJson(nlohmann::json{{"preset", name}}, resources,
+                                                "report");
+  };
+  importance::FindingImportanceParams params;
+  params.focus_tf = preset("nodule-red");
+  params.context_tf = preset("ct-lung");
+  params.shaded = true;
+  params.min_probability = 0.0;
+  std::vector<Finding> focus = findings;
+  for (Finding& f : focus) {
+    f.probability = 1.0;  // reported: the reader's nodules, all of the highest importance
+  }
+  importance::FindingObjects objects =
+      importance::importanceFromFindings(focus, scene.geometry(), params, &regions);
+  scene.labels = objects.labels;
+  scene.objects = std::move(objects.objects);
+  scene.compositing =
+      focus.empty() ? importance::Compositing::None : importance::Compositing::MImPConical;
+  scene.effects.halo = !focus.empty();
+  scene.effects.halo_width_px = 4;
+  scene.sample_distance_mm = 0.8;
+  scene.camera = importance::cameraFromJson(nlohmann::json{{"from", "anterior"}, {"elevation", 10}},
+                                            scene.geometry(), 512, 512);
+  importance::Renderer renderer(scene);
+  importance::writePng(renderer.render(), png);
+}
+
+}  // namespace idv::report
