@@ -246,8 +246,7 @@ ReadReport readMeasurementReport(const fs::path& file) {
       case DSRTypes::VT_UIDRef:
         if (name == CODE_DCM_TrackingUniqueIdentifier) {
           current->tracking_uid = item.getStringValue().c_str();
-        } else if (name == CODE_DCM_SourceSeriesForSegmentation &&
-                   out.source_series_uid.empty()) {
+        } else if (name == CODE_DCM_SourceSeriesForSegmentation && out.source_series_uid.empty()) {
           out.source_series_uid = item.getStringValue().c_str();
         }
         break;
