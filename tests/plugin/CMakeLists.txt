@@ -33,7 +33,9 @@ idv_add_gtest(importance_plugin_tests LABELS gui
   SOURCES ImportancePluginTest.cpp ../support/TestSupport.cpp ../support/QtTestMain.cpp
   DEPS idv_importance_plugin_ui idv_plugin_host Qt6::Test)
 
-idv_add_gtest(security_tests LABELS unit
+# It reads the built programs' imports and folder permissions: nothing a sanitizer would watch,
+# and under ASan it would build the whole Qt workstation and its plugins instrumented.
+idv_add_gtest(security_tests LABELS unit NOT_SANITIZED
   SOURCES NoNetworkTest.cpp ../support/TestSupport.cpp
   DEPS idv_core)
 add_dependencies(security_tests idv idv-workstation idv-importance idv-slices)
