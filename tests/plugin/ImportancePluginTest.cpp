@@ -138,9 +138,16 @@ TEST(ImportancePlugin, DecisionsAreSavedPerSeriesAndRestoredOnReopen) {
     EXPECT_EQ(panel->model().reading().decisionOf(ids[1]).decision, reading::Decision::Rejected)
         << "typing R in the note must not reject";
     EXPECT_EQ(panel->model().reading().decisionOf(ids[1]).note, "vessel branch");
-    // Selected together, only the accepted one is the focus.
+    // Selected together, only the accepted one is the focus; accepted again, it returns.
     panel->select({0, 1});
     EXPECT_EQ(ws.plugin->workspace()->focusFindings(), std::vector<int>{0});
+    panel->decideSelected(reading::Decision::Uncertain);
+    EXPECT_EQ(ws.plugin->workspace()->focusFindings(), (std::vector<int>{0, 1}));
+    panel->select({1});
+    QTest::keyClick(&ws.window, Qt::Key_R);
+    EXPECT_TRUE(ws.plugin->workspace()->focusFindings().empty());
+    panel->select({0});
+    QTest::keyClick(&ws.window, Qt::Key_A);
     const auto table = panel->table()->model();
     EXPECT_EQ(table->index(0, FindingsModel::Decision).data().toString().toStdString(), "accepted");
   }

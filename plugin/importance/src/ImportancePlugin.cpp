@@ -247,6 +247,8 @@ void ImportancePlugin::applyRejections() {
     }
   }
   workspace_->setRejectedFindings(std::move(rejected));
+  // The selection again: a finding rejected leaves the focus, one accepted again returns to it.
+  workspace_->setFocusFindings(findings_->selected());
 }
 
 void ImportancePlugin::saveReading() {

@@ -135,7 +135,6 @@ void ImportanceWorkspace::setSlab(bool on, const views::Slab& slab) {
 
 void ImportanceWorkspace::setRejectedFindings(std::vector<int> indices) {
   rejected_ = std::move(indices);
-  setFocusFindings(std::vector<int>(focus_));
 }
 
 void ImportanceWorkspace::setMaskFocus(bool on) {

@@ -36,7 +36,8 @@ class ImportanceWorkspace : public QWidget {
   void setFocusFindings(const std::vector<int>& indices);
   /// The slab of every slice viewer.
   void setSlab(bool on, const views::Slab& slab);
-  /// Findings the reader rejected: never the focus of the 3D view, even when selected.
+  /// Findings the reader rejected: never the focus of the 3D view, even when selected (applies
+  /// from the next setFocusFindings).
   void setRejectedFindings(std::vector<int> indices);
   /// The dataset's mask as focus (MR tumour).
   void setMaskFocus(bool on);
