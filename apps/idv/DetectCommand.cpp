@@ -98,20 +98,10 @@ void runDetect(const DetectArgs& a) {
     if (r.findings.empty()) {
       std::cout << "no findings: " << a.seg << " not written (a SEG needs at least one segment)\n";
     } else {
-      dicom::SegmentCoding coding;
-      coding.type_code = "27925004";  // SCT Nodule
-      coding.type_meaning = "Nodule";
-      coding.algorithm_name = "idv nodule detection";
-      // The SEG belongs to the source's patient and study; what it does not know stays empty.
-      dicom::SeriesMetadata meta;
-      meta.patient_name = series->patient_name;
-      meta.patient_id = series->patient_id;
-      meta.patient_sex.clear();
-      meta.study_date.clear();
-      meta.study_time.clear();
-      meta.study_id.clear();
-      meta.series_number = 0;
-      dicom::writeSegmentation(r.regions, series->reference(), meta, a.seg, coding);
+      // The SEG belongs to the source's patient and study.
+      dicom::writeSegmentation(r.regions, series->reference(),
+                               dicom::derivedSegMetadata(series->patient_name, series->patient_id),
+                               a.seg, dicom::noduleSegmentCoding());
       std::cout << "wrote " << a.seg << ": DICOM SEG, one segment per finding, referencing series "
                 << series->series_uid << "\n";
     }

@@ -99,6 +99,26 @@ std::unique_ptr<DcmSegment> makeSegment(const LabelInfo& info, const SegmentCodi
 
 }  // namespace
 
+SegmentCoding noduleSegmentCoding() {
+  SegmentCoding coding;
+  coding.type_code = "27925004";  // SCT Nodule
+  coding.type_meaning = "Nodule";
+  coding.algorithm_name = "idv nodule detection";
+  return coding;
+}
+
+SeriesMetadata derivedSegMetadata(const std::string& patient_name, const std::string& patient_id) {
+  SeriesMetadata meta;
+  meta.patient_name = patient_name;
+  meta.patient_id = patient_id;
+  meta.patient_sex.clear();
+  meta.study_date.clear();
+  meta.study_time.clear();
+  meta.study_id.clear();
+  meta.series_number = 0;
+  return meta;
+}
+
 WrittenSegmentation writeSegmentation(const LabelVolume& labels, const WrittenSeries& src,
                                       const SeriesMetadata& meta, const fs::path& file,
                                       const SegmentCoding& coding) {

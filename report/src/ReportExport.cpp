@@ -101,20 +101,9 @@ ExportedReport exportReport(const dicom::LoadedSeries& ct, const std::vector<Fin
   refs.ct = ct.reference();
   std::vector<dicom::SrNodule> sr;
   if (!nodules.empty()) {
-    dicom::SeriesMetadata meta;
-    meta.patient_name = ct.patient_name;
-    meta.patient_id = ct.patient_id;
-    meta.patient_sex.clear();
-    meta.study_date.clear();
-    meta.study_time.clear();
-    meta.study_id.clear();
-    meta.series_number = 0;
-    dicom::SegmentCoding coding;
-    coding.type_code = "27925004";  // SCT Nodule
-    coding.type_meaning = "Nodule";
-    coding.algorithm_name = "idv nodule detection";
-    const dicom::WrittenSegmentation seg =
-        dicom::writeSegmentation(regions, refs.ct, meta, dir / "seg.dcm", coding);
+    const dicom::WrittenSegmentation seg = dicom::writeSegmentation(
+        regions, refs.ct, dicom::derivedSegMetadata(ct.patient_name, ct.patient_id),
+        dir / "seg.dcm", dicom::noduleSegmentCoding());
     refs.seg_sop_instance_uid = seg.sop_instance_uid;
     refs.seg_series_uid = seg.series_uid;
     for (std::size_t n = 0; n < nodules.size(); ++n) {

@@ -25,6 +25,13 @@ struct SegmentCoding {
   std::string algorithm_family_meaning = "Multi-Scale/Resolution Filtering";
 };
 
+/// How idv's detected or reported lung nodules are coded: SCT Nodule, by "idv nodule detection".
+SegmentCoding noduleSegmentCoding();
+
+/// The metadata of a SEG derived from a loaded series: its patient's name and ID; what the loader
+/// does not keep (sex, study date, time and ID) stays empty rather than invented.
+SeriesMetadata derivedSegMetadata(const std::string& patient_name, const std::string& patient_id);
+
 /// What a SEG written holds: its UIDs and the segment number of each label written (labels
 /// with no voxel get none).
 struct WrittenSegmentation {
