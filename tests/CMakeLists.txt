@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # idv_add_gtest(<name> LABELS ... SOURCES ... DEPS ... [NOT_SANITIZED])
 # NOT_SANITIZED: a unit or phantom suite the sanitizer stage does not build (CI time: the
-# suite's Qt widget library costs minutes to build instrumented; the release stage runs it).
+# suite's Qt widget library or the `idv` program costs minutes to build instrumented, for code
+# other sanitized suites already reach; the release stage runs it).
 function(idv_add_gtest name)
   cmake_parse_arguments(ARG "NOT_SANITIZED" "" "LABELS;SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

@@ -1,4 +1,7 @@
-idv_add_gtest(cli_tests LABELS unit
+# The suites that drive the `idv` program are NOT_SANITIZED: under ASan they made the sanitizer
+# stage build the whole CLI (a quarter of its compile time) to re-test libraries whose own suites
+# run there; the release stage runs them, the fuzz stage covers the parsers they reach.
+idv_add_gtest(cli_tests LABELS unit NOT_SANITIZED
   SOURCES CliTest.cpp ../support/TestSupport.cpp
   DEPS idv_dicom nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests idv)
@@ -6,11 +9,11 @@ idv_add_gtest(cli_default_phantom_tests LABELS "phantom;slow"
   SOURCES DefaultPhantomTest.cpp ../support/TestSupport.cpp
   DEPS idv_dicom idv_importance)
 add_dependencies(cli_default_phantom_tests idv)
-idv_add_gtest(seg_export_tests LABELS phantom
+idv_add_gtest(seg_export_tests LABELS phantom NOT_SANITIZED
   SOURCES SegExportTest.cpp ../support/TestSupport.cpp
   DEPS idv_core)
 add_dependencies(seg_export_tests idv)
-idv_add_gtest(render_cli_tests LABELS phantom
+idv_add_gtest(render_cli_tests LABELS phantom NOT_SANITIZED
   SOURCES RenderCliTest.cpp ../support/TestSupport.cpp
   DEPS idv_importance nlohmann_json::nlohmann_json)
 add_dependencies(render_cli_tests idv)
