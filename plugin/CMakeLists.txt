@@ -6,14 +6,14 @@ set(IDV_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/idv/plugins CACHE INTERNAL "")
 
 add_library(idv_plugin_api INTERFACE)
 target_include_directories(idv_plugin_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/api/include)
-target_link_libraries(idv_plugin_api INTERFACE idv_core idv_views Qt6::Widgets)
+target_link_libraries(idv_plugin_api INTERFACE idv_core idv_dicom idv_views Qt6::Widgets)
 
 add_library(idv_plugin_host STATIC
   host/src/PluginRegistry.cpp host/src/JobRunner.cpp host/src/HostWindow.cpp
   host/src/DatasetSources.cpp
   host/include/idv/plugin/JobRunner.h host/include/idv/plugin/HostWindow.h)
 target_include_directories(idv_plugin_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include)
-target_link_libraries(idv_plugin_host PUBLIC idv_plugin_api idv_dicom PRIVATE idv_phantoms)
+target_link_libraries(idv_plugin_host PUBLIC idv_plugin_api idv_dicom idv_phantoms)
 set_target_properties(idv_plugin_host PROPERTIES AUTOMOC ON)
 idv_target_defaults(idv_plugin_host)
 
@@ -23,7 +23,7 @@ add_library(idv_importance_plugin_ui STATIC
   importance/src/SurfaceExport.cpp importance/src/FindingsModel.cpp
   importance/src/FindingsPanel.cpp importance/src/RenderingPanel.cpp
   importance/src/DcePanel.cpp importance/src/ImportanceWorkspace.cpp
-  importance/src/ImportancePlugin.cpp
+  importance/src/ImportancePlugin.cpp importance/src/ImportancePluginReading.cpp
   importance/include/idv/plugin/FindingsModel.h importance/include/idv/plugin/FindingsPanel.h
   importance/include/idv/plugin/RenderingPanel.h importance/include/idv/plugin/DcePanel.h
   importance/include/idv/plugin/ImportanceWorkspace.h
@@ -31,7 +31,7 @@ add_library(idv_importance_plugin_ui STATIC
 target_include_directories(idv_importance_plugin_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/importance/include)
 target_link_libraries(idv_importance_plugin_ui
   PUBLIC idv_plugin_api idv_views idv_importance idv_reading Qt6::Charts
-  PRIVATE idv_detection idv_phantoms VTK::FiltersGeneral VTK::FiltersCore VTK::IOGeometry)
+  PRIVATE idv_report idv_detection idv_phantoms VTK::FiltersGeneral VTK::FiltersCore VTK::IOGeometry)
 set_target_properties(idv_importance_plugin_ui PROPERTIES AUTOMOC ON)
 idv_target_defaults(idv_importance_plugin_ui)
 

@@ -3,7 +3,7 @@
 # reslicing, window/level, label overlays), which the CLI's demo also writes as PNG. Tests drive
 # the logic directly and the widgets offscreen.
 idv_add_module(views_logic
-  SOURCES src/SliceCursor.cpp src/SliceImage.cpp
+  SOURCES src/SliceCursor.cpp src/SliceImage.cpp src/MeasureLines.cpp
   PUBLIC_DEPS idv_core
   PRIVATE_DEPS idv_core_vtk VTK::ImagingCore)
 idv_add_module(views

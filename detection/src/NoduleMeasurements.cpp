@@ -7,6 +7,8 @@
 #include <set>
 #include <unordered_set>
 
+#include "idv/core/Errors.h"
+
 namespace idv::detection {
 
 namespace {
@@ -200,6 +202,37 @@ CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
     previous = std::move(c);
   }
   return previous;
+}
+
+MarkedNodule measureMarkedNodule(const CtVolume& ct, const LabelVolume& lungs,
+                                 const Vec3& point_lps) {
+  const Geometry& g = ct.geometry();
+  Index3 v;
+  if (!g.nearestVoxel(g.lpsToIndex(point_lps), v) || lungs.voxels().at(v) == 0) {
+    throw InputError("no nodule here: the point is outside the lungs");
+  }
+  const CandidateFeatures region = segmentNoduleAt(ct, lungs, point_lps);
+  // Ground glass is some 250 HU above aerated lung (-600 against -850); a point without a
+  // tenth of that over its surroundings is lung, and its region is noise grown wide.
+  constexpr double kMinimumContrastHu = 100.0;
+  const double contrast = region.core_hu - region.background_hu;
+  if (region.voxels.empty() || !(contrast >= kMinimumContrastHu)) {
+    throw InputError("no nodule here: the point is " + std::to_string(std::lround(contrast)) +
+                     " HU above the lung around it (a nodule is at least " +
+                     std::to_string(std::lround(kMinimumContrastHu)) + ")");
+  }
+  const NoduleMeasurements measured = measureNodule(ct, lungs, region);
+  MarkedNodule out;
+  Finding& f = out.finding;
+  f.center_lps = point_lps;
+  f.diameter_mm = region.diameter_mm;
+  f.volume_mm3 = region.volume_mm3;
+  f.type = region.type;
+  f.side = sideOf(point_lps);
+  f.probability = 0.0;
+  applyMeasurements(measured, f);
+  out.voxels = measured.voxels;
+  return out;
 }
 
 }  // namespace idv::detection

@@ -16,19 +16,43 @@ namespace idv::report {
 
 namespace fs = std::filesystem;
 
-ExportedReport exportReport(const dicom::LoadedSeries& ct, const std::vector<Finding>& findings,
-                            const reading::Reading& reading, const fs::path& folder,
-                            const ReportOptions& options, ProgressDelegate* progress) {
-  if (ct.int16_phases.size() != 1 || ct.modality != "CT") {
+namespace {
+
+void checkIsCt(const dicom::LoadedSeries& ct) {
+  if (ct.modality != "CT") {
     throw InputError("a lung nodule report needs a CT series (this is " +
                      (ct.modality.empty() ? std::string("not one") : ct.modality) + ")");
   }
+}
+
+}  // namespace
+
+ExportedReport exportReport(const dicom::LoadedSeries& ct, const std::vector<Finding>& findings,
+                            const reading::Reading& reading, const fs::path& folder,
+                            const ReportOptions& options, ProgressDelegate* progress) {
+  checkIsCt(ct);
+  if (ct.int16_phases.size() != 1) {
+    throw InputError("a lung nodule report needs a CT series of one phase (this has " +
+                     std::to_string(ct.int16_phases.size()) + ")");
+  }
+  return exportReport(ct, ct.int16_phases.front(), findings, reading, folder, options, progress);
+}
+
+ExportedReport exportReport(const dicom::LoadedSeries& ct, const CtVolume& volume,
+                            const std::vector<Finding>& findings, const reading::Reading& reading,
+                            const fs::path& folder, const ReportOptions& options,
+                            ProgressDelegate* progress) {
+  checkIsCt(ct);
   if (ct.source_files.empty() || ct.sop_instance_uids.size() != ct.source_files.size()) {
     throw InputError("the series has no DICOM source files to reference");
   }
+  const Size3& grid = volume.geometry().size();
+  const Size3& series = ct.geometry.size();
+  if (grid.x != series.x || grid.y != series.y || grid.z != series.z) {
+    throw InputError("the volume is not on its series' grid");
+  }
   reading.checkAgainst(ct.series_uid, findings);
   ProgressScope scope(progress, "Writing the report");
-  const CtVolume& volume = ct.int16_phases.front();
   ExportedReport out;
   out.folder = folder;
   out.reported = reading::reportedFindings(findings, reading);

@@ -31,7 +31,7 @@ target_compile_definitions(plugin_host_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGI
 
 idv_add_gtest(importance_plugin_tests LABELS gui
   SOURCES ImportancePluginTest.cpp ../support/TestSupport.cpp ../support/QtTestMain.cpp
-  DEPS idv_importance_plugin_ui idv_plugin_host Qt6::Test)
+  DEPS idv_importance_plugin_ui idv_plugin_host idv_phantoms idv_reading Qt6::Test)
 
 # It reads the built programs' imports and folder permissions: nothing a sanitizer would watch,
 # and under ASan it would build the whole Qt workstation and its plugins instrumented.

@@ -1,9 +1,11 @@
 // The importance-driven plugin in the real host window (offscreen): detection on the demo CT
-// fills the findings table and focuses the first finding (cursor at its centre, 3D view turned
+// fills the findings table and focuses the first finding (cursor on it, 3D view turned
 // to its best view); selecting findings changes the focus; "next finding" walks the table; a
 // mode change in the rendering panel reaches the renderer; a click in the 3D view on a finding
 // moves the cursor onto it; a double-click maximises a view. Breast DCE demo: the phase slider
 // switches the phase, curves have their kinetic type, measurements and the STL export work.
+// The reader: decisions, a nodule added by Shift+click, axes redrawn by dragging in the axial
+// view, all restored on reopening; File > Export report on a DICOM series.
 #include <gtest/gtest.h>
 
 #include <QComboBox>
@@ -16,9 +18,13 @@
 
 #include "QtWait.h"
 #include "TestSupport.h"
+#include "idv/dicom/MeasurementReport.h"
+#include "idv/phantoms/PhantomWriter.h"
+#include "idv/phantoms/ThoraxPhantom.h"
 #include "idv/plugin/DatasetSources.h"
 #include "idv/plugin/HostWindow.h"
 #include "idv/plugin/ImportancePlugin.h"
+#include "idv/reading/ReadingJson.h"
 
 namespace {
 
@@ -44,12 +50,24 @@ struct Workstation {
   int openThoraxAndWait(std::shared_ptr<Dataset> dataset = thoraxDemo()) {
     int detected = -1;
     int bestView = -1;
-    QObject::connect(plugin, &ImportancePlugin::detectionFinished, [&](int n) { detected = n; });
-    QObject::connect(plugin, &ImportancePlugin::bestViewApplied, [&](int f) { bestView = f; });
+    // Connected for this wait only: the lambdas write to this frame's locals, and a later
+    // "go to finding" emits bestViewApplied again (it once wrote into a dead stack frame).
+    const QMetaObject::Connection c1 = QObject::connect(
+        plugin, &ImportancePlugin::detectionFinished, [&](int n) { detected = n; });
+    const QMetaObject::Connection c2 =
+        QObject::connect(plugin, &ImportancePlugin::bestViewApplied, [&](int f) { bestView = f; });
     window.setDataset(std::move(dataset));
     EXPECT_TRUE(waitFor([&] { return detected >= 0 && bestView >= 0 && !window.busy(); }));
+    QObject::disconnect(c1);
+    QObject::disconnect(c2);
     EXPECT_EQ(bestView, 0);
     return detected;
+  }
+  /// The demo CT as a series with this UID (its reading file is kept under it).
+  int openThoraxAsSeries(const std::string& series_uid) {
+    auto d = thoraxDemo();
+    d->series_uid = series_uid;
+    return openThoraxAndWait(d);
   }
 };
 
@@ -59,9 +77,13 @@ TEST(ImportancePlugin, DetectionFocusesTheFirstFindingAndSelectionChangesTheFocu
   ASSERT_GE(detected, 3);
   ImportanceWorkspace* w = ws.plugin->workspace();
   const std::vector<Finding>& f = w->findings();
-  // The first finding is the focus, the cursor sits on its centre.
+  // The first finding is the focus, the cursor sits on its centre, on the axial slice of its
+  // long axis (where the axes are drawn).
   EXPECT_EQ(w->focusFindings(), std::vector<int>{0});
-  EXPECT_LT(norm(ws.window.cursor()->position() - f[0].center_lps), 1e-6);
+  const Vec3 at = ws.window.cursor()->position();
+  EXPECT_LT(std::hypot(at[0] - f[0].center_lps[0], at[1] - f[0].center_lps[1]), 1e-6);
+  EXPECT_LT(norm(at - findingViewPoint(f[0])), 1e-6);
+  EXPECT_DOUBLE_EQ(at[2], f[0].long_axis.from_lps[2]);
   ASSERT_TRUE(w->scene().has_value());
   int focus = 0;
   for (const auto& o : w->scene()->objects) {
@@ -92,8 +114,9 @@ TEST(ImportancePlugin, DetectionFocusesTheFirstFindingAndSelectionChangesTheFocu
   const std::vector<int> sel = ws.plugin->findingsPanel()->selected();
   ASSERT_EQ(sel.size(), 1u);
   EXPECT_NE(sel[0], 0);
-  EXPECT_LT(norm(ws.window.cursor()->position() - f[static_cast<std::size_t>(sel[0])].center_lps),
-            1e-6);
+  EXPECT_LT(
+      norm(ws.window.cursor()->position() - findingViewPoint(f[static_cast<std::size_t>(sel[0])])),
+      1e-6);
 
   // Sorting by diameter sorts numerically.
   table->sortByColumn(FindingsModel::Diameter, Qt::AscendingOrder);
@@ -113,11 +136,7 @@ TEST(ImportancePlugin, DecisionsAreSavedPerSeriesAndRestoredOnReopen) {
   test::TempDir data("reading-data");
   ASSERT_EQ(::setenv("XDG_DATA_HOME", data.path().c_str(), 1), 0);
   const std::string uid = "1.2.826.0.1.3680043.8.498.20261217";
-  const auto open = [&](Workstation& ws) {
-    auto d = thoraxDemo();
-    d->series_uid = uid;
-    return ws.openThoraxAndWait(d);
-  };
+  const auto open = [&](Workstation& ws) { return ws.openThoraxAsSeries(uid); };
   std::vector<std::string> ids;
   {
     Workstation ws;
@@ -163,6 +182,207 @@ TEST(ImportancePlugin, DecisionsAreSavedPerSeriesAndRestoredOnReopen) {
     panel->select({1});
     EXPECT_TRUE(ws.plugin->workspace()->focusFindings().empty()) << "a rejected finding is focus";
   }
+  ::unsetenv("XDG_DATA_HOME");
+}
+
+/// The demo CT's phantom again, for its truth (thoraxDemo() makes the same voxels).
+phantoms::ThoraxPhantom demoPhantom() {
+  return phantoms::makeThorax(thoraxDemoSpec());
+}
+
+/// Widget position of an LPS point in a slice viewer (the point on its plane).
+QPoint widgetPoint(const views::SliceViewer& v, const Vec3& lps) {
+  const auto uv = views::SliceCursor::lpsToPixel(v.frame(), lps);
+  const QPointF w = v.sliceToWidget({uv[0], uv[1]});
+  return {static_cast<int>(std::lround(w.x())), static_cast<int>(std::lround(w.y()))};
+}
+
+// A nodule the reader adds by Shift+click in the axial view is segmented from the click and
+// measured, becomes a row ("added") and the focus; a Shift+click off the lungs adds nothing and
+// says why. A finding's long axis dragged by its endpoint in the axial view is the reader's
+// axis. Reopened, the added nodule and the redrawn axis are back, the added one focusable.
+TEST(ImportancePlugin, AddedNodulesAndRedrawnAxesAreMeasuredSavedAndRestored) {
+  test::TempDir data("reading-add");
+  ASSERT_EQ(::setenv("XDG_DATA_HOME", data.path().c_str(), 1), 0);
+  const std::string uid = "1.2.826.0.1.3680043.8.498.20261217.2";
+  const auto open = [&](Workstation& ws) { return ws.openThoraxAsSeries(uid); };
+  const phantoms::ThoraxPhantom truth = demoPhantom();
+  int detected = 0;
+  Diameter redrawn;
+  std::string findingId;
+  {
+    Workstation ws;
+    detected = open(ws);
+    ASSERT_GE(detected, 2);
+    ImportanceWorkspace* w = ws.plugin->workspace();
+    FindingsPanel* panel = ws.plugin->findingsPanel();
+    // The largest isolated solid nodule no finding lies on (else the largest isolated one: a
+    // reader may mark what the detector found too).
+    const phantoms::LesionTruth* target = nullptr;
+    for (const auto& t : truth.truth.lesions) {
+      if (t.context != "isolated" || t.type != FindingType::Solid || t.diameter_mm < 8.0) {
+        continue;
+      }
+      bool found = false;
+      for (const Finding& f : w->findings()) {
+        found = found || norm(f.center_lps - t.center_lps) < 0.5 * t.diameter_mm;
+      }
+      const bool better = target == nullptr || (!found && t.diameter_mm > target->diameter_mm);
+      if (better) {
+        target = &t;
+      }
+    }
+    ASSERT_NE(target, nullptr);
+    w->moveCursorTo(target->center_lps);
+    views::SliceViewer& axial = w->slice(views::SliceOrientation::Axial);
+    QString added;
+    QString refused;
+    QObject::connect(ws.plugin, &ImportancePlugin::noduleAdded,
+                     [&](const QString& id) { added = id; });
+    QObject::connect(ws.plugin, &ImportancePlugin::noduleNotAdded,
+                     [&](const QString& why) { refused = why; });
+    QTest::mouseClick(&axial, Qt::LeftButton, Qt::ShiftModifier,
+                      widgetPoint(axial, target->center_lps));
+    ASSERT_TRUE(waitFor([&] { return !added.isEmpty() && !ws.window.busy(); }));
+    EXPECT_EQ(added, "A01");
+    const auto* table = panel->table()->model();
+    ASSERT_EQ(panel->model().rowCount(), detected + 1);
+    const int row = detected;  // added nodules follow the detected ones
+    EXPECT_TRUE(panel->model().isAdded(row));
+    EXPECT_EQ(panel->model().index(row, FindingsModel::Decision).data().toString(), "added");
+    EXPECT_EQ(table->rowCount(), detected + 1);
+    const Finding a = panel->model().reportedAt(row);
+    EXPECT_EQ(a.id, "A01");
+    std::printf("added %s: truth %.1f mm, long %.1f short %.1f mm, %.0f mm3 (truth %.0f)\n",
+                target->name.c_str(), target->diameter_mm, a.long_axis.length_mm,
+                a.short_axis.length_mm, a.volume_mm3, target->volume_mm3);
+    EXPECT_NEAR(a.long_axis.length_mm, target->diameter_mm, 0.25 * target->diameter_mm);
+    EXPECT_NEAR(a.volume_mm3, target->volume_mm3, 0.35 * target->volume_mm3);
+    EXPECT_LT(norm(a.center_lps - target->center_lps), 2.0);  // the click, to the pixel
+    // On the workspace too, selected, and the 3D view's focus.
+    ASSERT_EQ(w->findings().size(), static_cast<std::size_t>(detected + 1));
+    EXPECT_EQ(panel->selected(), std::vector<int>{row});
+    EXPECT_EQ(w->focusFindings(), std::vector<int>{row});
+    int focus = 0;
+    for (const auto& o : w->scene()->objects) {
+      focus += o.focus ? 1 : 0;
+    }
+    EXPECT_EQ(focus, 1);
+
+    // Off the lungs (the mediastinum at the body's centre): refused, nothing added.
+    const Vec3 centre = w->dataset()->geometry().indexToLps(Vec3{127.5, 127.5, 40.0});
+    w->moveCursorTo(centre);
+    QTest::mouseClick(&axial, Qt::LeftButton, Qt::ShiftModifier, widgetPoint(axial, centre));
+    ASSERT_TRUE(waitFor([&] { return !refused.isEmpty() && !ws.window.busy(); }));
+    EXPECT_TRUE(refused.contains("outside the lungs")) << refused.toStdString();
+    EXPECT_EQ(panel->model().rowCount(), detected + 1);
+
+    // Redraw finding 0's long axis: its far end dragged 12 px along the screen's x.
+    panel->select({0});
+    ws.plugin->goToFinding(0);
+    ASSERT_TRUE(waitFor([&] { return !ws.window.busy(); }));
+    findingId = panel->model().reportedAt(0).id;
+    ASSERT_EQ(axial.measureLines().size(), 2U);
+    ASSERT_EQ(axial.visibleMeasureLines().size(), 2U) << "the axes' slice is shown";
+    const Vec3 cursorBefore = ws.window.cursor()->position();
+    const Diameter before = panel->model().reportedAt(0).long_axis;
+    const QPoint grab = widgetPoint(axial, before.to_lps);
+    const QPoint drop = grab + QPoint(12, 0);
+    QTest::mousePress(&axial, Qt::LeftButton, {}, grab);
+    QTest::mouseMove(&axial, drop);
+    QTest::mouseRelease(&axial, Qt::LeftButton, {}, drop);
+    const reading::FindingDecision edited = panel->model().reading().decisionOf(findingId);
+    ASSERT_TRUE(edited.long_axis.has_value()) << "the drag did not reach the reading";
+    redrawn = *edited.long_axis;
+    const QPointF uv = axial.widgetToSlice(QPointF(drop));
+    const Vec3 expected = views::SliceCursor::pixelToLps(axial.frame(), uv.x(), uv.y());
+    EXPECT_LT(norm(redrawn.to_lps - expected),
+              1e-6 + std::abs(views::distanceFromPlane(axial.frame(), before.to_lps)));
+    EXPECT_EQ(redrawn.from_lps, before.from_lps);
+    EXPECT_NEAR(redrawn.length_mm, norm(redrawn.to_lps - redrawn.from_lps), 1e-9);
+    EXPECT_GT(std::abs(redrawn.length_mm - before.length_mm), 1.0);
+    EXPECT_EQ(ws.window.cursor()->position(), cursorBefore)
+        << "a drag of an endpoint moved the cursor";
+    EXPECT_TRUE(
+        panel->model().index(0, FindingsModel::Axes).data().toString().contains("(edited)"));
+    EXPECT_NEAR(panel->model().reportedAt(0).long_axis.length_mm, redrawn.length_mm, 1e-9);
+  }
+  // On disk: the added nodule and the redrawn axis.
+  const reading::Reading onDisk = reading::loadReading(uid, data.path() / "idv");
+  ASSERT_EQ(onDisk.addedNodules().size(), 1U);
+  ASSERT_TRUE(onDisk.decisionOf(findingId).long_axis.has_value());
+  EXPECT_NEAR(onDisk.decisionOf(findingId).long_axis->length_mm, redrawn.length_mm, 1e-6);
+  {
+    Workstation ws;
+    ASSERT_EQ(open(ws), detected);
+    ASSERT_TRUE(waitFor([&] { return !ws.window.busy(); }));
+    FindingsPanel* panel = ws.plugin->findingsPanel();
+    ASSERT_EQ(panel->model().rowCount(), detected + 1);
+    EXPECT_EQ(panel->model().reportedAt(detected).id, "A01");
+    EXPECT_NEAR(panel->model().reportedAt(0).long_axis.length_mm, redrawn.length_mm, 1e-6);
+    panel->select({detected});
+    EXPECT_EQ(ws.plugin->workspace()->focusFindings(), std::vector<int>{detected});
+  }
+  ::unsetenv("XDG_DATA_HOME");
+}
+
+// File > Export report on a CT opened from DICOM files: the accepted finding in the SR with the
+// table's axes, its SEG and HTML beside it; an export into a folder that holds files, or of a
+// dataset not loaded from DICOM, writes nothing and says why.
+TEST(ImportancePlugin, ExportReportWritesTheAcceptedNoduleOfADicomSeries) {
+  test::TempDir dir("report-export");
+  ASSERT_EQ(::setenv("XDG_DATA_HOME", (dir / "data").c_str(), 1), 0);
+  phantoms::writeThorax(demoPhantom(), dir / "ct");
+  Workstation ws;
+  int detected = -1;
+  QObject::connect(ws.plugin, &ImportancePlugin::detectionFinished, [&](int n) { detected = n; });
+  ws.window.openPath(QString::fromStdString((dir / "ct").string()));
+  ASSERT_TRUE(waitFor([&] { return detected >= 0 && !ws.window.busy(); }));
+  ASSERT_GE(detected, 2);
+  ASSERT_NE(ws.window.dataset()->source, nullptr);
+  FindingsPanel* panel = ws.plugin->findingsPanel();
+  panel->decideSelected(reading::Decision::Accepted);  // the first finding, selected on arrival
+  for (int r = 1; r < detected; ++r) {
+    panel->select({r});
+    panel->decideSelected(reading::Decision::Rejected);
+  }
+  QString exported;
+  QString failed;
+  QObject::connect(ws.plugin, &ImportancePlugin::reportExported,
+                   [&](const QString& f) { exported = f; });
+  QObject::connect(ws.plugin, &ImportancePlugin::reportFailed,
+                   [&](const QString& why) { failed = why; });
+  const std::filesystem::path out = dir / "report";
+  ws.plugin->exportReport(out);
+  ASSERT_TRUE(
+      waitFor([&] { return (!exported.isEmpty() || !failed.isEmpty()) && !ws.window.busy(); }));
+  ASSERT_TRUE(failed.isEmpty()) << failed.toStdString();
+  for (const char* f : {"sr.dcm", "seg.dcm", "report.html"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+  const dicom::ReadReport sr = dicom::readMeasurementReport(out / "sr.dcm");
+  ASSERT_EQ(sr.nodules.size(), 1U);
+  const Finding first = panel->model().reportedAt(0);
+  EXPECT_EQ(sr.nodules[0].tracking_id, first.id);
+  EXPECT_NEAR(sr.nodules[0].long_axis_mm, first.long_axis.length_mm, 0.05);
+  EXPECT_NEAR(sr.nodules[0].short_axis_mm, first.short_axis.length_mm, 0.05);
+  EXPECT_EQ(sr.source_series_uid, ws.window.dataset()->series_uid);
+
+  // Again into the same folder: refused, the first report untouched.
+  const auto written = std::filesystem::last_write_time(out / "sr.dcm");
+  exported.clear();
+  ws.plugin->exportReport(out);
+  ASSERT_TRUE(waitFor([&] { return !failed.isEmpty() && !ws.window.busy(); }));
+  EXPECT_TRUE(exported.isEmpty());
+  EXPECT_EQ(std::filesystem::last_write_time(out / "sr.dcm"), written);
+
+  // The demo phantom has no DICOM series to reference.
+  failed.clear();
+  ws.plugin->setAutoDetect(false);
+  ws.window.setDataset(thoraxDemo());
+  ws.plugin->exportReport(dir / "report-demo");
+  EXPECT_TRUE(failed.contains("not loaded from DICOM")) << failed.toStdString();
+  EXPECT_FALSE(std::filesystem::exists(dir / "report-demo"));
   ::unsetenv("XDG_DATA_HOME");
 }
 

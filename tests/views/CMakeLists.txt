@@ -1,5 +1,5 @@
 idv_add_gtest(views_tests LABELS unit
-  SOURCES SliceCursorTest.cpp SliceImageTest.cpp
+  SOURCES SliceCursorTest.cpp SliceImageTest.cpp MeasureLinesTest.cpp
   DEPS idv_views_logic)
 # Widgets offscreen (QtTestMain sets QT_QPA_PLATFORM=offscreen when no platform is given).
 idv_add_gtest(views_widget_tests LABELS gui

@@ -55,6 +55,47 @@ void SliceViewer::setSlabOn(bool on) {
   refresh();
 }
 
+void SliceViewer::setMeasureLines(std::vector<MeasureLine> lines) {
+  lines_ = std::move(lines);
+  dragging_.reset();
+  update();
+}
+
+double SliceViewer::planeToleranceMm() const {
+  return cursor_ ? 0.5 * cursor_->sliceStepMm(orientation_) + 1e-6 : 0.0;
+}
+
+std::vector<std::size_t> SliceViewer::visibleMeasureLines() const {
+  std::vector<std::size_t> out;
+  if (!cursor_ || image_.isNull()) {
+    return out;
+  }
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    if (inPlane(frame_, lines_[i], planeToleranceMm())) {
+      out.push_back(i);
+    }
+  }
+  return out;
+}
+
+void SliceViewer::paintMeasureLines(QPainter& p) const {
+  for (const std::size_t i : visibleMeasureLines()) {
+    const MeasureLine& l = lines_[i];
+    const auto a = SliceCursor::lpsToPixel(frame_, l.from_lps);
+    const auto b = SliceCursor::lpsToPixel(frame_, l.to_lps);
+    const QPointF wa = sliceToWidget({a[0], a[1]});
+    const QPointF wb = sliceToWidget({b[0], b[1]});
+    const QColor c(l.rgb[0], l.rgb[1], l.rgb[2]);
+    p.setPen(QPen(c, 1.5));
+    p.drawLine(wa, wb);
+    for (const QPointF& e : {wa, wb}) {
+      p.drawRect(QRectF(e.x() - 3.0, e.y() - 3.0, 6.0, 6.0));  // a handle to drag
+    }
+    p.drawText(wb + QPointF(6.0, -4.0),
+               QString("%1 mm").arg(norm(l.to_lps - l.from_lps), 0, 'f', 1));
+  }
+}
+
 void SliceViewer::refresh() {
   if (!volume_ || !cursor_) {
     image_ = QImage();
@@ -140,6 +181,7 @@ void SliceViewer::paintEvent(QPaintEvent* /*event*/) {
   p.setPen(QPen(QColor(255, 200, 0, 180), 1));
   p.drawLine(QPointF(w.x(), 0), QPointF(w.x(), height()));
   p.drawLine(QPointF(0, w.y()), QPointF(width(), w.y()));
+  paintMeasureLines(p);
   // Orientation labels and slice position.
   const OrientationLabels l = SliceCursor::labels(orientation_);
   p.setPen(Qt::white);
@@ -212,18 +254,42 @@ void SliceViewer::keyPressEvent(QKeyEvent* event) {
 
 void SliceViewer::mousePressEvent(QMouseEvent* event) {
   lastMouse_ = event->position();
-  if (event->button() == Qt::LeftButton && cursor_) {
-    const QPointF uv = widgetToSlice(event->position());
-    cursor_->click(frame_, uv.x(), uv.y());
-    refresh();
-    emit cursorMoved();
+  if (event->button() != Qt::LeftButton || !cursor_ || image_.isNull()) {
+    return;
+  }
+  const QPointF uv = widgetToSlice(event->position());
+  // An endpoint within 6 screen pixels is grabbed instead of moving the cursor.
+  const double tolerancePx = 6.0 / scale();
+  dragging_ = (event->modifiers() & Qt::ShiftModifier)
+                  ? std::nullopt
+                  : pickEndpoint(frame_, lines_, uv.x(), uv.y(), tolerancePx, planeToleranceMm());
+  if (dragging_) {
+    return;
+  }
+  cursor_->click(frame_, uv.x(), uv.y());
+  refresh();
+  emit cursorMoved();
+  if (event->modifiers() & Qt::ShiftModifier) {
+    emit addNoduleRequested();
+  }
+}
+
+void SliceViewer::mouseReleaseEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && dragging_) {
+    const auto index = static_cast<int>(dragging_->line);
+    dragging_.reset();
+    emit measureLineEdited(index);
   }
 }
 
 void SliceViewer::mouseMoveEvent(QMouseEvent* event) {
   const QPointF d = event->position() - lastMouse_;
   lastMouse_ = event->position();
-  if ((event->buttons() & Qt::LeftButton) && cursor_) {
+  if ((event->buttons() & Qt::LeftButton) && dragging_) {
+    const QPointF uv = widgetToSlice(event->position());
+    moveEndpoint(frame_, lines_[dragging_->line], dragging_->to_end, uv.x(), uv.y());
+    update();
+  } else if ((event->buttons() & Qt::LeftButton) && cursor_) {
     const QPointF uv = widgetToSlice(event->position());
     cursor_->click(frame_, uv.x(), uv.y());
     refresh();

@@ -89,7 +89,7 @@ bool View3D::busy() const {
   return hasPending_ || hasPick_ || rendering_;
 }
 
-void View3D::requestPick(const QPointF& widgetPos) {
+void View3D::requestPick(const QPointF& widgetPos, bool mark) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!renderer_) {
@@ -101,6 +101,7 @@ void View3D::requestPick(const QPointF& widgetPos) {
     pickPixel_ = {widgetPos.x() * pickCamera_.width / std::max(1, width()) - 0.5,
                   widgetPos.y() * pickCamera_.height / std::max(1, height()) - 0.5};
     hasPick_ = true;
+    pickMark_ = mark;
   }
   wake_.notify_all();
 }
@@ -155,6 +156,7 @@ void View3D::worker() {
       importance::Renderer* renderer = renderer_.get();
       const importance::Camera cam = pickCamera_;
       const QPointF px = pickPixel_;
+      const bool mark = pickMark_;
       lock.unlock();
       std::optional<importance::PickResult> hit;
       try {
@@ -164,9 +166,12 @@ void View3D::worker() {
       }
       QMetaObject::invokeMethod(
           this,
-          [this, hit] {
+          [this, hit, mark] {
             if (hit) {
               emit picked(hit->lps[0], hit->lps[1], hit->lps[2], hit->object);
+              if (mark) {
+                emit markRequested(hit->lps[0], hit->lps[1], hit->lps[2]);
+              }
             } else {
               emit pickMissed();
             }
@@ -286,7 +291,8 @@ void View3D::mouseReleaseEvent(QMouseEvent* event) {
   dragging_ = false;
   const QPointF moved = event->position() - pressMouse_;
   if (event->button() == Qt::LeftButton && std::abs(moved.x()) + std::abs(moved.y()) < 3.0) {
-    requestPick(event->position());  // a click, not a drag: the camera did not move
+    // A click, not a drag: the camera did not move. Shift: a nodule to add there.
+    requestPick(event->position(), (event->modifiers() & Qt::ShiftModifier) != 0);
     return;
   }
   post(false);  // full quality when still

@@ -56,6 +56,10 @@ std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series) {
   d->title = series.modality + " " + (series.description.empty() ? "series" : series.description) +
              " " + sizeText(d->geometry()) +
              (d->phases.size() > 1 ? ", " + std::to_string(d->phases.size()) + " phases" : "");
+  // Identity and files kept for exports; the voxels now live in the phases only.
+  series.int16_phases.clear();
+  series.float_phases.clear();
+  d->source = std::make_shared<const dicom::LoadedSeries>(std::move(series));
   return d;
 }
 
@@ -92,13 +96,17 @@ bool attachMask(Dataset& dataset, const dicom::ScanResult& scan,
   return false;
 }
 
-std::shared_ptr<Dataset> thoraxDemo(std::uint64_t seed) {
+phantoms::ThoraxSpec thoraxDemoSpec(std::uint64_t seed) {
   phantoms::ThoraxSpec spec;
   spec.size = {256, 256, 80};
   spec.spacing_mm = {1.4, 1.4, 4.0};
   spec.seed = seed;
   spec.effects = phantoms::EffectSpec::parse("noise,pve");
-  phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
+  return spec;
+}
+
+std::shared_ptr<Dataset> thoraxDemo(std::uint64_t seed) {
+  phantoms::ThoraxPhantom p = phantoms::makeThorax(thoraxDemoSpec(seed));
   auto d = std::make_shared<Dataset>();
   d->modality = "CT";
   d->phases.push_back(std::make_shared<const CtVolume>(std::move(p.hu)));

@@ -2,6 +2,14 @@
 
 namespace idv::plugin {
 
+Vec3 findingViewPoint(const Finding& f) {
+  Vec3 p = f.center_lps;
+  if (f.long_axis.length_mm > 0.0) {
+    p[2] = 0.5 * (f.long_axis.from_lps[2] + f.long_axis.to_lps[2]);
+  }
+  return p;
+}
+
 FindingsModel::FindingsModel(QObject* parent) : QAbstractTableModel(parent) {}
 
 void FindingsModel::setFindings(std::vector<Finding> findings) {
@@ -16,11 +24,38 @@ void FindingsModel::setReading(reading::Reading r) {
   endResetModel();
 }
 
+const Finding& FindingsModel::at(int row) const {
+  const auto r = static_cast<std::size_t>(row);
+  return r < findings_.size() ? findings_[r] : reading_.addedNodules()[r - findings_.size()];
+}
+
+bool FindingsModel::isAdded(int row) const {
+  return row >= static_cast<int>(findings_.size()) && row < rowCount();
+}
+
+std::vector<Finding> FindingsModel::allFindings() const {
+  std::vector<Finding> all = findings_;
+  all.insert(all.end(), reading_.addedNodules().begin(), reading_.addedNodules().end());
+  return all;
+}
+
+Finding FindingsModel::reportedAt(int row) const {
+  Finding f = at(row);
+  const reading::FindingDecision d = reading_.decisionOf(f.id);
+  if (d.long_axis) {
+    f.long_axis = *d.long_axis;
+  }
+  if (d.short_axis) {
+    f.short_axis = *d.short_axis;
+  }
+  return f;
+}
+
 void FindingsModel::decide(int row, reading::Decision d) {
   if (row < 0 || row >= rowCount()) {
     return;
   }
-  reading_.decide(findings_[static_cast<std::size_t>(row)].id, d);
+  reading_.decide(at(row).id, d);
   changedRow(row);
 }
 
@@ -28,7 +63,28 @@ void FindingsModel::setNote(int row, const QString& note) {
   if (row < 0 || row >= rowCount()) {
     return;
   }
-  reading_.setNote(findings_[static_cast<std::size_t>(row)].id, note.toStdString());
+  reading_.setNote(at(row).id, note.toStdString());
+  changedRow(row);
+}
+
+std::string FindingsModel::addNodule(Finding f) {
+  const int row = rowCount();
+  beginInsertRows({}, row, row);
+  std::string id = reading_.addNodule(std::move(f));
+  endInsertRows();
+  return id;
+}
+
+void FindingsModel::editAxis(int row, bool long_axis, const Vec3& from_lps, const Vec3& to_lps) {
+  if (row < 0 || row >= rowCount()) {
+    return;
+  }
+  const std::string& id = at(row).id;
+  if (long_axis) {
+    reading_.editLongAxis(id, from_lps, to_lps);
+  } else {
+    reading_.editShortAxis(id, from_lps, to_lps);
+  }
   changedRow(row);
 }
 
@@ -37,7 +93,7 @@ void FindingsModel::changedRow(int row) {
 }
 
 int FindingsModel::rowCount(const QModelIndex& parent) const {
-  return parent.isValid() ? 0 : static_cast<int>(findings_.size());
+  return parent.isValid() ? 0 : static_cast<int>(findings_.size() + reading_.addedNodules().size());
 }
 
 int FindingsModel::columnCount(const QModelIndex& parent) const {
@@ -48,7 +104,8 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid() || index.row() >= rowCount()) {
     return {};
   }
-  const Finding& f = findings_[static_cast<std::size_t>(index.row())];
+  const Finding f = reportedAt(index.row());
+  const bool added = isAdded(index.row());
   const reading::FindingDecision decision = reading_.decisionOf(f.id);
   if (role == Qt::UserRole) {
     switch (index.column()) {
@@ -59,7 +116,7 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
       case Note:
         return QString::fromStdString(decision.note);
       case Probability:
-        return f.probability;
+        return added ? -1.0 : f.probability;
       case Axes:
         return f.long_axis.length_mm;
       case Diameter:
@@ -92,18 +149,25 @@ QVariant FindingsModel::data(const QModelIndex& index, int role) const {
     case Id:
       return QString::fromStdString(f.id);
     case Decision:
+      if (added) {  // counts as accepted unless struck out again
+        return decision.decision == reading::Decision::Rejected ? QStringLiteral("added, rejected")
+                                                                : QStringLiteral("added");
+      }
       return decision.decision == reading::Decision::Pending
                  ? QStringLiteral("-")
                  : QString::fromUtf8(reading::toString(decision.decision).data());
     case Note:
       return QString::fromStdString(decision.note);
     case Probability:
-      return QString::number(f.probability, 'f', 2);
+      return added ? QStringLiteral("reader") : QString::number(f.probability, 'f', 2);
     case Axes:
-      return f.long_axis.length_mm > 0.0 ? QStringLiteral("%1 × %2")
-                                               .arg(f.long_axis.length_mm, 0, 'f', 1)
-                                               .arg(f.short_axis.length_mm, 0, 'f', 1)
-                                         : QStringLiteral("-");
+      return f.long_axis.length_mm > 0.0
+                 ? QStringLiteral("%1 × %2%3")
+                       .arg(f.long_axis.length_mm, 0, 'f', 1)
+                       .arg(f.short_axis.length_mm, 0, 'f', 1)
+                       .arg(decision.long_axis || decision.short_axis ? QStringLiteral(" (edited)")
+                                                                      : QString())
+                 : QStringLiteral("-");
     case Diameter:
       return QString::number(f.diameter_mm, 'f', 1);
     case Volume:

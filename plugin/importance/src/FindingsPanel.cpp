@@ -66,9 +66,7 @@ FindingsPanel::FindingsPanel(QWidget* parent) : QWidget(parent) {
     }
     const QString text = note_->text();
     if (QString::fromStdString(
-            model_->reading()
-                .decisionOf(model_->findings()[static_cast<std::size_t>(s.front())].id)
-                .note) == text) {
+            model_->reading().decisionOf(model_->reportedAt(s.front()).id).note) == text) {
       return;
     }
     model_->setNote(s.front(), text);
@@ -76,12 +74,10 @@ FindingsPanel::FindingsPanel(QWidget* parent) : QWidget(parent) {
   });
   connect(table_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] {
     const std::vector<int> s = selected();
-    note_->setText(
-        s.empty() ? QString()
-                  : QString::fromStdString(
-                        model_->reading()
-                            .decisionOf(model_->findings()[static_cast<std::size_t>(s.front())].id)
-                            .note));
+    note_->setText(s.empty()
+                       ? QString()
+                       : QString::fromStdString(
+                             model_->reading().decisionOf(model_->reportedAt(s.front()).id).note));
   });
   connect(table_->selectionModel(), &QItemSelectionModel::selectionChanged, this,
           [this] { emit selectionChanged(selected()); });
@@ -112,6 +108,15 @@ void FindingsPanel::decideSelected(reading::Decision d) {
   for (const int row : rows) {
     model_->decide(row, d);
   }
+  emit readingChanged();
+}
+
+std::string FindingsPanel::addNodule(Finding f) {
+  return model_->addNodule(std::move(f));
+}
+
+void FindingsPanel::editAxis(int row, bool long_axis, const Vec3& from_lps, const Vec3& to_lps) {
+  model_->editAxis(row, long_axis, from_lps, to_lps);
   emit readingChanged();
 }
 

@@ -13,7 +13,6 @@
 #include "idv/importance/Renderer.h"
 #include "idv/importance/VisibilityBalance.h"
 #include "idv/plugin/SurfaceExport.h"
-#include "idv/reading/ReadingJson.h"
 
 namespace idv::plugin {
 namespace {
@@ -80,11 +79,29 @@ void ImportancePlugin::attach(PluginHost& host) {
 
   connect(findings_, &FindingsPanel::selectionChanged, workspace_,
           &ImportanceWorkspace::setFocusFindings);
+  connect(findings_, &FindingsPanel::selectionChanged, this, &ImportancePlugin::showAxes);
+  connect(workspace_, &ImportanceWorkspace::addNoduleRequested, this,
+          &ImportancePlugin::addNoduleAt);
+  connect(&workspace_->slice(views::SliceOrientation::Axial),
+          &views::SliceViewer::measureLineEdited, this, &ImportancePlugin::axisEdited);
   connect(findings_, &FindingsPanel::goToRequested, this, &ImportancePlugin::goToFinding);
   connect(findings_, &FindingsPanel::readingChanged, this, [this] {
     applyRejections();
     saveReading();
   });
+  auto* addAction = new QAction(tr("Add nodule at the cursor (Shift+click in a view)"), workspace_);
+  addAction->setShortcut(QKeySequence(Qt::Key_Plus));
+  connect(addAction, &QAction::triggered, this, [this] {
+    if (host_->cursor()) {
+      addNoduleAt(host_->cursor()->position());
+    }
+  });
+  host.addAction(tr("Findings"), addAction);
+  auto* reportAction = new QAction(tr("Export &report..."), workspace_);
+  reportAction->setShortcut(QKeySequence(tr("Ctrl+R")));
+  connect(reportAction, &QAction::triggered, this, &ImportancePlugin::exportReportDialog);
+  host.addAction(tr("&File"), reportAction);
+
   connect(rendering_, &RenderingPanel::settingsChanged, workspace_,
           &ImportanceWorkspace::setSettings);
   connect(rendering_, &RenderingPanel::sliceWindowChanged, workspace_,
@@ -116,6 +133,10 @@ void ImportancePlugin::attach(PluginHost& host) {
 
 void ImportancePlugin::datasetChanged() {
   ++generation_;
+  regions_.reset();
+  probability_.reset();
+  lungs_.reset();
+  addedVoxels_.clear();
   const std::shared_ptr<const Dataset> d = host_->dataset();
   workspace_->setDataset(d, host_->cursor());
   findings_->setFindings({}, d && d->modality == "CT" ? tr("not yet detected") : tr("(CT only)"));
@@ -188,12 +209,13 @@ void ImportancePlugin::detect() {
             if (gen != generation_) {
               return;  // the dataset changed while detecting
             }
-            auto regions = std::make_shared<const LabelVolume>(std::move(result->regions));
-            auto probability = std::make_shared<const FloatVolume>(std::move(result->probability));
-            workspace_->setFindings(result->findings, regions, probability);
+            regions_ = std::make_shared<const LabelVolume>(std::move(result->regions));
+            probability_ = std::make_shared<const FloatVolume>(std::move(result->probability));
+            lungs_ = std::make_shared<const LabelVolume>(std::move(result->lungs.labels));
+            addedVoxels_.clear();
             findings_->setFindings(result->findings,
                                    tr("%1 findings (p >= 0.25)").arg(result->findings.size()));
-            restoreReading();
+            restoreReading();  // the workspace gets the detected and the added findings
             if (!result->findings.empty()) {
               findings_->select({0});
               goToFinding(0);
@@ -205,71 +227,13 @@ void ImportancePlugin::detect() {
           }});
 }
 
-std::filesystem::path ImportancePlugin::readingFile() const {
-  const std::shared_ptr<const Dataset> d = host_->dataset();
-  if (!d || d->series_uid.empty()) {
-    return {};
-  }
-  try {
-    return reading::readingFileFor(d->series_uid);
-  } catch (const InputError&) {
-    return {};  // no data folder (neither XDG_DATA_HOME nor HOME): decisions stay in memory
-  }
-}
-
-void ImportancePlugin::restoreReading() {
-  const std::shared_ptr<const Dataset> d = host_->dataset();
-  const std::string uid = d ? d->series_uid : std::string();
-  reading::Reading r(uid);
-  const std::filesystem::path file = readingFile();
-  if (!file.empty() && std::filesystem::exists(file)) {
-    try {
-      r = reading::loadReading(uid, file.parent_path().parent_path().parent_path());
-      r.checkAgainst(uid, workspace_->findings());
-      host_->showStatus(
-          tr("Decisions restored from %1").arg(QString::fromStdString(file.string())));
-    } catch (const InputError& e) {
-      // Kept as it is on disk until the reader decides again; shown, never silently dropped.
-      host_->showStatus(tr("Reading file: %1").arg(QString::fromUtf8(e.what())));
-    }
-  }
-  findings_->setReading(std::move(r));
-  applyRejections();
-}
-
-void ImportancePlugin::applyRejections() {
-  std::vector<int> rejected;
-  const std::vector<Finding>& all = workspace_->findings();
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (findings_->model().reading().decisionOf(all[i].id).decision ==
-        reading::Decision::Rejected) {
-      rejected.push_back(static_cast<int>(i));
-    }
-  }
-  workspace_->setRejectedFindings(std::move(rejected));
-  // The selection again: a finding rejected leaves the focus, one accepted again returns to it.
-  workspace_->setFocusFindings(findings_->selected());
-}
-
-void ImportancePlugin::saveReading() {
-  const std::filesystem::path file = readingFile();
-  if (file.empty()) {
-    return;
-  }
-  try {
-    reading::writeReadingFile(file, findings_->model().reading());
-  } catch (const InputError& e) {
-    host_->showStatus(tr("Decisions not saved: %1").arg(QString::fromUtf8(e.what())));
-  }
-}
-
 void ImportancePlugin::goToFinding(int index) {
   const std::vector<Finding>& all = workspace_->findings();
   if (index < 0 || static_cast<std::size_t>(index) >= all.size()) {
     return;
   }
   const Finding f = all[static_cast<std::size_t>(index)];
-  workspace_->moveCursorTo(f.center_lps);
+  workspace_->moveCursorTo(findingViewPoint(findings_->model().reportedAt(index)));
   host_->cursorMoved(this);
   const std::vector<int> focus = workspace_->focusFindings();
   if (std::find(focus.begin(), focus.end(), index) == focus.end()) {

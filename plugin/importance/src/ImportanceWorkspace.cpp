@@ -36,7 +36,12 @@ ImportanceWorkspace::ImportanceWorkspace(std::filesystem::path resources, QWidge
       }
       emit cursorMovedHere();
     });
+    connect(v, &views::SliceViewer::addNoduleRequested, this,
+            [this] { emit addNoduleRequested(cursor_ ? cursor_->position() : Vec3{}); });
   }
+  connect(view3d_, &views::View3D::markRequested, this, [this](double x, double y, double z) {
+    emit addNoduleRequested(Vec3{x, y, z});
+  });
   connect(view3d_, &views::View3D::picked, this, [this](double x, double y, double z, int) {
     moveCursorTo(Vec3{x, y, z});
     emit cursorMovedHere();

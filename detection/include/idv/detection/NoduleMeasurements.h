@@ -41,7 +41,6 @@ struct NoduleMeasurements {
 NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
                                  const CandidateFeatures& candidate);
 
-/// Writes the measurements into `f` (long, short and solid long axis, volumes, attachment).
 /// Writes the measurements into `f`: long, short and solid long axis, volumes (and the
 /// equivalent-sphere diameter of the region measured), attachment and type.
 void applyMeasurements(const NoduleMeasurements& m, Finding& f);
@@ -55,5 +54,18 @@ void applyMeasurements(const NoduleMeasurements& m, Finding& f);
 CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
                                   const Vec3& point_lps,
                                   double max_radius_mm = std::numeric_limits<double>::infinity());
+
+/// A nodule a reader marked by a click at `point_lps` (LPS mm): segmented from the point
+/// (segmentNoduleAt), measured (measureNodule), with the point as its centre (segmenting from it
+/// again gives the same region) and no probability (the detector did not propose it).
+struct MarkedNodule {
+  Finding finding;                   ///< id and label unset
+  std::vector<std::int64_t> voxels;  ///< the region measured (CT grid offsets)
+};
+
+/// Throws InputError when the point is outside the lung mask or nothing nodule-like grows from
+/// it (a click on the chest wall, in air, on the mediastinum).
+MarkedNodule measureMarkedNodule(const CtVolume& ct, const LabelVolume& lungs,
+                                 const Vec3& point_lps);
 
 }  // namespace idv::detection

@@ -39,5 +39,11 @@ struct ExportedReport {
 ExportedReport exportReport(const dicom::LoadedSeries& ct, const std::vector<Finding>& findings,
                             const reading::Reading& reading, const std::filesystem::path& folder,
                             const ReportOptions& options, ProgressDelegate* progress = nullptr);
+/// The same for a series whose voxels live apart (the workstation's dataset): `ct` gives the
+/// identity and source files, `volume` (HU, on the series' grid) the voxels.
+ExportedReport exportReport(const dicom::LoadedSeries& ct, const CtVolume& volume,
+                            const std::vector<Finding>& findings, const reading::Reading& reading,
+                            const std::filesystem::path& folder, const ReportOptions& options,
+                            ProgressDelegate* progress = nullptr);
 
 }  // namespace idv::report

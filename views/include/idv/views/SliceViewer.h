@@ -2,20 +2,27 @@
 // linked cursor, with orientation labels, the slice position, a scale bar and an optional label
 // overlay. Keys 1-4 choose the CT window presets (Lung, Mediastinum, Bone, Soft tissue).
 // Wheel or Page Up/Down scroll slices, Ctrl+wheel zooms, a left click or drag moves
-// the cursor, a right drag changes window/level, a middle drag pans. A probability volume can
-// be overlaid in heat colours. The logic it shows lives
-// in SliceCursor and SliceImage; the widget only maps events and paints.
+// the cursor, a right drag changes window/level, a middle drag pans, Shift+click asks to add a
+// nodule there. A probability volume can be overlaid in heat colours, and measurement lines (a
+// nodule's axes) drawn on the slice they lie in, their endpoints dragged to edit them. The
+// logic it shows lives in SliceCursor, SliceImage and MeasureLines; the widget only maps events
+// and paints.
 #pragma once
 
 #include <QImage>
 #include <QPointF>
 #include <QWidget>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "idv/core/LabelVolume.h"
 #include "idv/core/Volume.h"
+#include "idv/views/MeasureLines.h"
 #include "idv/views/SliceCursor.h"
 #include "idv/views/SliceImage.h"
+
+class QPainter;
 
 namespace idv::views {
 
@@ -41,6 +48,13 @@ class SliceViewer : public QWidget {
   void setSlabOn(bool on);
   [[nodiscard]] const Slab& slab() const { return slab_; }
   [[nodiscard]] bool slabOn() const { return slabOn_; }
+  /// Lines drawn on the slice they lie in (within half a slice step); their endpoints can be
+  /// dragged (measureLineEdited when released).
+  void setMeasureLines(std::vector<MeasureLine> lines);
+  [[nodiscard]] const std::vector<MeasureLine>& measureLines() const { return lines_; }
+  /// The lines the current slice shows (indices into measureLines()).
+  [[nodiscard]] std::vector<std::size_t> visibleMeasureLines() const;
+  [[nodiscard]] const SliceFrame& frame() const { return frame_; }
   [[nodiscard]] SliceOrientation orientation() const { return orientation_; }
   [[nodiscard]] double zoom() const { return zoom_; }
   /// The slice picture last built (before scaling to the widget), RGB.
@@ -52,6 +66,11 @@ class SliceViewer : public QWidget {
  signals:
   /// The cursor moved from this view (click, drag or scroll): the other views refresh.
   void cursorMoved();
+  /// Shift+click: the cursor moved to the click, which asks to add a nodule there.
+  void addNoduleRequested();
+  /// The reader dragged an endpoint of measure line `index` and let go (measureLines() holds
+  /// the new endpoints).
+  void measureLineEdited(int index);
 
  public slots:
   /// Rebuilds the picture (the cursor or the data changed elsewhere).
@@ -63,11 +82,14 @@ class SliceViewer : public QWidget {
   void keyPressEvent(QKeyEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
   [[nodiscard]] double scale() const;
   [[nodiscard]] QPointF offset() const;
   void scroll(int steps);
+  [[nodiscard]] double planeToleranceMm() const;
+  void paintMeasureLines(QPainter& p) const;
 
   SliceOrientation orientation_;
   std::shared_ptr<const CtVolume> volume_;
@@ -85,6 +107,8 @@ class SliceViewer : public QWidget {
   double zoom_ = 1.0;
   QPointF pan_{0.0, 0.0};
   QPointF lastMouse_;
+  std::vector<MeasureLine> lines_;
+  std::optional<EndpointHit> dragging_;
 };
 
 }  // namespace idv::views

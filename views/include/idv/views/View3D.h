@@ -4,7 +4,8 @@
 // focal point (trackball), the wheel zooms, a middle drag pans. The renderer keeps its per-scene
 // data between frames; only one frame is rendered at a time. A left click (no drag) picks, on
 // the render thread, the first visible sample of the most important object under the pointer
-// (signal picked, LPS mm); setMarker() shows the linked cursor as a cross.
+// (signal picked, LPS mm); Shift+click picks the same way and then asks to add a nodule there
+// (markRequested). setMarker() shows the linked cursor as a cross.
 #pragma once
 
 #include <QImage>
@@ -47,8 +48,9 @@ class View3D : public QWidget {
   [[nodiscard]] bool showsFinalFrame() const {
     return !busy() && imageDownsample_ == 1 && imageSerial_ == cameraSerial();
   }
-  /// Picks at a widget position (answer: picked(), after the running frame).
-  void requestPick(const QPointF& widgetPos);
+  /// Picks at a widget position (answer: picked(), after the running frame); `mark`: then
+  /// markRequested() too, when the pick hits.
+  void requestPick(const QPointF& widgetPos, bool mark = false);
   /// The linked cursor (LPS mm) drawn as a cross where it projects; hidden when unset.
   void setMarker(const Vec3& lps);
   /// Widget position of the marker, when it projects inside the view.
@@ -58,6 +60,8 @@ class View3D : public QWidget {
   void frameShown();
   /// A pick hit object `object` (index into the scene's objects) at LPS (x, y, z) mm.
   void picked(double x, double y, double z, int object);
+  /// After picked(), for a Shift+click: the reader asks to add a nodule at that point.
+  void markRequested(double x, double y, double z);
   /// A pick met nothing visible.
   void pickMissed();
 
@@ -86,6 +90,7 @@ class View3D : public QWidget {
   Request pending_;
   bool hasPending_ = false;
   bool hasPick_ = false;
+  bool pickMark_ = false;
   importance::Camera pickCamera_;
   QPointF pickPixel_;
   bool rendering_ = false;

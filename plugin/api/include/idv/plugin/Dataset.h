@@ -1,7 +1,8 @@
 // What the workstation has open, as plain data shared with every plugin: the volume phases on
 // one grid (CT: HU; MR: scanner units), their acquisition times, an optional mask (a tumour
-// SEG or a phantom's ground truth) and a title for display. No patient name or ID is kept here:
-// views, logs and default file names take the title, which carries none.
+// SEG or a phantom's ground truth) and a title for display. Patient name and ID live only in
+// `source` (what a report written back to PACS must carry); views, logs and default file names
+// take the title, which carries none.
 #pragma once
 
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "idv/core/LabelVolume.h"
 #include "idv/core/Volume.h"
+#include "idv/dicom/SeriesLoader.h"
 
 namespace idv::plugin {
 
@@ -23,6 +25,10 @@ struct Dataset {
   std::shared_ptr<const LabelVolume> mask;              ///< optional, same grid
   std::string mask_name;                                ///< e.g. "tumour"
   std::vector<std::string> warnings;                    ///< from loading, for the status bar
+  /// The DICOM series it was loaded from -- identity, patient, source files and SOP instance
+  /// UIDs, its voxels moved into `phases` -- for exports that reference it (SR, SEG); null for
+  /// data made in memory (phantoms).
+  std::shared_ptr<const dicom::LoadedSeries> source;
 
   [[nodiscard]] const Geometry& geometry() const { return phases.front()->geometry(); }
   [[nodiscard]] bool isDce() const { return phases.size() > 1; }

@@ -8,6 +8,7 @@
 
 #include "idv/dicom/Scanner.h"
 #include "idv/dicom/SeriesLoader.h"
+#include "idv/phantoms/ThoraxPhantom.h"
 #include "idv/plugin/Dataset.h"
 
 namespace idv::plugin {
@@ -23,7 +24,10 @@ std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series);
 bool attachMask(Dataset& dataset, const dicom::ScanResult& scan,
                 const std::vector<std::string>& series_uids);
 
-/// The demo thorax CT (256 x 256 x 80, 1.4 x 1.4 x 4 mm, noise and partial-volume blur).
+/// The demo thorax CT's phantom (256 x 256 x 80, 1.4 x 1.4 x 4 mm, noise and partial-volume
+/// blur); its truth lists the nodules the demo holds.
+phantoms::ThoraxSpec thoraxDemoSpec(std::uint64_t seed = 1);
+/// The demo thorax CT, made from thoraxDemoSpec(seed).
 std::shared_ptr<Dataset> thoraxDemo(std::uint64_t seed = 1);
 /// The demo breast DCE-MRI (6 phases, two tumours as the mask).
 std::shared_ptr<Dataset> breastDemo(std::uint64_t seed = 1);

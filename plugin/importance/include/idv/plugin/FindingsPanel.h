@@ -36,6 +36,11 @@ class FindingsPanel : public QWidget {
   void setReading(reading::Reading r);
   /// The decision for every selected finding (the current one when none is selected).
   void decideSelected(reading::Decision d);
+  /// Adds a nodule the reader marked as the last row; returns its id. The caller updates the
+  /// views and saves (no readingChanged).
+  std::string addNodule(Finding f);
+  /// The reader's long or short axis of a row (LPS mm endpoints); readingChanged follows.
+  void editAxis(int row, bool long_axis, const Vec3& from_lps, const Vec3& to_lps);
 
  signals:
   void selectionChanged(const std::vector<int>& indices);

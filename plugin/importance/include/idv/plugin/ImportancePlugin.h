@@ -2,13 +2,19 @@
 // slice viewers), the findings, rendering and DCE panels as docks, and the Findings menu. It
 // runs nodule detection on a CT dataset in the host's job runner (findings -> table -> first
 // finding focused), "go to finding" (cursor there, 3D view turned to the best view), global
-// VPImC balancing, tumour measurements and the STL export. Results of a job started for an
-// older dataset are dropped.
+// VPImC balancing, tumour measurements and the STL export. The reader's side
+// (ImportancePluginReading.cpp): decisions kept per series, nodules added by Shift+click in any
+// view (segmented from the click), a finding's axes redrawn by dragging their endpoints in the
+// axial view, and File > Export report (SR, SEG, HTML; report/ReportExport.h). Results of a job
+// started for an older dataset are dropped.
 #pragma once
 
 #include <QObject>
 #include <QPointer>
 #include <filesystem>
+#include <map>
+#include <memory>
+#include <vector>
 
 #include "idv/plugin/DcePanel.h"
 #include "idv/plugin/FindingsPanel.h"
@@ -37,8 +43,15 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void detect();
   /// Where this dataset's decisions are kept (empty for data with no series UID).
   [[nodiscard]] std::filesystem::path readingFile() const;
-  /// Cursor to the finding's centre and the 3D view to its best view (a host job).
+  /// Cursor to the finding (its centre, on the axial slice of its long axis) and the 3D view to
+  /// its best view (a host job).
   void goToFinding(int index);
+  /// Segments and measures a nodule the reader marked at `lps` (mm) and adds it to the reading
+  /// (a host job; noduleAdded or noduleNotAdded when done).
+  void addNoduleAt(const idv::Vec3& lps);
+  /// Writes the report of the reading into `folder` (a new folder; a host job; reportExported
+  /// or reportFailed when done). Needs a CT loaded from DICOM.
+  void exportReport(const std::filesystem::path& folder);
   /// Writes the mask's surface (the tumour) as STL (a host job).
   void exportSurface(const std::filesystem::path& file);
   /// Detect as soon as a CT dataset arrives (default on).
@@ -54,11 +67,22 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void bestViewApplied(int finding);
   void measuresShown();
   void surfaceExported(const QString& file);
+  void noduleAdded(const QString& id);
+  void noduleNotAdded(const QString& why);
+  void reportExported(const QString& folder);
+  void reportFailed(const QString& why);
 
  private:
   void restoreReading();
   void saveReading();
   void applyRejections();
+  /// The workspace's findings: the detected ones, then the added nodules (their regions painted
+  /// into a copy of the detected regions under labels of their own).
+  void refreshFindings();
+  /// The selected finding's axes on the axial view (one finding selected; none otherwise).
+  void showAxes();
+  void axisEdited(int line);
+  void exportReportDialog();
 
   void updateCurve();
   void balanceIfGlobal();
@@ -71,6 +95,11 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   QPointer<DcePanel> dce_;
   QPointer<QDockWidget> findingsDock_;
   QPointer<QDockWidget> dceDock_;
+  std::shared_ptr<const LabelVolume> regions_;      ///< the detected findings' regions
+  std::shared_ptr<const FloatVolume> probability_;  ///< nodule probability
+  std::shared_ptr<const LabelVolume> lungs_;        ///< lung mask (from detection, or for a click)
+  std::map<std::string, std::vector<std::int64_t>> addedVoxels_;  ///< added nodule id -> region
+  int axesRow_ = -1;              ///< the finding whose axes the axial view shows
   std::uint64_t generation_ = 0;  ///< increments with every dataset
   bool autoDetect_ = true;
 };

@@ -3,7 +3,7 @@
 // view shows -- the phase, the focus (selected findings or the mask) and the render settings --
 // and rebuilds the scene (WorkstationScene.h) when one changes, keeping the camera. A
 // double-click on a view maximises it (again: back to 2x2). A click in the 3D view picks and
-// moves the cursor there.
+// moves the cursor there; Shift+click in any view asks to add a nodule at that point.
 #pragma once
 
 #include <QWidget>
@@ -74,6 +74,8 @@ class ImportanceWorkspace : public QWidget {
  signals:
   /// The cursor moved from one of these views (the host tells the other plugins).
   void cursorMovedHere();
+  /// Shift+click in a slice viewer or the 3D view: the reader marks a nodule at `lps` (mm).
+  void addNoduleRequested(const idv::Vec3& lps);
   /// The scene was rebuilt (compositing, focus, phase or settings changed).
   void sceneChanged();
   void sceneFailed(const QString& message);
