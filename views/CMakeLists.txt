@@ -11,3 +11,5 @@ idv_add_module(views
     include/idv/views/SliceViewer.h include/idv/views/View3D.h
   PUBLIC_DEPS idv_views_logic idv_importance Qt6::Widgets)
 set_target_properties(idv_views PROPERTIES AUTOMOC ON)
+# The slab loop (SliceImage.cpp) is a max/min/sum over rows of voxels: -O3 vectorises it.
+set_source_files_properties(src/SliceImage.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>")

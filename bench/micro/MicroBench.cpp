@@ -128,8 +128,8 @@ BENCHMARK(BM_HessianScale)
     ->Unit(benchmark::kMillisecond);
 
 // A thin-slice chest CT's grid (512 x 512 x 261 at 0.68 x 0.68 x 1.25 mm, as LIDC-IDRI-0002);
-// args: plane (0 axial, 1 coronal), slab thickness (mm), mode (0 MIP, 1 mean). Each frame
-// scrolls one slice, as a reader paging through does, so no frame repeats the last.
+// args: plane (0 axial, 1 coronal, 2 sagittal), slab thickness (mm), mode (0 MIP, 1 mean). Each
+// frame scrolls one slice, as a reader paging through does, so no frame repeats the last.
 void BM_SliceSlab(benchmark::State& state) {
   static const CtVolume ct = [] {
     CtVolume v(Geometry({512, 512, 261}, {0.68, 0.68, 1.25}, {-174.0, -174.0, -330.0}));
@@ -140,17 +140,18 @@ void BM_SliceSlab(benchmark::State& state) {
     }
     return v;
   }();
-  const auto plane =
-      state.range(0) == 0 ? views::SliceOrientation::Axial : views::SliceOrientation::Coronal;
+  const auto plane = state.range(0) == 0   ? views::SliceOrientation::Axial
+                     : state.range(0) == 1 ? views::SliceOrientation::Coronal
+                                           : views::SliceOrientation::Sagittal;
   const views::Slab slab{static_cast<double>(state.range(1)),
                          state.range(2) == 0 ? views::SlabMode::Mip : views::SlabMode::Mean};
   views::SliceCursor cursor(ct.geometry());
   const Vec3 start = cursor.position();
   int step = 0;
   for (auto _ : state) {
-    const double along = plane == views::SliceOrientation::Axial ? 1.25 : 0.68;
-    const Vec3 move =
-        plane == views::SliceOrientation::Axial ? Vec3{0.0, 0.0, along} : Vec3{0.0, along, 0.0};
+    const Vec3 move = plane == views::SliceOrientation::Axial     ? Vec3{0.0, 0.0, 1.25}
+                      : plane == views::SliceOrientation::Coronal ? Vec3{0.0, 0.68, 0.0}
+                                                                  : Vec3{0.68, 0.0, 0.0};
     cursor.setPosition(start + static_cast<double>(step++ % 40 - 20) * move);
     const views::SliceFrame f = cursor.frame(plane, 0.68);
     benchmark::DoNotOptimize(views::resliceValues(ct, f, -1024.0F, slab));
@@ -161,12 +162,14 @@ void BM_SliceSlab(benchmark::State& state) {
       " samples");
 }
 BENCHMARK(BM_SliceSlab)
-    ->ArgNames({"coronal", "slab_mm", "mean"})
+    ->ArgNames({"plane", "slab_mm", "mean"})
     ->Args({0, 0, 0})
     ->Args({0, 10, 0})
     ->Args({0, 10, 1})
     ->Args({1, 0, 0})
     ->Args({1, 10, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 10, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

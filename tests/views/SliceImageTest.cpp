@@ -3,6 +3,8 @@
 // window presets and percentiles; label overlays.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 
@@ -148,6 +150,77 @@ TEST(SliceImage, MipSlabShowsANoduleOffThePlane) {
   EXPECT_NEAR(*std::max_element(slab.begin(), slab.end()), 40.0F, 0.5F);
   EXPECT_EQ(slabModeFromString("minip"), SlabMode::MinIp);
   EXPECT_FALSE(slabModeFromString("max").has_value());
+}
+
+// Patient-aligned views of a patient-aligned grid take the fast slab path (one pass over the
+// slab's voxel planes, then one reslice); a grid turned by a microradian takes the general one
+// (a reslice per sample). On a smooth field (a 6 mm Gaussian blob off the plane, 1.25 mm
+// slices, on a ramp of 4 HU/mm) both give the same mean to 0.05 HU and MIP and MinIP to the
+// ramp's change over one voxel, axial and coronal,
+// and a slab reaching beyond the volume's last slice leaves the missing samples out in both.
+TEST(SliceImage, AxisAlignedSlabsAgreeWithTheGeneralPath) {
+  // Turned about x, then y: no view normal stays on an index axis.
+  const double c = std::cos(1e-6);
+  const double sn = std::sin(1e-6);
+  const Mat3 tilt{c, 0.0, sn, sn * sn, c, -sn * c, -c * sn, sn, c * c};
+  const Geometry aligned({64, 56, 40}, {0.7, 0.7, 1.25}, {-20.0, -18.0, -25.0});
+  const Geometry tilted(aligned.size(), aligned.spacing(), aligned.origin(), tilt);
+  const Vec3 blob = aligned.indexToLps(Vec3{30.3, 27.6, 22.4});
+  const auto fill = [&](Volume<float>& v) {
+    for (std::int64_t k = 0; k < 40; ++k) {
+      for (std::int64_t j = 0; j < 56; ++j) {
+        for (std::int64_t i = 0; i < 64; ++i) {
+          const Vec3 x = v.geometry().indexToLps(Index3{i, j, k});
+          const double d = norm(x - blob);
+          // A ramp along P and S too, so samples wrongly kept beyond the volume would show.
+          v.at(i, j, k) = static_cast<float>(-850.0 + 900.0 * std::exp(-d * d / (2.0 * 36.0)) +
+                                             4.0 * (x[1] + x[2]));
+        }
+      }
+    }
+  };
+  Volume<float> va(aligned);
+  Volume<float> vt(tilted);
+  fill(va);
+  fill(vt);
+  for (const SliceOrientation o : {SliceOrientation::Axial, SliceOrientation::Coronal}) {
+    for (const double offMm : {3.0, 18.0}) {  // 18 mm: the slab runs out of the volume
+      SliceCursor ca(aligned);
+      const Vec3 at = blob + Vec3{0.0, o == SliceOrientation::Coronal ? offMm : 0.0,
+                                  o == SliceOrientation::Axial ? offMm : 0.0};
+      ca.setPosition(at);
+      const SliceFrame fa = ca.frame(o, 0.7);
+      const SliceFrame& ft = fa;  // the same pixels in LPS, through the turned grid
+      for (const SlabMode m : {SlabMode::Mip, SlabMode::MinIp, SlabMode::Mean}) {
+        const auto fast = resliceValues(va, fa, -2000.0F, {10.0, m});
+        const auto general = resliceValues(vt, ft, -2000.0F, {10.0, m});
+        ASSERT_EQ(fast.size(), general.size());
+        double worst = 0.0;
+        int outsideInOne = 0;
+        for (std::size_t i = 0; i < fast.size(); ++i) {
+          if (fast[i] == -2000.0F || general[i] == -2000.0F) {
+            outsideInOne += fast[i] != general[i] ? 1 : 0;
+            continue;
+          }
+          worst = std::max(worst, static_cast<double>(std::abs(fast[i] - general[i])));
+        }
+        std::printf("%s %s %4.1f mm: largest difference %.3f HU\n",
+                    o == SliceOrientation::Axial ? "axial  " : "coronal", toString(m).data(), offMm,
+                    worst);
+        // The mean is linear, so it commutes with the in-plane interpolation; a maximum or
+        // minimum differs by at most what the field changes over one voxel (1.25 mm of the
+        // ramp: 5 HU) where the view's pixels fall between voxel centres (coronal rows).
+        EXPECT_LT(worst, m == SlabMode::Mean ? 0.05 : 5.0) << toString(m) << " at " << offMm;
+        EXPECT_EQ(outsideInOne, 0);
+      }
+      // The MIP sees the blob's peak region from 3 mm away; the plain slice at 14 mm does not.
+      const auto mip = resliceValues(va, fa, -2000.0F, {10.0, SlabMode::Mip});
+      const double peak = *std::max_element(mip.begin(), mip.end());
+      if (offMm == 3.0) {
+        EXPECT_GT(peak, -850.0 + 0.95 * 900.0);
+      }
+    }
+  }
 }
 
 }  // namespace

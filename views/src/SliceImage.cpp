@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "idv/core/Parallel.h"
 #include "idv/core/VtkView.h"
 
 namespace idv::views {
@@ -57,6 +58,125 @@ std::vector<float> reslice(const Volume<T>& volume, const SliceFrame& f, float o
   return {p, p + static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height)};
 }
 
+/// The index axis a view's normal runs along (patient-aligned views of a grid whose axes are
+/// patient-aligned), or -1 when it runs along none (oblique grids).
+int normalAxis(const Geometry& g, const SliceFrame& f) {
+  const Vec3 in = g.lpsToIndex(f.origin + f.normal) - g.lpsToIndex(f.origin);
+  int axis = 0;
+  for (int a = 1; a < 3; ++a) {
+    if (std::abs(in[static_cast<std::size_t>(a)]) > std::abs(in[static_cast<std::size_t>(axis)])) {
+      axis = a;
+    }
+  }
+  const double big = std::abs(in[static_cast<std::size_t>(axis)]);
+  for (int a = 0; a < 3; ++a) {
+    if (a != axis && std::abs(in[static_cast<std::size_t>(a)]) > 1e-9 * big) {
+      return -1;
+    }
+  }
+  return big > 0.0 ? axis : -1;
+}
+
+/// A slab along an index axis: the same samples along the normal as the general path (linear
+/// between voxel planes, at most one voxel apart, those beyond the volume's half-voxel border
+/// left out), combined at every voxel of the plane in one pass over the slab's voxel planes,
+/// then resliced once like a plain slice. The in-plane interpolation then follows the
+/// combination (the general path interpolates first): the same for the mean, and for a maximum
+/// or minimum the same where the view's pixels sit on voxel centres, else within what the
+/// field changes over one voxel.
+template <typename T>
+std::vector<float> resliceAxisSlab(const Volume<T>& volume, const SliceFrame& f, float outside,
+                                   const Slab& slab, int axis, int samples) {
+  const Geometry& g = volume.geometry();
+  const auto a = static_cast<std::size_t>(axis);
+  const Vec3 i0 = g.lpsToIndex(f.origin);
+  const double perMm = (g.lpsToIndex(f.origin + f.normal) - i0)[a];
+  const std::array<std::int64_t, 3> n{g.size().x, g.size().y, g.size().z};
+  const std::array<std::int64_t, 3> stride{1, n[0], n[0] * n[1]};
+  const std::size_t p = a == 0 ? 1 : 0;  // the plane's axes, p fastest
+  const std::size_t q = a == 2 ? 1 : 2;
+  const double step = slab.thickness_mm / static_cast<double>(samples - 1);
+  // Sample positions along the axis (continuous index) and their two voxel planes.
+  struct Sample {
+    std::int64_t k0, k1;
+    float w;
+  };
+  std::vector<Sample> taken;
+  for (int s = 0; s < samples; ++s) {
+    const double t = i0[a] + (step * static_cast<double>(s) - 0.5 * slab.thickness_mm) * perMm;
+    const double last = static_cast<double>(n[a] - 1);
+    if (!(t >= -0.5 && t <= last + 0.5)) {
+      continue;  // beyond the volume (and its half-voxel border): no sample
+    }
+    const double tc = std::clamp(t, 0.0, last);
+    const auto k0 = static_cast<std::int64_t>(std::floor(tc));
+    taken.push_back(
+        {k0, std::min(k0 + 1, n[a] - 1), static_cast<float>(tc - static_cast<double>(k0))});
+  }
+  if (taken.empty()) {
+    return std::vector<float>(
+        static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height), outside);
+  }
+  Size3 planeSize = g.size();
+  (a == 0 ? planeSize.x : a == 1 ? planeSize.y : planeSize.z) = 1;
+  Vec3 originIndex{0.0, 0.0, 0.0};
+  originIndex[a] = i0[a];
+  Volume<float> plane(Geometry(planeSize, g.spacing(), g.indexToLps(originIndex), g.direction()));
+  float* out = plane.voxels().data();
+  const T* in = volume.voxels().data();
+  const float init = slab.mode == SlabMode::Mip     ? -std::numeric_limits<float>::infinity()
+                     : slab.mode == SlabMode::MinIp ? std::numeric_limits<float>::infinity()
+                                                    : 0.0F;
+  const float meanScale = 1.0F / static_cast<float>(taken.size());
+  // One row of the plane at a time, the mode fixed per loop (so the loop vectorises); a sample
+  // on a voxel plane (the usual case when scrolling by slices) reads that plane only.
+  const auto combine = [&](auto op) {
+    parallelFor(std::int64_t{0}, n[q], [&](std::int64_t row) {
+      float* o = out + row * n[p];
+      std::fill(o, o + n[p], init);
+      const std::int64_t sp = stride[p];
+      const std::int64_t len = n[p];
+      for (const Sample& t : taken) {
+        const T* x0 = in + row * stride[q] + t.k0 * stride[a];
+        const T* x1 = in + row * stride[q] + t.k1 * stride[a];
+        const float w = t.w;
+        if (sp == 1 && w < 1e-6F) {  // rows of x (axial, coronal) on a voxel plane
+          for (std::int64_t i = 0; i < len; ++i) {
+            o[i] = op(o[i], static_cast<float>(x0[i]));
+          }
+        } else if (sp == 1) {
+          for (std::int64_t i = 0; i < len; ++i) {
+            o[i] = op(o[i], (1.0F - w) * static_cast<float>(x0[i]) + w * static_cast<float>(x1[i]));
+          }
+        } else {  // rows of y (sagittal)
+          for (std::int64_t i = 0; i < len; ++i) {
+            o[i] = op(o[i], (1.0F - w) * static_cast<float>(x0[i * sp]) +
+                                w * static_cast<float>(x1[i * sp]));
+          }
+        }
+      }
+      if (slab.mode == SlabMode::Mean) {
+        for (std::int64_t i = 0; i < len; ++i) {
+          o[i] *= meanScale;
+        }
+      }
+    });
+  };
+  switch (slab.mode) {
+    case SlabMode::Mip:
+      combine([](float x, float y) { return std::max(x, y); });
+      break;
+    case SlabMode::MinIp:
+      combine([](float x, float y) { return std::min(x, y); });
+      break;
+    case SlabMode::Mean:
+      combine([](float x, float y) { return x + y; });
+      break;
+  }
+  // The plane lies at index 0 of its one-voxel axis: reslicing it is a plain slice.
+  return reslice(plane, f, outside, false);
+}
+
 /// A slab as the combination of plain reslices of planes along the normal: each plane takes
 /// VTK's fast path (vtkImageReslice's own slab mode runs its general path, about 50 times the
 /// cost of a plain slice for 9 samples).
@@ -66,6 +186,9 @@ std::vector<float> resliceSlab(const Volume<T>& volume, const SliceFrame& f, flo
   const int samples = slabSamples(volume.geometry(), f, slab);
   if (samples <= 1) {
     return reslice(volume, f, outside, false);
+  }
+  if (const int axis = normalAxis(volume.geometry(), f); axis >= 0) {
+    return resliceAxisSlab(volume, f, outside, slab, axis, samples);
   }
   const double step = slab.thickness_mm / static_cast<double>(samples - 1);
   // NaN marks what lies beyond the volume (a real value may equal `outside`); max and min
