@@ -39,6 +39,12 @@ target_link_libraries(idv_bench_detection_knobs PRIVATE idv_bench_scenes idv_det
 target_compile_definitions(idv_bench_detection_knobs PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv_bench_detection_knobs)
 
+# Detection cost by slice thickness (the working grid against the native slices).
+add_executable(idv_bench_detection_slices DetectionSliceThickness.cpp)
+target_link_libraries(idv_bench_detection_slices PRIVATE idv_bench_scenes idv_detection idv_phantoms)
+target_compile_definitions(idv_bench_detection_slices PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+idv_target_defaults(idv_bench_detection_slices)
+
 # Micro-benchmarks of the inner loops (Google Benchmark).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -9,9 +9,7 @@
 // CSV row per comparison: peer, ours_ms, peer_ms, ratio, peak memory, sensitivities.
 #include <itkHessianToObjectnessMeasureImageFilter.h>
 #include <itkMultiScaleHessianBasedMeasureImageFilter.h>
-#include <sys/resource.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -19,9 +17,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <thread>
 
 #include "BenchSupport.h"
+#include "RssSampler.h"
 #include "idv/core/ItkView.h"
 #include "idv/detection/BlobCandidates.h"
 #include "idv/detection/Froc.h"
@@ -33,63 +31,9 @@ namespace {
 
 using namespace idv;
 using namespace idv::detection;
-
-double peakRssMb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
-
-double currentRssMb() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0;
-  long resident = 0;
-  statm >> pages >> resident;
-  return static_cast<double>(resident) * 4096.0 / (1024.0 * 1024.0);
-}
-
-/// Samples the resident set every 5 ms on its own thread, so each detection stage's peak
-/// resident memory can be read off its time window.
-class RssSampler {
- public:
-  RssSampler() : t0_(std::chrono::steady_clock::now()), thread_([this] { loop(); }) {}
-  RssSampler(const RssSampler&) = delete;
-  RssSampler& operator=(const RssSampler&) = delete;
-  ~RssSampler() { stop(); }
-  void stop() {
-    if (thread_.joinable()) {
-      stop_ = true;
-      thread_.join();
-    }
-  }
-  /// Largest resident size (MB) sampled in [from_ms, to_ms] after construction.
-  [[nodiscard]] double peakIn(double from_ms, double to_ms) const {
-    double peak = 0.0;
-    double before = 0.0;  // a stage shorter than the sampling period: the last sample before
-    for (const auto& [t, mb] : samples_) {
-      if (t >= from_ms && t <= to_ms + 5.0) {
-        peak = std::max(peak, mb);
-      } else if (t < from_ms) {
-        before = mb;
-      }
-    }
-    return peak > 0.0 ? peak : before;
-  }
-
- private:
-  void loop() {
-    while (!stop_) {
-      const double t =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count();
-      samples_.emplace_back(t, currentRssMb());
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  }
-  std::chrono::steady_clock::time_point t0_;
-  std::atomic<bool> stop_{false};
-  std::vector<std::pair<double, double>> samples_;
-  std::thread thread_;
-};
+using bench::currentRssMb;
+using bench::peakRssMb;
+using bench::RssSampler;
 
 std::vector<ScoredCandidate> runItk(const CtVolume& ct, const LungMask& lungs, double& ms) {
   using FloatImage = itk::Image<float, 3>;

@@ -29,6 +29,7 @@ struct DetectArgs {
   std::string lungs;
   std::string model;
   std::string scales;
+  double search_slice_mm = detection::DetectionOptions{}.working_slice_mm;
   bool fast = false;
 };
 
@@ -50,6 +51,10 @@ void runDetect(const DetectArgs& a) {
   if (a.fast) {
     o.scales.min_level_sigma_vox = 1.5;
   }
+  if (!std::isfinite(a.search_slice_mm) || a.search_slice_mm < 0.0) {
+    throw InputError("--search-slices must be 0 (the native slices) or a thickness in mm");
+  }
+  o.working_slice_mm = a.search_slice_mm;
   o.probability_volume = !a.prob.empty();
 
   TerminalProgress progress;
@@ -119,8 +124,10 @@ void runDetect(const DetectArgs& a) {
   for (const auto& s : r.stages) {
     total += s.ms;
   }
-  std::printf("detection: %.1f s (lung mask %.1f s), %zu scales\n", total / 1000.0,
-              r.stages.front().ms / 1000.0, r.sigmas_mm.size());
+  std::printf(
+      "detection: %.1f s (lung mask %.1f s), %zu scales, searched on %lld slices of %.2f mm\n",
+      total / 1000.0, r.stages.front().ms / 1000.0, r.sigmas_mm.size(),
+      static_cast<long long>(r.search_grid.size().z), r.search_grid.spacing()[2]);
 }
 
 }  // namespace
@@ -142,6 +149,9 @@ void addDetectCommand(CLI::App& app) {
   cmd->add_option("--scales", args->scales, "Hessian scales, sigma in mm, e.g. 1,1.5,2.5,4,6,8.7");
   cmd->add_option("--model", args->model,
                   "nodule model JSON (default: resources/detection/nodule-model.json)");
+  cmd->add_option("--search-slices", args->search_slice_mm,
+                  "slice thickness (mm) of the candidate search; thinner slices are combined to "
+                  "it (default 1.25; 0: the native slices)");
   cmd->add_flag("--fast", args->fast,
                 "large scales on a subsampled grid (about 1.7x faster, slightly less sensitive)");
   cmd->callback([args] { runDetect(*args); });

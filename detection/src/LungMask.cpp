@@ -24,28 +24,32 @@ using MaskImage = itk::Image<std::uint8_t, 3>;
 using LabelImage = itk::Image<std::uint32_t, 3>;
 using DistanceImage = itk::Image<float, 3>;
 
-/// Mean HU over f x f in-plane blocks: the working grid (noise falls by f).
-FloatVolume blockMean(const CtVolume& ct, std::int64_t f, Geometry& coarse) {
+/// Mean HU over f x f x fz blocks: the working grid (noise falls by sqrt(f f fz)).
+FloatVolume blockMean(const CtVolume& ct, std::int64_t f, std::int64_t fz, Geometry& coarse) {
   const Geometry& g = ct.geometry();
-  const Size3 n{(g.size().x + f - 1) / f, (g.size().y + f - 1) / f, g.size().z};
+  const Size3 n{(g.size().x + f - 1) / f, (g.size().y + f - 1) / f, (g.size().z + fz - 1) / fz};
   const double c = 0.5 * static_cast<double>(f - 1);
-  coarse = Geometry(n,
-                    {g.spacing()[0] * static_cast<double>(f),
-                     g.spacing()[1] * static_cast<double>(f), g.spacing()[2]},
-                    g.indexToLps(Vec3{c, c, 0.0}), g.direction());
+  const double cz = 0.5 * static_cast<double>(fz - 1);
+  coarse =
+      Geometry(n,
+               {g.spacing()[0] * static_cast<double>(f), g.spacing()[1] * static_cast<double>(f),
+                g.spacing()[2] * static_cast<double>(fz)},
+               g.indexToLps(Vec3{c, c, cz}), g.direction());
   FloatVolume out(coarse);
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
+  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t kk) {
     for (std::int64_t jj = 0; jj < n.y; ++jj) {
       for (std::int64_t ii = 0; ii < n.x; ++ii) {
         double sum = 0.0;
         int count = 0;
-        for (std::int64_t j = jj * f; j < std::min(g.size().y, (jj + 1) * f); ++j) {
-          for (std::int64_t i = ii * f; i < std::min(g.size().x, (ii + 1) * f); ++i) {
-            sum += std::clamp(static_cast<double>(ct.at(i, j, k)), -1024.0, 3071.0);
-            ++count;
+        for (std::int64_t k = kk * fz; k < std::min(g.size().z, (kk + 1) * fz); ++k) {
+          for (std::int64_t j = jj * f; j < std::min(g.size().y, (jj + 1) * f); ++j) {
+            for (std::int64_t i = ii * f; i < std::min(g.size().x, (ii + 1) * f); ++i) {
+              sum += std::clamp(static_cast<double>(ct.at(i, j, k)), -1024.0, 3071.0);
+              ++count;
+            }
           }
         }
-        out.at(ii, jj, k) = static_cast<float>(sum / count);
+        out.at(ii, jj, kk) = static_cast<float>(sum / count);
       }
     }
   });
@@ -307,8 +311,12 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
 
   const std::int64_t f = std::max<std::int64_t>(
       1, std::lround(o.working_spacing_mm / std::min(g.spacing()[0], g.spacing()[1])));
+  // Thin slices are averaged in blocks to about the working slice thickness: the mask's cost
+  // follows the chest's length in mm, not its slice count.
+  const std::int64_t fz =
+      std::max<std::int64_t>(1, std::lround(o.working_slice_mm / g.spacing()[2]));
   Geometry cg;
-  const FloatVolume hu = blockMean(ct, f, cg);
+  const FloatVolume hu = blockMean(ct, f, fz, cg);
   scope.update(0.1);
 
   Mask air(cg);
@@ -413,10 +421,11 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
   // Back to the CT's grid; volumes and the bounding box on the way.
   auto& dst = out.labels.voxels();
   tbb::parallel_for(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
+    const std::int64_t kk = std::min(k / fz, cg.size().z - 1);
     for (std::int64_t j = 0; j < g.size().y; ++j) {
       const std::int64_t jj = std::min(j / f, cg.size().y - 1);
       for (std::int64_t i = 0; i < g.size().x; ++i) {
-        dst.at(i, j, k) = lung.at(std::min(i / f, cg.size().x - 1), jj, k);
+        dst.at(i, j, k) = lung.at(std::min(i / f, cg.size().x - 1), jj, kk);
       }
     }
   });

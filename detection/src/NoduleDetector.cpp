@@ -37,6 +37,58 @@ std::string findingId(std::size_t n) {
   return buf;
 }
 
+/// Working slices over a crop: per working slice the native slices it combines (index in the
+/// crop, weight; the weights sum to 1) and the nearest native slice (for the lung mask).
+struct WorkingSlices {
+  Geometry grid;
+  std::vector<std::vector<std::pair<std::int64_t, float>>> taps;
+  std::vector<std::int64_t> nearest;
+};
+
+/// Slices `slice_mm` apart centred on the crop's span; a tent of half-width slice_mm over the
+/// native slices. A crop whose slices are already that thick is its own working grid.
+WorkingSlices workingSlices(const Geometry& crop, double slice_mm) {
+  const double sz = crop.spacing()[2];
+  const std::int64_t nz = crop.size().z;
+  WorkingSlices w;
+  if (!(slice_mm > sz * (1.0 + 1e-6))) {
+    w.grid = crop;
+    for (std::int64_t k = 0; k < nz; ++k) {
+      w.taps.push_back({{k, 1.0F}});
+      w.nearest.push_back(k);
+    }
+    return w;
+  }
+  const double length = static_cast<double>(nz - 1) * sz;
+  const auto nw = static_cast<std::int64_t>(std::floor(length / slice_mm + 1e-9)) + 1;
+  const double z0 = 0.5 * (length - static_cast<double>(nw - 1) * slice_mm);  // mm past k = 0
+  w.grid =
+      Geometry({crop.size().x, crop.size().y, nw}, {crop.spacing()[0], crop.spacing()[1], slice_mm},
+               crop.indexToLps(Vec3{0.0, 0.0, z0 / sz}), crop.direction());
+  for (std::int64_t kw = 0; kw < nw; ++kw) {
+    const double z = z0 + static_cast<double>(kw) * slice_mm;
+    std::vector<std::pair<std::int64_t, float>> taps;
+    double total = 0.0;
+    const auto lo =
+        std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil((z - slice_mm) / sz)));
+    const auto hi =
+        std::min<std::int64_t>(nz - 1, static_cast<std::int64_t>(std::floor((z + slice_mm) / sz)));
+    for (std::int64_t k = lo; k <= hi; ++k) {
+      const double weight = 1.0 - std::abs(static_cast<double>(k) * sz - z) / slice_mm;
+      if (weight > 0.0) {
+        taps.emplace_back(k, static_cast<float>(weight));
+        total += weight;
+      }
+    }
+    for (auto& t : taps) {
+      t.second = static_cast<float>(static_cast<double>(t.second) / total);
+    }
+    w.taps.push_back(std::move(taps));
+    w.nearest.push_back(std::clamp<std::int64_t>(std::lround(z / sz), 0, nz - 1));
+  }
+  return w;
+}
+
 }  // namespace
 
 DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
@@ -70,8 +122,15 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   out.stages.push_back({"lung_mask", clock.lap()});
   scope.update(0.15);
   allocateOutputs();
-  out.sigmas_mm = o.scales.sigmas_mm.empty() ? defaultSigmas(g)
-                                             : clampSigmas(o.scales.sigmas_mm, g, out.warnings);
+  // The candidate search's working grid: the lungs' box, its slices at least
+  // o.working_slice_mm thick (thinner ones combined as a thick-slice reconstruction does, with a
+  // tent filter), the grid the model was fitted on; candidates are measured on the CT's grid.
+  const double sliceMm = std::max(g.spacing()[2], o.working_slice_mm);
+  const Geometry workingSpacing({1, 1, 1}, {g.spacing()[0], g.spacing()[1], sliceMm},
+                                {0.0, 0.0, 0.0});
+  out.sigmas_mm = o.scales.sigmas_mm.empty()
+                      ? defaultSigmas(workingSpacing)
+                      : clampSigmas(o.scales.sigmas_mm, workingSpacing, out.warnings);
   if (out.lungs.bbox.empty()) {
     return out;
   }
@@ -83,14 +142,23 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
                       std::lround(o.crop_margin_mm / g.spacing()[2])};
   const IndexBox box = out.lungs.bbox.grown(margin, g.size());
   const Geometry cg = box.geometryIn(g);
-  FloatVolume hu(cg);
-  Volume<std::uint8_t> mask(cg);
-  tbb::parallel_for(std::int64_t{0}, cg.size().z, [&](std::int64_t k) {
+  const WorkingSlices slices = workingSlices(cg, sliceMm);
+  out.search_grid = slices.grid;
+  FloatVolume hu(slices.grid);
+  Volume<std::uint8_t> mask(slices.grid);
+  tbb::parallel_for(std::int64_t{0}, slices.grid.size().z, [&](std::int64_t kw) {
+    const auto& taps = slices.taps[static_cast<std::size_t>(kw)];
+    const std::int64_t nearest = box.lo.k + slices.nearest[static_cast<std::size_t>(kw)];
     for (std::int64_t j = 0; j < cg.size().y; ++j) {
       for (std::int64_t i = 0; i < cg.size().x; ++i) {
-        const Index3 v{i + box.lo.i, j + box.lo.j, k + box.lo.k};
-        hu.at(i, j, k) = std::clamp(static_cast<float>(ct.at(v)), -1024.0F, 3071.0F);
-        mask.at(i, j, k) = out.lungs.labels.voxels().at(v) != 0 ? 1 : 0;
+        float sum = 0.0F;
+        for (const auto& [k, w] : taps) {
+          sum += w * std::clamp(static_cast<float>(ct.at(i + box.lo.i, j + box.lo.j, box.lo.k + k)),
+                                -1024.0F, 3071.0F);
+        }
+        hu.at(i, j, kw) = sum;
+        mask.at(i, j, kw) =
+            out.lungs.labels.voxels().at(i + box.lo.i, j + box.lo.j, nearest) != 0 ? 1 : 0;
       }
     }
   });

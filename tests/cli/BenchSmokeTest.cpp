@@ -68,6 +68,10 @@ TEST(BenchSmoke, QuickReportIsProduced) {
   EXPECT_NE(md.find("## Detection stages (ours): time and peak resident memory"),
             std::string::npos);
   EXPECT_NE(md.find("| lung_mask |"), std::string::npos);
+  // Detection by slice thickness: the 1.25 mm chest searched on 2 mm slices and its own.
+  EXPECT_NE(md.find("## Detection by slice thickness"), std::string::npos);
+  EXPECT_NE(md.find("| 1.25 | 2 mm working grid |"), std::string::npos);
+  EXPECT_NE(md.find("| 1.25 | native slices |"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "r" / "micro.csv"));
 }
 

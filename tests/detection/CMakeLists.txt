@@ -2,7 +2,7 @@ idv_add_gtest(detection_unit_tests LABELS unit
   SOURCES EigenAndBlobTest.cpp ScaleSpaceTest.cpp ModelAndFrocTest.cpp ScanSuitabilityTest.cpp
   DEPS idv_detection)
 idv_add_gtest(detection_phantom_tests LABELS phantom
-  SOURCES LungMaskTest.cpp
+  SOURCES LungMaskTest.cpp WorkingGridTest.cpp
   DEPS idv_detection idv_phantoms)
 # FROC on four thorax phantoms of test seeds (about 80 s in a release build): slow.
 idv_add_gtest(detection_froc_tests LABELS slow

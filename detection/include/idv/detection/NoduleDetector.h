@@ -39,6 +39,13 @@ struct DetectionOptions {
   ScaleSpaceOptions scales;
   SubsolidOptions subsolid;
   double crop_margin_mm = 10.0;  ///< around the lungs' bounding box
+  /// The candidate search (scale spaces, maxima) runs on slices at least this thick: thinner
+  /// ones are combined (a tent filter, as a thick-slice reconstruction) to it, so a 0.625 mm
+  /// scan costs what a 1.25 mm one does; candidates are still measured on the CT's own grid.
+  /// 0: the native slices. Measured on LIDC-IDRI-0002 (1.25 mm): a 2 mm search takes 19.0
+  /// instead of 27.3 s but its ground-glass nodule drops from p 0.78 to 0.31 and measures 21.4
+  /// instead of 29.3 mm, so the default leaves 1.25 mm scans as they are.
+  double working_slice_mm = 1.25;
   double min_response_hu = 8.0;  ///< local maxima below are not candidates
   std::size_t max_maxima_per_scale = 4000;
   std::size_t max_candidates = 300;  ///< strongest merged candidates that are measured
@@ -62,6 +69,9 @@ struct DetectionResult {
   LabelVolume regions;                        ///< CT grid, label n = findings[n - 1]
   std::vector<StageTime> stages;
   std::vector<std::string> warnings;
+  /// The grid the candidates were searched on: the lungs' box, its slices the CT's or those of
+  /// DetectionOptions::working_slice_mm where the CT's are thinner (empty without lungs).
+  Geometry search_grid;
 };
 
 /// Throws InputError for unusable options, Cancelled when the delegate cancels.
