@@ -117,8 +117,10 @@ std::vector<float> resliceAxisSlab(const Volume<T>& volume, const SliceFrame& f,
     return std::vector<float>(
         static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height), outside);
   }
+  // One voxel thick along the slab's axis; two along k (the second a copy of the first): VTK
+  // reslices a volume one slice thick on its slow path (2.2 instead of 0.6 ms, 512 x 512 axial).
   Size3 planeSize = g.size();
-  (a == 0 ? planeSize.x : a == 1 ? planeSize.y : planeSize.z) = 1;
+  (a == 0 ? planeSize.x : a == 1 ? planeSize.y : planeSize.z) = a == 2 ? 2 : 1;
   Vec3 originIndex{0.0, 0.0, 0.0};
   originIndex[a] = i0[a];
   Volume<float> plane(Geometry(planeSize, g.spacing(), g.indexToLps(originIndex), g.direction()));
@@ -173,7 +175,9 @@ std::vector<float> resliceAxisSlab(const Volume<T>& volume, const SliceFrame& f,
       combine([](float x, float y) { return x + y; });
       break;
   }
-  // The plane lies at index 0 of its one-voxel axis: reslicing it is a plain slice.
+  if (a == 2) {  // the copy the fast path needs; the view's plane lies on k = 0
+    std::copy_n(out, static_cast<std::size_t>(n[0] * n[1]), out + n[0] * n[1]);
+  }
   return reslice(plane, f, outside, false);
 }
 
