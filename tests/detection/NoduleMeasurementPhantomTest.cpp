@@ -36,7 +36,8 @@ class NoduleMeasurementPhantom : public ::testing::Test {
 std::unique_ptr<phantoms::ThoraxPhantom> NoduleMeasurementPhantom::phantom_;
 std::unique_ptr<LungMask> NoduleMeasurementPhantom::lungs_;
 
-TEST_F(NoduleMeasurementPhantom, AxesVolumeAndAttachmentFollowTheTruth) {
+// One test, so one process builds the phantom and its lung mask (ctest runs a process per test).
+TEST_F(NoduleMeasurementPhantom, AxesVolumeAttachmentAndAReadersClickFollowTheTruth) {
   const phantoms::ThoraxPhantom& p = *phantom_;
   const LungMask& lungs = *lungs_;
   int measured = 0;
@@ -82,13 +83,9 @@ TEST_F(NoduleMeasurementPhantom, AxesVolumeAndAttachmentFollowTheTruth) {
     }
   }
   EXPECT_EQ(measured, 11);
-}
 
-// A reader's click: on a nodule it gives the nodule measured as detection measures it, the
-// click as centre and no probability; off a nodule (chest wall, plain lung) a clear refusal.
-TEST_F(NoduleMeasurementPhantom, AReadersClickOnANoduleMeasuresItAndOffOneIsRefused) {
-  const phantoms::ThoraxPhantom& p = *phantom_;
-  const LungMask& lungs = *lungs_;
+  // A reader's click: on a nodule it gives the nodule measured as detection measures it, the
+  // click as centre and no probability; off a nodule (chest wall, plain lung) a clear refusal.
   int marked = 0;
   for (const auto& t : p.truth.lesions) {
     if (t.diameter_mm < 6.0 || t.context != "isolated" || t.type == FindingType::PartSolid) {

@@ -15,6 +15,8 @@ idv_target_defaults(idv_test_itk_reference)
 idv_add_gtest(dicom_shared_data_tests LABELS realdata
   SOURCES SharedDataTest.cpp RealExportTest.cpp
   DEPS idv_test_dicom_fixtures idv_test_itk_reference)
-idv_add_gtest(dicom_itk_crosscheck_tests LABELS phantom
+# NOT_SANITIZED: its reference is ITK's reader (a minute of instrumented ITK templates to
+# build); our reader runs under the sanitizers in dicom_import_tests and phantom_dicom_tests.
+idv_add_gtest(dicom_itk_crosscheck_tests LABELS phantom NOT_SANITIZED
   SOURCES ItkCrossCheckTest.cpp
   DEPS idv_test_dicom_fixtures idv_test_itk_reference idv_phantoms)
