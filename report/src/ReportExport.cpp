@@ -66,7 +66,11 @@ ExportedReport exportReport(const dicom::LoadedSeries& ct, const CtVolume& volum
   // The reported nodules' segmentations: label n + 1 for reported nodule n.
   LabelVolume regions(volume.geometry());
   if (!nodules.empty()) {
-    const detection::LungMask lungs = detection::segmentLungs(volume);
+    std::shared_ptr<const LabelVolume> mask = options.lungs;
+    if (!mask || !mask->geometry().sameGrid(volume.geometry())) {
+      mask = std::make_shared<const LabelVolume>(detection::segmentLungs(volume).labels);
+    }
+    const LabelVolume& lungs = *mask;
     scope.update(0.3);
     auto& voxels = regions.voxels();
     for (std::size_t n = 0; n < nodules.size(); ++n) {
@@ -77,10 +81,10 @@ ExportedReport exportReport(const dicom::LoadedSeries& ct, const CtVolume& volum
                                ? 0.75 * nodules[n].long_axis.length_mm + 2.0
                                : std::numeric_limits<double>::infinity();
       const detection::CandidateFeatures region =
-          detection::segmentNoduleAt(volume, lungs.labels, nodules[n].center_lps, bound);
+          detection::segmentNoduleAt(volume, lungs, nodules[n].center_lps, bound);
       // Measured as detection measures: a part-solid nodule's ground-glass rim included.
       const detection::NoduleMeasurements measured =
-          detection::measureNodule(volume, lungs.labels, region);
+          detection::measureNodule(volume, lungs, region);
       std::size_t count = 0;
       for (const std::int64_t v : measured.voxels) {
         std::uint16_t& l = voxels.data()[v];

@@ -129,12 +129,27 @@ TEST(ImportancePlugin, DetectionFocusesTheFirstFindingAndSelectionChangesTheFocu
   }
 }
 
+/// A user data folder of the test's own (XDG_DATA_HOME, where reading files go), unset again
+/// when the test ends, also when an assertion ends it early.
+class DataHome {
+ public:
+  explicit DataHome(const std::string& tag) : dir_(tag) {
+    EXPECT_EQ(::setenv("XDG_DATA_HOME", dir_.path().c_str(), 1), 0);
+  }
+  DataHome(const DataHome&) = delete;
+  DataHome& operator=(const DataHome&) = delete;
+  ~DataHome() { ::unsetenv("XDG_DATA_HOME"); }
+  [[nodiscard]] const std::filesystem::path& path() const { return dir_.path(); }
+
+ private:
+  test::TempDir dir_;
+};
+
 // The reader's decisions: A and the Reject button decide, the note is kept, a rejected finding
 // is never the focus even when selected; the reading file lands in the user's data folder (not
 // beside the data) and reopening the series restores every decision.
 TEST(ImportancePlugin, DecisionsAreSavedPerSeriesAndRestoredOnReopen) {
-  test::TempDir data("reading-data");
-  ASSERT_EQ(::setenv("XDG_DATA_HOME", data.path().c_str(), 1), 0);
+  const DataHome data("reading-data");
   const std::string uid = "1.2.826.0.1.3680043.8.498.20261217";
   const auto open = [&](Workstation& ws) { return ws.openThoraxAsSeries(uid); };
   std::vector<std::string> ids;
@@ -182,7 +197,6 @@ TEST(ImportancePlugin, DecisionsAreSavedPerSeriesAndRestoredOnReopen) {
     panel->select({1});
     EXPECT_TRUE(ws.plugin->workspace()->focusFindings().empty()) << "a rejected finding is focus";
   }
-  ::unsetenv("XDG_DATA_HOME");
 }
 
 /// The demo CT's phantom again, for its truth (thoraxDemo() makes the same voxels).
@@ -202,8 +216,7 @@ QPoint widgetPoint(const views::SliceViewer& v, const Vec3& lps) {
 // says why. A finding's long axis dragged by its endpoint in the axial view is the reader's
 // axis. Reopened, the added nodule and the redrawn axis are back, the added one focusable.
 TEST(ImportancePlugin, AddedNodulesAndRedrawnAxesAreMeasuredSavedAndRestored) {
-  test::TempDir data("reading-add");
-  ASSERT_EQ(::setenv("XDG_DATA_HOME", data.path().c_str(), 1), 0);
+  const DataHome data("reading-add");
   const std::string uid = "1.2.826.0.1.3680043.8.498.20261217.2";
   const auto open = [&](Workstation& ws) { return ws.openThoraxAsSeries(uid); };
   const phantoms::ThoraxPhantom truth = demoPhantom();
@@ -323,7 +336,6 @@ TEST(ImportancePlugin, AddedNodulesAndRedrawnAxesAreMeasuredSavedAndRestored) {
     panel->select({detected});
     EXPECT_EQ(ws.plugin->workspace()->focusFindings(), std::vector<int>{detected});
   }
-  ::unsetenv("XDG_DATA_HOME");
 }
 
 // File > Export report on a CT opened from DICOM files: the accepted finding in the SR with the
@@ -331,7 +343,7 @@ TEST(ImportancePlugin, AddedNodulesAndRedrawnAxesAreMeasuredSavedAndRestored) {
 // dataset not loaded from DICOM, writes nothing and says why.
 TEST(ImportancePlugin, ExportReportWritesTheAcceptedNoduleOfADicomSeries) {
   test::TempDir dir("report-export");
-  ASSERT_EQ(::setenv("XDG_DATA_HOME", (dir / "data").c_str(), 1), 0);
+  const DataHome data("report-export-data");
   phantoms::writeThorax(demoPhantom(), dir / "ct");
   Workstation ws;
   int detected = -1;
@@ -383,7 +395,6 @@ TEST(ImportancePlugin, ExportReportWritesTheAcceptedNoduleOfADicomSeries) {
   ws.plugin->exportReport(dir / "report-demo");
   EXPECT_TRUE(failed.contains("not loaded from DICOM")) << failed.toStdString();
   EXPECT_FALSE(std::filesystem::exists(dir / "report-demo"));
-  ::unsetenv("XDG_DATA_HOME");
 }
 
 TEST(ImportancePlugin, ModeChangesReachTheRendererAndPickingMovesTheCursor) {

@@ -266,6 +266,7 @@ void ImportancePlugin::exportReport(const std::filesystem::path& folder) {
   const reading::Reading reading = findings_->model().reading();
   report::ReportOptions options;
   options.resources = resources_;
+  options.lungs = lungs_;  // detection's lung mask: not segmented again
   auto out = std::make_shared<report::ExportedReport>();
   host_->runJob(
       Job{"Writing the report",

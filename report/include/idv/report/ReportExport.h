@@ -7,9 +7,11 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "idv/core/Finding.h"
+#include "idv/core/LabelVolume.h"
 #include "idv/core/Progress.h"
 #include "idv/dicom/SeriesLoader.h"
 #include "idv/reading/LungRads.h"
@@ -20,6 +22,9 @@ namespace idv::report {
 struct ReportOptions {
   std::filesystem::path resources;  ///< transfer-function presets for the 3D key image
   bool importance_view = true;      ///< render the importance-driven 3D view
+  /// The CT's lung mask (detection/LungMask.h labels, on its grid) when the caller has it (the
+  /// workstation, after detection); null: segmented here.
+  std::shared_ptr<const LabelVolume> lungs;
 };
 
 struct ExportedReport {
