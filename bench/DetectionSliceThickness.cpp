@@ -2,7 +2,8 @@
 // partial-volume blur, its 14 nodules) at 2.5, 1.25 and 0.625 mm slices, its candidates searched
 // on a 2 mm and on the default 1.25 mm working grid (where thinner) and on the native slices (the
 // lung mask as by default). Per row:
-// the time, the peak resident memory during detection and the input CT's size, and what was
+// the time, the peak resident memory during detection (the process's, and what detection added
+// to what the process held before it: the phantom and its truth), the input CT's size, and what was
 // found at <= 2 false positives per scan (solid >= 4 mm, and every nodule).
 //   idv_bench_detection_slices [--quick] --out results.csv
 // --quick: 256 x 256 at 1.4 mm in-plane, 2.5 and 1.25 mm only (a smoke run); the default
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
       NoduleModel::readFile(std::string(IDV_RESOURCES_DIR) + "/detection/nodule-model.json");
   base.probability_volume = false;
   std::ofstream csv(out);
-  csv << "slice_mm,slices,search,ms,peak_mb,input_mb,solid_sensitivity_2fp,all_sensitivity_2fp,"
+  csv << "slice_mm,slices,search,ms,peak_mb,added_mb,input_mb,solid_sensitivity_2fp,all_"
+         "sensitivity_2fp,"
          "fp_per_scan\n";
   const double lengthMm = 320.0;
   const auto solid = [](const TruthLesion& t) {
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
       }
       DetectionOptions o = base;
       o.working_slice_mm = working;
+      const double heldBefore = bench::currentRssMb();  // the phantom, its truth, earlier rows
       bench::RssSampler rss;
       const double t0 = rss.nowMs();
       const DetectionResult r = detectNodules(ph.hu, o);
@@ -72,13 +75,13 @@ int main(int argc, char** argv) {
                                  : working == 2.0 ? "2 mm working grid"
                                                   : "1.25 mm working grid (default)";
       std::printf(
-          "%5.3f mm, %3lld slices, %-30s %7.0f ms  peak %5.0f MB (input %4.0f MB)  solid %d/%d, "
-          "all %d/%d at %.1f FP\n",
-          slice, static_cast<long long>(slices), search.c_str(), ms, peak, inputMb, ps.hits,
-          ps.targets, pa.hits, pa.targets, pa.fp_per_scan);
+          "%5.3f mm, %3lld slices, %-30s %7.0f ms  peak %5.0f MB (+%4.0f MB over the input's "
+          "%4.0f MB)  solid %d/%d, all %d/%d at %.1f FP\n",
+          slice, static_cast<long long>(slices), search.c_str(), ms, peak, peak - heldBefore,
+          inputMb, ps.hits, ps.targets, pa.hits, pa.targets, pa.fp_per_scan);
       csv << slice << ',' << slices << ",\"" << search << "\"," << ms << ',' << peak << ','
-          << inputMb << ',' << ps.sensitivity << ',' << pa.sensitivity << ',' << pa.fp_per_scan
-          << '\n';
+          << peak - heldBefore << ',' << inputMb << ',' << ps.sensitivity << ',' << pa.sensitivity
+          << ',' << pa.fp_per_scan << '\n';
     }
   }
   return 0;

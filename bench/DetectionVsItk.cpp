@@ -68,9 +68,12 @@ std::vector<ScoredCandidate> runItk(const CtVolume& ct, const LungMask& lungs, d
   for (std::size_t v = 0; v < f.voxelCount(); ++v) {
     level.response.data()[v] = lungs.labels.voxels().data()[v] != 0 ? out[v] : 0.0F;
   }
-  level.smoothed.s = FloatVolume(ct.geometry(), 0.0F);
-  level.smoothed.sz = FloatVolume(ct.geometry(), 0.0F);
-  level.smoothed.szz = FloatVolume(ct.geometry(), 0.0F);
+  // No smoothed image: the maxima's eigenvalues are those of a zero Hessian.
+  level.xy = FloatVolume(ct.geometry(), 0.0F);
+  level.z.smooth = {1.0F};
+  level.z.d1 = {0.0F};
+  level.z.d2 = {0.0F};
+  level.z.derivative = true;
   std::vector<BlobMaximum> maxima = localMaxima(level, 0, 1e-6, 4000);
   // The response is the objectness of the best scale; merge within 3 mm.
   std::vector<ScoredCandidate> c;

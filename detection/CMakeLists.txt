@@ -2,6 +2,7 @@
 # the lung mask's components and distance maps). No Qt, no DCMTK.
 idv_add_module(detection
   SOURCES
+    src/BallMorphology.cpp
     src/BlobCandidates.cpp
     src/CandidateFeatures.cpp
     src/Froc.cpp

@@ -334,11 +334,13 @@ void runBench(const BenchArgs& a) {
              "Detection sensitivity against time", "detection-knobs.png", false);
   }
   if (sibling("idv_bench_detection_slices", quick, "detection-slices.csv")) {
-    rep.md << "\n## Detection by slice thickness\n\nOne chest at each thickness, its candidates "
-              "searched on working grids of 2 and 1.25 mm (the default) and on the native slices "
-              "(`detection-slices.csv`; peak: resident memory during detection, input: the CT "
-              "itself):\n\n| slices (mm) | search | s | peak MB | input MB | solid >= 4 mm | all "
-              "nodules |\n|---:|---|---:|---:|---:|---:|---:|\n";
+    rep.md
+        << "\n## Detection by slice thickness\n\nOne chest at each thickness, its candidates "
+           "searched on working grids of 2 and 1.25 mm (the default) and on the native slices "
+           "(`detection-slices.csv`; peak: the process's resident memory during detection, added: "
+           "what detection added to what the process held before it, input: the CT "
+           "itself):\n\n| slices (mm) | search | s | peak MB | added MB | input MB | solid >= 4 "
+           "mm | all nodules |\n|---:|---|---:|---:|---:|---:|---:|---:|\n";
     std::ifstream in(dir / "detection-slices.csv");
     std::string line;
     std::getline(in, line);  // header
@@ -349,13 +351,13 @@ void runBench(const BenchArgs& a) {
       while (std::getline(ss, cell, ',')) {
         c.push_back(cell);
       }
-      if (c.size() < 9) {
+      if (c.size() < 10) {
         continue;
       }
       c[2].erase(std::remove(c[2].begin(), c[2].end(), '"'), c[2].end());
       rep.md << "| " << c[0] << " | " << c[2] << " | " << std::stod(c[3]) / 1000.0 << " | "
              << std::lround(std::stod(c[4])) << " | " << std::lround(std::stod(c[5])) << " | "
-             << c[6] << " | " << c[7] << " |\n";
+             << std::lround(std::stod(c[6])) << " | " << c[7] << " | " << c[8] << " |\n";
     }
   }
   // ---- peers in the same run: VTK's fixed-point ray caster (under a virtual display) and

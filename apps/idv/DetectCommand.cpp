@@ -31,6 +31,7 @@ struct DetectArgs {
   std::string scales;
   double search_slice_mm = detection::DetectionOptions{}.working_slice_mm;
   bool fast = false;
+  bool timings = false;
 };
 
 void runDetect(const DetectArgs& a) {
@@ -128,6 +129,11 @@ void runDetect(const DetectArgs& a) {
       "detection: %.1f s (lung mask %.1f s), %zu scales, searched on %lld slices of %.2f mm\n",
       total / 1000.0, r.stages.front().ms / 1000.0, r.sigmas_mm.size(),
       static_cast<long long>(r.search_grid.size().z), r.search_grid.spacing()[2]);
+  if (a.timings) {
+    for (const auto& s : r.stages) {
+      std::printf("  %-24s %8.0f ms\n", s.name.c_str(), s.ms);
+    }
+  }
 }
 
 }  // namespace
@@ -154,6 +160,7 @@ void addDetectCommand(CLI::App& app) {
                   "it (default 1.25; 0: the native slices)");
   cmd->add_flag("--fast", args->fast,
                 "large scales on a subsampled grid (about 1.7x faster, slightly less sensitive)");
+  cmd->add_flag("--timings", args->timings, "print the time of each detection stage");
   cmd->callback([args] { runDetect(*args); });
 }
 

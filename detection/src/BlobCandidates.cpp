@@ -50,7 +50,7 @@ std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double 
         b.center_lps = r.geometry().indexToLps(Index3{i, j, k});
         b.scale = scale;
         b.response = static_cast<double>(v);
-        b.eigen = eigenvaluesByMagnitude(hessianAt(level.smoothed, i, j, k));
+        b.eigen = eigenvaluesByMagnitude(hessianAt(level, i, j, k));
         local.push_back(b);
       }
     }

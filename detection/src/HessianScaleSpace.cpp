@@ -1,6 +1,9 @@
 #include "idv/detection/HessianScaleSpace.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <array>
 
 #include <algorithm>
 #include <cmath>
@@ -131,110 +134,132 @@ Index3 levelFactor(const Geometry& g, double sigma_mm, double min_level_sigma_vo
   return {f(0), f(1), f(2)};
 }
 
-SmoothedLevel smoothSubsampled(const FloatVolume& image, double sigma_mm, const Index3& f) {
+FloatVolume ScaleSpaceBuffers::take(int which, const Geometry& g) {
+  const auto n = static_cast<std::size_t>(g.voxelCount());
+  auto& buffer = buffer_[which];
+  std::size_t& capacity = capacity_[which];
+  if (n > capacity) {
+    buffer.reset(new float[n]);  // left uninitialised: every level writes all of its voxels
+    capacity = n;
+  }
+  return FloatVolume::view(g, buffer.get());
+}
+
+namespace {
+
+/// The level's smoothing along x and y: per crop slice, x into a scratch plane, then y into
+/// `xy` (the same sums in the same order as two whole-volume passes, without the first one's
+/// volume).
+void smoothInPlane(const FloatVolume& image, double sigma_mm, const Index3& f, FloatVolume& xy) {
   const Geometry& g = image.geometry();
   const Size3 n = g.size();
-  const Geometry out_g = subsampledGeometry(g, f);
-  const Size3 m = out_g.size();
+  const Size3 m = xy.size();
   const std::vector<float> wx = gaussianKernel(sigma_mm / g.spacing()[0]);
   const std::vector<float> wy = gaussianKernel(sigma_mm / g.spacing()[1]);
-  const std::vector<float> wz = gaussianKernel(sigma_mm / g.spacing()[2]);
   const auto rx = static_cast<std::int64_t>(wx.size() / 2);
   const auto ry = static_cast<std::int64_t>(wy.size() / 2);
-  const auto rz = static_cast<std::int64_t>(wz.size() / 2);
+  tbb::parallel_for(
+      tbb::blocked_range<std::int64_t>(0, n.z), [&](const tbb::blocked_range<std::int64_t>& r) {
+        std::vector<float> ax(static_cast<std::size_t>(m.x * n.y));
+        for (std::int64_t k = r.begin(); k != r.end(); ++k) {
+          for (std::int64_t j = 0; j < n.y; ++j) {
+            const float* src = image.data() + image.offset(0, j, k);
+            float* dst = ax.data() + j * m.x;
+            for (std::int64_t i = 0; i < m.x; ++i) {
+              const std::int64_t c = i * f.i;
+              float acc = 0.0F;
+              if (c - rx >= 0 && c + rx < n.x) {
+                for (std::int64_t t = -rx; t <= rx; ++t) {
+                  acc += wx[static_cast<std::size_t>(t + rx)] * src[c + t];
+                }
+              } else {
+                for (std::int64_t t = -rx; t <= rx; ++t) {
+                  acc += wx[static_cast<std::size_t>(t + rx)] * src[clampIndex(c + t, n.x)];
+                }
+              }
+              dst[i] = acc;
+            }
+          }
+          for (std::int64_t j = 0; j < m.y; ++j) {
+            float* dst = xy.data() + xy.offset(0, j, k);
+            std::fill_n(dst, m.x, 0.0F);
+            for (std::int64_t t = -ry; t <= ry; ++t) {
+              const float w = wy[static_cast<std::size_t>(t + ry)];
+              const float* src = ax.data() + clampIndex(j * f.j + t, n.y) * m.x;
+              for (std::int64_t i = 0; i < m.x; ++i) {
+                dst[i] += w * src[i];
+              }
+            }
+          }
+        }
+      });
+}
 
-  // x: (n.x, n.y, n.z) -> (m.x, n.y, n.z)
-  FloatVolume ax(Geometry({m.x, n.y, n.z}, g.spacing(), g.origin(), g.direction()));
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
-    for (std::int64_t j = 0; j < n.y; ++j) {
-      const float* src = image.data() + image.offset(0, j, k);
-      float* dst = ax.data() + ax.offset(0, j, k);
-      for (std::int64_t i = 0; i < m.x; ++i) {
-        const std::int64_t c = i * f.i;
-        float acc = 0.0F;
-        if (c - rx >= 0 && c + rx < n.x) {
-          for (std::int64_t t = -rx; t <= rx; ++t) {
-            acc += wx[static_cast<std::size_t>(t + rx)] * src[c + t];
-          }
-        } else {
-          for (std::int64_t t = -rx; t <= rx; ++t) {
-            acc += wx[static_cast<std::size_t>(t + rx)] * src[clampIndex(c + t, n.x)];
-          }
-        }
-        dst[i] = acc;
-      }
-    }
-  });
-  // y: -> (m.x, m.y, n.z)
-  FloatVolume ay(Geometry({m.x, m.y, n.z}, g.spacing(), g.origin(), g.direction()), 0.0F);
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
-    for (std::int64_t j = 0; j < m.y; ++j) {
-      float* dst = ay.data() + ay.offset(0, j, k);
-      for (std::int64_t t = -ry; t <= ry; ++t) {
-        const float w = wy[static_cast<std::size_t>(t + ry)];
-        const float* src = ax.data() + ax.offset(0, clampIndex(j * f.j + t, n.y), k);
-        for (std::int64_t i = 0; i < m.x; ++i) {
-          dst[i] += w * src[i];
-        }
-      }
-    }
-  });
-  // z: -> (m.x, m.y, m.z), with the first and second z-derivatives from derivative kernels.
-  // Derivative kernels need sigma to span a slice; below that they are worse than central
-  // differences of the smoothed image, which are used instead (filled in after the pass).
-  const bool kernels = sigma_mm >= g.spacing()[2];
-  std::vector<float> dz1(wz.size(), 0.0F);
-  std::vector<float> dz2(wz.size(), 0.0F);
-  if (kernels) {
-    derivativeKernels(sigma_mm / g.spacing()[2], g.spacing()[2], dz1, dz2);
+SliceKernels sliceKernels(double sigma_mm, double slice_mm) {
+  SliceKernels z;
+  z.smooth = gaussianKernel(sigma_mm / slice_mm);
+  z.d1.assign(z.smooth.size(), 0.0F);
+  z.d2.assign(z.smooth.size(), 0.0F);
+  z.derivative = sigma_mm >= slice_mm;
+  if (z.derivative) {
+    derivativeKernels(sigma_mm / slice_mm, slice_mm, z.d1, z.d2);
   }
-  SmoothedLevel out{FloatVolume(out_g, 0.0F), FloatVolume(out_g, 0.0F), FloatVolume(out_g, 0.0F)};
-  const auto plane = static_cast<std::size_t>(m.x * m.y);
-  tbb::parallel_for(std::int64_t{0}, m.z, [&](std::int64_t k) {
-    const std::size_t at = static_cast<std::size_t>(k) * plane;
-    float* s0 = out.s.data() + at;
-    float* s1 = out.sz.data() + at;
-    float* s2 = out.szz.data() + at;
-    for (std::int64_t t = -rz; t <= rz; ++t) {
-      const auto n2 = static_cast<std::size_t>(t + rz);
-      const float w0 = wz[n2];
-      const float w1 = dz1[n2];
-      const float w2 = dz2[n2];
-      const float* src = ay.data() + static_cast<std::size_t>(clampIndex(k * f.k + t, n.z)) * plane;
-      for (std::size_t v = 0; v < plane; ++v) {
+  return z;
+}
+
+/// The k-pass of level slice k over `count` columns of xy starting at `first` (a plane, or a
+/// row of three): s, s_z, s_zz (the last two only with derivative kernels).
+void slicePass(const ScaleLevel& level, std::int64_t k, std::size_t first, std::size_t count,
+               float* s0, float* s1, float* s2) {
+  const SliceKernels& z = level.z;
+  const auto rz = static_cast<std::int64_t>(z.smooth.size() / 2);
+  const std::int64_t nz = level.xy.size().z;
+  const auto plane = static_cast<std::size_t>(level.xy.size().x * level.xy.size().y);
+  std::fill_n(s0, count, 0.0F);
+  if (z.derivative) {
+    std::fill_n(s1, count, 0.0F);
+    std::fill_n(s2, count, 0.0F);
+  }
+  for (std::int64_t t = -rz; t <= rz; ++t) {
+    const auto n2 = static_cast<std::size_t>(t + rz);
+    const float w0 = z.smooth[n2];
+    const float* src = level.xy.data() +
+                       static_cast<std::size_t>(clampIndex(k * level.factor.k + t, nz)) * plane +
+                       first;
+    if (z.derivative) {
+      const float w1 = z.d1[n2];
+      const float w2 = z.d2[n2];
+      for (std::size_t v = 0; v < count; ++v) {
         s0[v] += w0 * src[v];
         s1[v] += w1 * src[v];
         s2[v] += w2 * src[v];
       }
-    }
-  });
-  if (!kernels) {
-    const double h = out_g.spacing()[2];
-    tbb::parallel_for(std::int64_t{0}, m.z, [&](std::int64_t k) {
-      const float* a = out.s.data() + static_cast<std::size_t>(clampIndex(k - 1, m.z)) * plane;
-      const float* c = out.s.data() + static_cast<std::size_t>(k) * plane;
-      const float* b = out.s.data() + static_cast<std::size_t>(clampIndex(k + 1, m.z)) * plane;
-      float* s1 = out.sz.data() + static_cast<std::size_t>(k) * plane;
-      float* s2 = out.szz.data() + static_cast<std::size_t>(k) * plane;
-      for (std::size_t v = 0; v < plane; ++v) {
-        s1[v] =
-            static_cast<float>((static_cast<double>(b[v]) - static_cast<double>(a[v])) / (2.0 * h));
-        s2[v] = static_cast<float>((static_cast<double>(b[v]) + static_cast<double>(a[v]) -
-                                    2.0 * static_cast<double>(c[v])) /
-                                   (h * h));
+    } else {
+      for (std::size_t v = 0; v < count; ++v) {
+        s0[v] += w0 * src[v];
       }
-    });
+    }
   }
-  return out;
 }
 
-SymMat3 hessianAt(const SmoothedLevel& s, std::int64_t i, std::int64_t j, std::int64_t k) {
-  const Vec3& h = s.s.geometry().spacing();
+/// Without derivative kernels: s_z and s_zz from the smoothed slices below (a), at (c) and
+/// above (b), central differences h mm apart.
+void centralDifferences(const float* a, const float* c, const float* b, std::size_t count, double h,
+                        float* s1, float* s2) {
+  for (std::size_t v = 0; v < count; ++v) {
+    s1[v] = static_cast<float>((static_cast<double>(b[v]) - static_cast<double>(a[v])) / (2.0 * h));
+    s2[v] = static_cast<float>(
+        (static_cast<double>(b[v]) + static_cast<double>(a[v]) - 2.0 * static_cast<double>(c[v])) /
+        (h * h));
+  }
+}
+
+/// The Hessian at offset o of planes s, s_z, s_zz with row stride sy.
+SymMat3 hessianFromPlanes(const float* s, const float* sz, const float* szz, std::size_t o,
+                          std::int64_t sy, const Vec3& h) {
   const auto sx = static_cast<std::int64_t>(1);
-  const std::int64_t sy = s.s.size().x;
-  const std::size_t o = s.s.offset(i, j, k);
-  const float* p = s.s.data() + o;
-  const float* pz = s.sz.data() + o;
+  const float* p = s + o;
+  const float* pz = sz + o;
   const double c = 2.0 * static_cast<double>(p[0]);
   const auto at = [p](std::int64_t d) { return static_cast<double>(p[d]); };
   const auto atz = [pz](std::int64_t d) { return static_cast<double>(pz[d]); };
@@ -242,41 +267,111 @@ SymMat3 hessianAt(const SmoothedLevel& s, std::int64_t i, std::int64_t j, std::i
   m.xx = (at(sx) + at(-sx) - c) / (h[0] * h[0]);
   m.yy = (at(sy) + at(-sy) - c) / (h[1] * h[1]);
   m.xy = (at(sx + sy) - at(sx - sy) - at(-sx + sy) + at(-sx - sy)) / (4.0 * h[0] * h[1]);
-  m.zz = static_cast<double>(s.szz.data()[o]);
+  m.zz = static_cast<double>(szz[o]);
   m.xz = (atz(sx) - atz(-sx)) / (2.0 * h[0]);
   m.yz = (atz(sy) - atz(-sy)) / (2.0 * h[1]);
   return m;
 }
 
+}  // namespace
+
+SymMat3 hessianAt(const ScaleLevel& level, std::int64_t i, std::int64_t j, std::int64_t k) {
+  const Geometry& lg = level.response.geometry();
+  const std::int64_t mx = level.xy.size().x;
+  // 3x3 patches of s, s_z, s_zz around (i, j) on level slice k, computed row by row.
+  std::array<float, 9> s{};
+  std::array<float, 9> sz{};
+  std::array<float, 9> szz{};
+  for (std::int64_t dj = -1; dj <= 1; ++dj) {
+    const auto first = static_cast<std::size_t>((i - 1) + mx * (j + dj));
+    const auto row = static_cast<std::size_t>(3 * (dj + 1));
+    slicePass(level, k, first, 3, s.data() + row, sz.data() + row, szz.data() + row);
+    if (!level.z.derivative) {
+      const std::int64_t mz = lg.size().z;
+      std::array<float, 3> a{};
+      std::array<float, 3> b{};
+      slicePass(level, clampIndex(k - 1, mz), first, 3, a.data(), nullptr, nullptr);
+      slicePass(level, clampIndex(k + 1, mz), first, 3, b.data(), nullptr, nullptr);
+      centralDifferences(a.data(), s.data() + row, b.data(), 3, lg.spacing()[2], sz.data() + row,
+                         szz.data() + row);
+    }
+  }
+  return hessianFromPlanes(s.data(), sz.data(), szz.data(), 4, 3, lg.spacing());
+}
+
 ScaleLevel blobResponse(const FloatVolume& hu, const Volume<std::uint8_t>& mask, double sigma_mm,
-                        double min_level_sigma_vox) {
+                        double min_level_sigma_vox, ScaleSpaceBuffers* buffers) {
   ScaleLevel level;
   level.sigma_mm = sigma_mm;
-  level.factor = levelFactor(hu.geometry(), sigma_mm, min_level_sigma_vox);
-  level.smoothed = smoothSubsampled(hu, sigma_mm, level.factor);
-  level.response = FloatVolume(level.smoothed.s.geometry(), 0.0F);
-  const Size3 m = level.smoothed.s.size();
+  const Geometry& g = hu.geometry();
+  level.factor = levelFactor(g, sigma_mm, min_level_sigma_vox);
   const Index3 f = level.factor;
+  const Geometry lg = subsampledGeometry(g, f);
+  const Size3 m = lg.size();
+  const Geometry xyGrid({m.x, m.y, g.size().z}, g.spacing(), g.origin(), g.direction());
+  level.xy = buffers != nullptr ? buffers->take(0, xyGrid) : FloatVolume(xyGrid);
+  level.response = buffers != nullptr ? buffers->take(1, lg) : FloatVolume(lg);
+  level.z = sliceKernels(sigma_mm, g.spacing()[2]);
+  smoothInPlane(hu, sigma_mm, f, level.xy);
+
   const double s2 = sigma_mm * sigma_mm;
-  if (m.x < 3 || m.y < 3 || m.z < 3) {
-    return level;  // no interior voxel: no second derivative on this level
-  }
-  tbb::parallel_for(std::int64_t{1}, m.z - 1, [&](std::int64_t k) {
-    for (std::int64_t j = 1; j < m.y - 1; ++j) {
-      const std::uint8_t* mrow = mask.data() + mask.offset(0, j * f.j, k * f.k);
-      float* out = level.response.data() + level.response.offset(0, j, k);
-      for (std::int64_t i = 1; i < m.x - 1; ++i) {
-        if (mrow[i * f.i] == 0) {
-          continue;
+  const auto plane = static_cast<std::size_t>(m.x * m.y);
+  const bool interior = m.x >= 3 && m.y >= 3 && m.z >= 3;
+  tbb::parallel_for(
+      tbb::blocked_range<std::int64_t>(0, m.z), [&](const tbb::blocked_range<std::int64_t>& r) {
+        // s, s_z, s_zz of the current slice; without derivative kernels the smoothed slices
+        // below and above it too, rolled along the range.
+        std::vector<float> s(plane);
+        std::vector<float> sz(plane);
+        std::vector<float> szz(plane);
+        std::vector<float> below(plane);
+        std::vector<float> above(plane);
+        bool rolled = false;
+        for (std::int64_t k = r.begin(); k != r.end(); ++k) {
+          float* out = level.response.data() + static_cast<std::size_t>(k) * plane;
+          if (!interior || k == 0 || k == m.z - 1) {
+            std::fill_n(out, plane, 0.0F);
+            rolled = false;
+            continue;
+          }
+          if (level.z.derivative) {
+            slicePass(level, k, 0, plane, s.data(), sz.data(), szz.data());
+          } else {
+            if (rolled) {
+              std::swap(below, s);
+              std::swap(s, above);
+            } else {
+              slicePass(level, k - 1, 0, plane, below.data(), nullptr, nullptr);
+              slicePass(level, k, 0, plane, s.data(), nullptr, nullptr);
+            }
+            slicePass(level, std::min(k + 1, m.z - 1), 0, plane, above.data(), nullptr, nullptr);
+            centralDifferences(below.data(), s.data(), above.data(), plane, lg.spacing()[2],
+                               sz.data(), szz.data());
+            rolled = true;
+          }
+          std::fill_n(out, m.x, 0.0F);
+          std::fill_n(out + (m.y - 1) * m.x, m.x, 0.0F);
+          for (std::int64_t j = 1; j < m.y - 1; ++j) {
+            const std::uint8_t* mrow = mask.data() + mask.offset(0, j * f.j, k * f.k);
+            float* row = out + j * m.x;
+            row[0] = 0.0F;
+            row[m.x - 1] = 0.0F;
+            for (std::int64_t i = 1; i < m.x - 1; ++i) {
+              row[i] = 0.0F;
+              if (mrow[i * f.i] == 0) {
+                continue;
+              }
+              const SymMat3 h =
+                  hessianFromPlanes(s.data(), sz.data(), szz.data(),
+                                    static_cast<std::size_t>(i + j * m.x), m.x, lg.spacing());
+              if (!negativeDefinite(h)) {
+                continue;
+              }
+              row[i] = static_cast<float>(s2 * dotMeasure(eigenvaluesByMagnitude(h)));
+            }
+          }
         }
-        const SymMat3 h = hessianAt(level.smoothed, i, j, k);
-        if (!negativeDefinite(h)) {
-          continue;
-        }
-        out[i] = static_cast<float>(s2 * dotMeasure(eigenvaluesByMagnitude(h)));
-      }
-    }
-  });
+      });
   return level;
 }
 

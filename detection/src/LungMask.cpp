@@ -1,8 +1,5 @@
 #include "idv/detection/LungMask.h"
 
-#include <itkBinaryBallStructuringElement.h>
-#include <itkBinaryDilateImageFilter.h>
-#include <itkBinaryErodeImageFilter.h>
 #include <itkConnectedComponentImageFilter.h>
 #include <itkSignedMaurerDistanceMapImageFilter.h>
 #include <tbb/parallel_for.h>
@@ -14,6 +11,7 @@
 #include <vector>
 
 #include "idv/core/ItkView.h"
+#include "idv/detection/BallMorphology.h"
 
 namespace idv::detection {
 namespace {
@@ -109,27 +107,6 @@ std::vector<ComponentStats> statistics(const Labels& labels, std::uint32_t count
   return s;
 }
 
-template <typename Filter>
-Mask runMorphology(Mask& mask, const Index3& radius) {
-  using Element = itk::BinaryBallStructuringElement<std::uint8_t, 3>;
-  Element element;
-  Element::SizeType r;
-  r[0] = static_cast<itk::SizeValueType>(radius.i);
-  r[1] = static_cast<itk::SizeValueType>(radius.j);
-  r[2] = static_cast<itk::SizeValueType>(radius.k);
-  element.SetRadius(r);
-  element.CreateStructuringElement();
-  auto filter = Filter::New();
-  filter->SetInput(asItkImage(mask));
-  filter->SetKernel(element);
-  filter->SetForegroundValue(1);
-  filter->SetBackgroundValue(0);
-  filter->Update();
-  Mask out(mask.geometry());
-  std::copy_n(filter->GetOutput()->GetBufferPointer(), out.voxelCount(), out.data());
-  return out;
-}
-
 /// Removes the trachea and main bronchi: the eroded lumen (< airway threshold) component that
 /// reaches furthest superior near the midline, dilated back. Returns false when none is found.
 bool removeTrachea(Mask& air, const FloatVolume& hu, const LungMaskOptions& o, double midline_x) {
@@ -141,8 +118,7 @@ bool removeTrachea(Mask& air, const FloatVolume& hu, const LungMaskOptions& o, d
   });
   const Index3 r{std::max<std::int64_t>(1, std::lround(o.airway_core_mm / g.spacing()[0])),
                  std::max<std::int64_t>(1, std::lround(o.airway_core_mm / g.spacing()[1])), 0};
-  Mask core = runMorphology<itk::BinaryErodeImageFilter<
-      MaskImage, MaskImage, itk::BinaryBallStructuringElement<std::uint8_t, 3>>>(dark, r);
+  Mask core = erodeBall(dark, r);
   std::uint32_t count = 0;
   Labels cc = components(core, count);
   const std::vector<ComponentStats> stats = statistics(cc, count);
@@ -168,8 +144,7 @@ bool removeTrachea(Mask& air, const FloatVolume& hu, const LungMaskOptions& o, d
   tbb::parallel_for(std::size_t{0}, trachea.voxelCount(),
                     [&](std::size_t v) { trachea.data()[v] = cc.data()[v] == best ? 1 : 0; });
   const Index3 grow{r.i + 1, r.j + 1, 1};
-  Mask wide = runMorphology<itk::BinaryDilateImageFilter<
-      MaskImage, MaskImage, itk::BinaryBallStructuringElement<std::uint8_t, 3>>>(trachea, grow);
+  Mask wide = dilateBall(trachea, grow);
   tbb::parallel_for(std::size_t{0}, air.voxelCount(), [&](std::size_t v) {
     if (wide.data()[v] != 0) {
       air.data()[v] = 0;

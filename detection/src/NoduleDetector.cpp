@@ -165,8 +165,10 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   out.stages.push_back({"crop", clock.lap()});
 
   std::vector<BlobMaximum> maxima;
+  ScaleSpaceBuffers buffers;  // every level of both paths in the same two buffers
   for (std::size_t s = 0; s < out.sigmas_mm.size(); ++s) {
-    const ScaleLevel level = blobResponse(hu, mask, out.sigmas_mm[s], o.scales.min_level_sigma_vox);
+    const ScaleLevel level =
+        blobResponse(hu, mask, out.sigmas_mm[s], o.scales.min_level_sigma_vox, &buffers);
     std::vector<BlobMaximum> m =
         localMaxima(level, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
     maxima.insert(maxima.end(), m.begin(), m.end());
@@ -189,7 +191,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
         continue;
       }
       const ScaleLevel level =
-          blobResponse(hu, mask, out.sigmas_mm[s], o.subsolid.min_level_sigma_vox);
+          blobResponse(hu, mask, out.sigmas_mm[s], o.subsolid.min_level_sigma_vox, &buffers);
       std::vector<BlobMaximum> m =
           localMaxima(level, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
       for (BlobMaximum& b : m) {

@@ -30,10 +30,16 @@ TEST(SegExport, KeepsTheReferencesItNeedsAndNothingMore) {
             0)
       << out;
   ASSERT_EQ(test::run(cli + " detect " + (dir / "t" / "CT").string() + " --out " +
-                          (dir / "f.json").string() + " --seg " + (dir / "seg.dcm").string(),
+                          (dir / "f.json").string() + " --seg " + (dir / "seg.dcm").string() +
+                          " --timings",
                       &out),
             0)
       << out;
+  // --timings lists every stage, from the lung mask to the report.
+  for (const char* stage : {"lung_mask ", "crop ", "hessian_sigma_", "subsolid_sigma_", "merge ",
+                            "features ", "report "}) {
+    EXPECT_NE(out.find(std::string("  ") + stage), std::string::npos) << stage << "\n" << out;
+  }
   std::string source;
   ASSERT_EQ(
       test::run("ls " + (dir / "t" / "CT").string() + "/* | head -1 | xargs dcmdump -q", &source),

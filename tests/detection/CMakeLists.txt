@@ -1,6 +1,7 @@
 idv_add_gtest(detection_unit_tests LABELS unit
   SOURCES EigenAndBlobTest.cpp ScaleSpaceTest.cpp ModelAndFrocTest.cpp ScanSuitabilityTest.cpp
-  DEPS idv_detection)
+    BallMorphologyTest.cpp
+  DEPS idv_detection idv_core_itk)
 idv_add_gtest(detection_phantom_tests LABELS phantom
   SOURCES LungMaskTest.cpp WorkingGridTest.cpp
   DEPS idv_detection idv_phantoms)

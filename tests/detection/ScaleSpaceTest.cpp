@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "idv/core/Errors.h"
+#include "idv/detection/BlobMeasure.h"
 #include "idv/detection/HessianScaleSpace.h"
 #include "idv/detection/NoduleDetector.h"
 
@@ -84,6 +87,50 @@ TEST(ScaleSpace, FastPathKeepsThePeakWithinTenPercent) {
   const auto rf = fast.response.voxels();
   const double pf = static_cast<double>(*std::max_element(rf.begin(), rf.end()));
   EXPECT_NEAR(pf / peakResponse(v, sigma), 1.0, 0.10);
+}
+
+// The response is computed a plane at a time and the maxima's Hessian at a point; both from
+// the same in-plane smoothed volume, so they must give the same number, with derivative kernels
+// (sigma above a slice) and with central differences along k (below), on the native and on a
+// subsampled level; and a level computed into reused buffers equals one that owns its volumes.
+TEST(ScaleSpace, PointHessianReproducesThePlaneResponseAndBuffersChangeNothing) {
+  const FloatVolume v = sphereVolume({48, 44, 20}, {0.7, 0.7, 2.0}, 5.0);
+  const Volume<std::uint8_t> mask(v.geometry(), 1);
+  ScaleSpaceBuffers buffers;
+  // A larger level first, so the buffers hold stale numbers from it when the others reuse them.
+  (void)blobResponse(v, mask, 4.0, 0.0, &buffers);
+  for (const auto& [sigma, minLevel] :
+       std::vector<std::pair<double, double>>{{1.5, 0.0}, {2.9, 0.0}, {4.0, 1.5}, {1.2, 0.0}}) {
+    const ScaleLevel own = blobResponse(v, mask, sigma, minLevel);
+    const ScaleLevel reused = blobResponse(v, mask, sigma, minLevel, &buffers);
+    EXPECT_EQ(own.z.derivative, sigma >= 2.0) << "sigma " << sigma;
+    ASSERT_EQ(own.response.size(), reused.response.size());
+    const Size3 m = own.response.size();
+    int positive = 0;
+    double worst = 0.0;
+    for (std::int64_t k = 0; k < m.z; ++k) {
+      for (std::int64_t j = 0; j < m.y; ++j) {
+        for (std::int64_t i = 0; i < m.x; ++i) {
+          const float r = own.response.at(i, j, k);
+          ASSERT_EQ(r, reused.response.at(i, j, k))
+              << "sigma " << sigma << " at " << i << "," << j << "," << k;
+          const bool border =
+              i == 0 || j == 0 || k == 0 || i == m.x - 1 || j == m.y - 1 || k == m.z - 1;
+          if (border) {
+            ASSERT_EQ(r, 0.0F);
+            continue;
+          }
+          const SymMat3 h = hessianAt(own, i, j, k);
+          const double point =
+              negativeDefinite(h) ? sigma * sigma * dotMeasure(eigenvaluesByMagnitude(h)) : 0.0;
+          worst = std::max(worst, std::abs(point - static_cast<double>(r)));
+          positive += r > 0.0F ? 1 : 0;
+        }
+      }
+    }
+    EXPECT_GT(positive, 10) << "sigma " << sigma;
+    EXPECT_LT(worst, 1e-3) << "sigma " << sigma << ": point and plane Hessians differ";
+  }
 }
 
 TEST(ScaleSpace, SigmaBelowTheVoxelSizeIsClampedWithAWarning) {

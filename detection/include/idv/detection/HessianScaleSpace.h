@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -40,38 +41,56 @@ std::vector<double> defaultSigmas(const Geometry& g, int count = 7, double r_min
 std::vector<double> clampSigmas(std::vector<double> sigmas, const Geometry& g,
                                 std::vector<std::string>& warnings);
 
-/// A smoothed level: the image and its first and second derivatives along k (HU, HU/mm,
-/// HU/mm^2). The slice axis is the coarse one in CT, where central differences one slice
-/// apart underestimate the curvature: when sigma spans at least a slice, Gaussian derivative
-/// kernels give these; below, central differences (the kernels would be worse there).
+/// The kernels along k of one level: Gaussian smoothing and its first and second derivatives
+/// (HU, HU/mm, HU/mm^2 per tap), as correlations over crop slices. The slice axis is the
+/// coarse one in CT, where central differences one slice apart underestimate the curvature:
+/// when sigma spans at least a slice the derivative kernels are used; below (`derivative`
+/// false) the k-derivatives are central differences of the smoothed image on the level grid.
 /// In-plane derivatives always use central differences.
-struct SmoothedLevel {
-  FloatVolume s;
-  FloatVolume sz;
-  FloatVolume szz;
+struct SliceKernels {
+  std::vector<float> smooth;
+  std::vector<float> d1;
+  std::vector<float> d2;
+  bool derivative = false;
 };
 
-/// One scale: the smoothed image and the response on the level grid (crop grid subsampled by
-/// `factor`; level voxel (i, j, k) is crop voxel (i*fx, j*fy, k*fz)).
+/// One scale: the response on the level grid (crop grid subsampled by `factor`; level voxel
+/// (i, j, k) is crop voxel (i*fx, j*fy, k*fz)). The fully smoothed image is never stored:
+/// `xy` holds the crop smoothed along x and y only, at the level's (i, j) on every crop slice,
+/// and the k-pass is applied a plane at a time (for the response) or at a point (hessianAt).
 struct ScaleLevel {
   double sigma_mm = 0.0;
   Index3 factor{1, 1, 1};
-  SmoothedLevel smoothed;
+  FloatVolume xy;  ///< HU, (level x, level y, crop slices)
+  SliceKernels z;
   FloatVolume response;  ///< HU, sigma^2 * z_dot; 0 outside the mask and on the border
+};
+
+/// Reusable buffers for the levels of one scale space computed in turn: the first (largest)
+/// level's allocation serves the others, so a level costs no page faults or zero-filling
+/// (measured: 15% of detection time on a 512x512x261 chest). A level computed into these
+/// buffers views them and is valid until the next level is computed into them.
+class ScaleSpaceBuffers {
+ public:
+  /// A view of buffer `which` (0 or 1) on grid g, grown when g needs more voxels.
+  FloatVolume take(int which, const Geometry& g);
+
+ private:
+  std::unique_ptr<float[]> buffer_[2];
+  std::size_t capacity_[2] = {0, 0};
 };
 
 /// Subsampling factors for sigma on grid g (see min_level_sigma_vox).
 Index3 levelFactor(const Geometry& g, double sigma_mm, double min_level_sigma_vox);
 
-/// Separable Gaussian (sigma mm per axis, kernel radius 3 sigma, edge replicated) evaluated
-/// only at every factor-th voxel, with its k-derivatives.
-SmoothedLevel smoothSubsampled(const FloatVolume& image, double sigma_mm, const Index3& factor);
+/// Hessian (HU/mm^2) of a level at an interior level voxel, from `xy` by the k-pass at the
+/// point: the same numbers the response was computed from.
+SymMat3 hessianAt(const ScaleLevel& level, std::int64_t i, std::int64_t j, std::int64_t k);
 
-/// Hessian (HU/mm^2) of a level at an interior voxel.
-SymMat3 hessianAt(const SmoothedLevel& s, std::int64_t i, std::int64_t j, std::int64_t k);
-
-/// The blob response at one scale. `mask` is on the crop grid (non-zero: searched).
+/// The blob response at one scale: separable Gaussian (sigma mm per axis, kernel radius 3
+/// sigma, edge replicated) evaluated only at every factor-th voxel. `mask` is on the crop grid
+/// (non-zero: searched). With `buffers` the level views them; without, it owns its volumes.
 ScaleLevel blobResponse(const FloatVolume& hu, const Volume<std::uint8_t>& mask, double sigma_mm,
-                        double min_level_sigma_vox);
+                        double min_level_sigma_vox, ScaleSpaceBuffers* buffers = nullptr);
 
 }  // namespace idv::detection
