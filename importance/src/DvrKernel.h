@@ -130,6 +130,13 @@ struct KernelPixel {
   float cut_depth = -kInf;        // e_i of the cut-out buffer
   float cut_importance = 0.0f;    // objects less important than this are cut / thinned in front
   const float* sparse = nullptr;  // S_o per object for this pixel
+  // A shaded cut-out's wall (Sec. 4.2): just behind the cut, over wall_layer mm, a less
+  // important object's normal blends from the wall's to its gradient's. The wall normal as a
+  // gradient-space light direction (see KernelLight) and its dot product with the view.
+  bool wall = false;
+  float wall_layer = 1.0f;
+  float wall_x = 0, wall_y = 0, wall_z = 0;
+  float wall_dot_view = 0;
 };
 
 /// Headlight Phong terms in index space, set up once per frame: N.L = -grad.L with the
@@ -139,29 +146,36 @@ struct KernelLight {
   float wx = 1, wy = 1, wz = 1;  // 1 / s^2 per axis: |grad_LPS|^2 = sum w_a g_a^2
 };
 
-inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& view) {
-  KernelLight l;
-  float* lv[3] = {&l.lx, &l.ly, &l.lz};
-  float* wv[3] = {&l.wx, &l.wy, &l.wz};
+/// (D diag(1/s))^T d: a direction d (LPS) dotted with an index-space gradient g gives
+/// (D diag(1/s) g) . d.
+inline void gradientSpace(const Mat3& gradientToLps, const Vec3& d, float& x, float& y, float& z) {
+  float* out[3] = {&x, &y, &z};
   for (std::size_t c = 0; c < 3; ++c) {
     double dotv = 0.0;
+    for (std::size_t r = 0; r < 3; ++r) {
+      dotv += gradientToLps[3 * r + c] * d[r];
+    }
+    *out[c] = static_cast<float>(dotv);
+  }
+}
+
+inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& view) {
+  KernelLight l;
+  gradientSpace(gradientToLps, view, l.lx, l.ly, l.lz);
+  float* wv[3] = {&l.wx, &l.wy, &l.wz};
+  for (std::size_t c = 0; c < 3; ++c) {
     double nn = 0.0;
     for (std::size_t r = 0; r < 3; ++r) {
-      dotv += gradientToLps[3 * r + c] * view[r];
       nn += gradientToLps[3 * r + c] * gradientToLps[3 * r + c];
     }
-    *lv[c] = static_cast<float>(dotv);
     *wv[c] = static_cast<float>(nn);  // columns of an orthonormal D scaled by 1/s are orthogonal
   }
   return l;
 }
 
-/// Shades a premultiplied sample with ambient 0.3, diffuse 0.7, specular 0.2 (power 20), as the
-/// general loop does; the colour stays <= alpha so composited pixels stay within [0, 1].
-inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight& l) {
-  const float gm2 = l.wx * gx * gx + l.wy * gy * gy + l.wz * gz * gz;
-  const float gl = gx * l.lx + gy * l.ly + gz * l.lz;
-  const float nl = gm2 > 1e-12f && gl > 0.0f ? gl / std::sqrt(gm2) : 0.0f;  // N = -grad f
+/// Phong with ambient 0.3, diffuse 0.7, specular 0.2 (power 20) for N.L = nl, as the general
+/// loop does; the premultiplied colour stays <= alpha so composited pixels stay within [0, 1].
+inline void shadeWithNl(Rgba& s, float nl) {
   const float shade = 0.3f + 0.7f * nl;
   const float n2 = nl * nl;
   const float n4 = n2 * n2;
@@ -170,6 +184,33 @@ inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight
   s.r = std::min(s.r * shade + spec, s.a);
   s.g = std::min(s.g * shade + spec, s.a);
   s.b = std::min(s.b * shade + spec, s.a);
+}
+
+/// Shades a premultiplied sample by its index-space gradient under the headlight.
+inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight& l) {
+  const float gm2 = l.wx * gx * gx + l.wy * gy * gy + l.wz * gz * gz;
+  const float gl = gx * l.lx + gy * l.ly + gz * l.lz;
+  shadeWithNl(s, gm2 > 1e-12f && gl > 0.0f ? gl / std::sqrt(gm2) : 0.0f);  // N = -grad f
+}
+
+/// Shades a sample w = (t - cut depth) / wall layer into a cut-out's wall: its normal is
+/// normalised((1 - w) wall + w n), n the gradient's unit normal (0 where it vanishes).
+inline void shadeWallSample(Rgba& s, float gx, float gy, float gz, float w, const KernelLight& l,
+                            const KernelPixel& kp) {
+  const float gm2 = l.wx * gx * gx + l.wy * gy * gy + l.wz * gz * gz;
+  float nv = 0.0f;  // n . view
+  float nw = 0.0f;  // n . wall
+  float nn = 0.0f;  // |n|^2
+  if (gm2 > 1e-12f) {
+    const float inv = 1.0f / std::sqrt(gm2);
+    nv = (gx * l.lx + gy * l.ly + gz * l.lz) * inv;
+    nw = (gx * kp.wall_x + gy * kp.wall_y + gz * kp.wall_z) * inv;
+    nn = 1.0f;
+  }
+  const float a = 1.0f - w;
+  const float len2 = a * a + w * w * nn + 2.0f * a * w * nw;
+  const float bv = a * kp.wall_dot_view + w * nv;
+  shadeWithNl(s, len2 > 1e-12f && bv > 0.0f ? bv / std::sqrt(len2) : 0.0f);
 }
 
 /// Single-level DVR along one ray: the same sample lattice, classification and compositing as
@@ -284,7 +325,13 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
         g3[1] = lanes[2];
         g3[2] = lanes[3];
       }
-      shadeSample(s, g3[0], g3[1], g3[2], light);
+      const float w = (t - kp.cut_depth) / kp.wall_layer;
+      if (kp.wall && w >= 0.0f && w < 1.0f &&
+          P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
+        shadeWallSample(s, g3[0], g3[1], g3[2], w, light, kp);
+      } else {
+        shadeSample(s, g3[0], g3[1], g3[2], light);
+      }
     }
     if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
       if (S < 1.0f) {
@@ -303,6 +350,12 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
   // Over skipped bricks t stays behind; it catches up with the lattice at the next brick that
   // is sampled, so a run of empty bricks costs a flag test each.
   const float invStep = 1.0f / step;
+  // Lattice samples t0 + (k + jitter) step in [a, b), for the count of leapt ones.
+  const auto latticeSamples = [&](float a, float b) -> std::uint64_t {
+    const auto first = [&](float x) { return std::ceil((x - r.t0) * invStep - jitter); };
+    const float n = first(b) - first(a);
+    return n > 0.0f ? static_cast<std::uint64_t>(n) : 0;
+  };
   BrickWalk walk(r, P.bx, P.by, P.bz);
   bool inGrid = true;
   float tEnter = r.t0;  // where the ray entered the current brick
@@ -312,13 +365,19 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     const std::uint8_t owner = P.brickObject[b];
     // Past the grid's last brick only samples overhanging the box remain; they stay with it.
     const float brickEnd = inGrid ? walk.exit() : kInf;
+    // Every object visible in the brick is less important than the cut: in front of the cut
+    // its samples are cut whatever the objects mix (context bands, several organs).
+    bool cutBelow = false;
     bool cutWhole = false;
     if constexpr (M == KernelMode::Cut) {
-      // A brick with no focus, wholly in front of the cut, is cut away: jump over it.
-      cutWhole = !(flags & 2) && brickEnd < kp.cut_depth && owner != 255 && owner != 0 &&
-                 P.importance[static_cast<std::size_t>(owner - 1)] < kp.cut_importance;
+      cutBelow = P.brickTopImportance[b] < kp.cut_importance;
+      // Wholly in front of the cut: the ray leaps the brick; its lattice samples count as cut.
+      cutWhole = cutBelow && brickEnd < kp.cut_depth;
     }
     if (skip && ((flags & 1) || cutWhole)) {
+      if (cutWhole && !(flags & 1)) {
+        c_.cut += latticeSamples(std::max(tEnter, t), brickEnd);
+      }
       ++c_.skipped;
       if (!inGrid || !walk.next()) {
         break;  // the remaining samples lie in this brick (or overhang it)
@@ -341,9 +400,8 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       advanceTo(tEnter);  // catch up after skipped bricks
     }
     if constexpr (M == KernelMode::Cut) {
-      // One less important owner: its samples in front of the cut are cut; pass them at once.
-      if (owner != 255 && owner != 0 &&
-          P.importance[static_cast<std::size_t>(owner - 1)] < kp.cut_importance) {
+      // Its samples in front of the cut are cut: pass them at once.
+      if (cutBelow) {
         const float tCut = std::min(kp.cut_depth, brickEnd);
         if (t < tCut) {
           c_.cut += advanceTo(tCut);

@@ -82,6 +82,8 @@ struct Renderer::Prepared {
   std::uint64_t allVisible = 0;             // objects visible in some brick
   std::vector<std::uint8_t> brickObject;  // object index + 1 when one object owns the whole brick,
                                           // 0 when none does, 255 when objects mix
+  std::vector<float> brickTopImportance;  // the most important object visible in the brick
+                                          // (-1 when none): a cut of higher importance leaps it
   float step = 0.5f;
   std::vector<Volume<std::uint8_t>> thinningRank;  // per object (empty unless it thins)
   Mat3 gradientToLps = identity3();                // D * diag(1/s)
@@ -235,6 +237,7 @@ void Renderer::prepare(RenderStats* stats) {
   p->brickFlags.assign(static_cast<std::size_t>(p->bx * p->by * p->bz), 0);
   p->brickVisible.assign(p->brickFlags.size(), 0);
   p->brickObject.assign(p->brickFlags.size(), 0);
+  p->brickTopImportance.assign(p->brickFlags.size(), -1.0f);
   const std::size_t nObj = scene_.objects.size();
   // Whether any object present among the voxels [i0, i1] x [j0, j1] x [k0, k1] (clipped to the
   // grid) has non-zero opacity for the values there; which ones, and whether a focus does.
@@ -243,6 +246,7 @@ void Renderer::prepare(RenderStats* stats) {
     bool focus = false;
     std::uint64_t visible = 0;
     std::uint8_t owner = 0;  // the object map's value on every voxel (0: none), 255 when mixed
+    float top_importance = -1.0f;  // of the visible objects
   };
   auto classify = [&](std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1,
                       std::int64_t k0, std::int64_t k1, std::vector<float>& lo,
@@ -295,6 +299,7 @@ void Renderer::prepare(RenderStats* stats) {
       if (p->tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
         c.empty = false;
         c.focus = c.focus || p->focus[o];
+        c.top_importance = std::max(c.top_importance, p->importance[o]);
         if (o < 64) {
           c.visible |= std::uint64_t{1} << o;
         }
@@ -324,6 +329,8 @@ void Renderer::prepare(RenderStats* stats) {
         // The owner over the voxels and the one-voxel border, so a sample the brick walk
         // assigns to the brick within rounding of its faces still has its nearest voxel there.
         p->brickObject[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] = c.owner;
+        p->brickTopImportance[static_cast<std::size_t>(ib + p->bx * (jb + p->by * kb))] =
+            c.top_importance;
       }
     }
   });
@@ -981,10 +988,10 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   std::vector<Rgba> occluder(localVp ? nPix : 0);
   // Plain DVR runs the dedicated kernel: one volume, one shading choice, no importance effect.
   const bool kernelShaded = scene_.objects.front().shaded;
-  // The kernel covers DVR-style objects with opacity sparseness; shaded cut-outs (wall
-  // normals) and every other style or scheme take the general loop.
-  bool plainDvr = !twoLevel && !scene_.effects.tone_shading && !(kernelShaded && cutActive) &&
-                  !wantVisibility && !localVp;
+  // The kernel covers DVR-style objects with opacity sparseness (shaded cut-out walls
+  // included); every other style or scheme takes the general loop.
+  bool plainDvr = !twoLevel && !scene_.effects.tone_shading && !wantVisibility && !localVp &&
+                  !options.general_loop;
   for (const SceneObject& o : scene_.objects) {
     plainDvr = plainDvr && o.style == Style::DVR && o.volume == scene_.objects.front().volume &&
                o.shaded == kernelShaded &&
@@ -1011,6 +1018,17 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           if (cutActive) {
             kp.cut_depth = cut.depth[pix];
             kp.cut_importance = cut.importance[pix];
+            // Shaded: the wall just behind the cut takes the wall's normal (general loop: the
+            // same blend in double precision).
+            if (kernelShaded && cut.distance_px[pix] > 0.0f && std::isfinite(kp.cut_depth)) {
+              const Vec3 u = static_cast<double>(cut.dir_x[pix]) * right +
+                             static_cast<double>(-cut.dir_y[pix]) * up;
+              const Vec3 wall = normalized((1.0 / scene_.effects.cutout_slope) * u + viewDir);
+              kp.wall = true;
+              kp.wall_layer = static_cast<float>(scene_.effects.wall_layer_mm);
+              detail::gradientSpace(P.gradientToLps, wall, kp.wall_x, kp.wall_y, kp.wall_z);
+              kp.wall_dot_view = static_cast<float>(dot(wall, viewDir));
+            }
           }
           if (!sparse.empty()) {
             kp.sparse = &sparse[pix * nObj];
@@ -1055,6 +1073,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
           continue;
         }
         const float cutDepth = cutActive ? cut.depth[pix] : -kInf;
+        const bool mimp =
+            cutActive && (mode == Compositing::MImPCylindrical || mode == Compositing::MImPConical);
         const float cutImportance = cutActive ? cut.importance[pix] : 0.0f;
         // Segment state for two-level rendering.
         int segObj = -1;
@@ -1108,6 +1128,20 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             t += std::floor((te - t) / step) * step;
             covered = std::min(t + 0.5f * step, r.t1);  // empty space: nothing to composite
             ++c.skipped;
+            continue;
+          }
+          if (skip && mimp && t < cutDepth && P.brickTopImportance[brick] < cutImportance) {
+            // Leap the cut: every object visible in this brick is less important than the
+            // cut, so its samples up to the brick's exit or the cut, whichever is first, are
+            // cut. They are counted, not visited.
+            if (twoLevel) {
+              closeSegment();
+            }
+            const float target = std::min(brickExit(r, t), cutDepth);
+            const float n = std::max(1.0f, std::ceil((target - t) / step));
+            c.cut += static_cast<std::uint64_t>(n);
+            t += (n - 1.0f) * step;  // the loop's step lands on the first sample past target
+            covered = std::min(t + 0.5f * step, r.t1);
             continue;
           }
           ++c.samples;

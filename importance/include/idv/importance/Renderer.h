@@ -21,6 +21,9 @@ struct RenderOptions {
   const std::atomic<bool>* cancel = nullptr;  ///< set to abandon the frame (throws Cancelled)
   bool skip_empty_space = true;               ///< brick skipping (benchmarks turn it off)
   bool jitter = true;                         ///< per-pixel first-sample offset (anti-ringing)
+  /// Every pixel through the general per-sample loop, never the specialised DVR kernel (tests
+  /// compare the two on the modes they share).
+  bool general_loop = false;
 };
 
 /// Per-pixel side results some tests and the visibility pass read.
