@@ -8,6 +8,7 @@ idv_target_defaults(idv_bench_scenes)
 add_executable(idv
   idv/main.cpp
   idv/BenchCommand.cpp
+  idv/BenchRealCt.cpp
   idv/ConvertCommand.cpp
   idv/DemoCommand.cpp
   idv/DetectCommand.cpp

@@ -16,6 +16,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "BenchRealCt.h"
 #include "BenchScenes.h"
 #include "BenchSupport.h"
 #include "Commands.h"
@@ -38,6 +39,7 @@ namespace {
 struct BenchArgs {
   std::string out = "idv-bench";
   bool quick = false;
+  std::string real_ct;  ///< a chest CT folder for the real-CT rows (none: skipped)
 };
 
 double peakRssMb() {
@@ -187,6 +189,12 @@ void runBench(const BenchArgs& a) {
   }
   renderers.clear();
   memory.emplace_back("effect costs", peakRssMb());
+
+  // ---- the same modes on a real chest CT, over an orbit --------------------------------------
+  if (!a.real_ct.empty()) {
+    benchRealCt(a.real_ct, 8, dir, rep.md);
+    memory.emplace_back("real CT", peakRssMb());
+  }
 
   // ---- sampling distance against RMSE --------------------------------------------------------
   {
@@ -505,6 +513,9 @@ void addBenchCommand(CLI::App& app) {
                                      "preview, scaling (CSV, report.md, plots)");
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
   cmd->add_flag("--quick", args->quick, "A small phantom and image, fewer frames (a few minutes)");
+  cmd->add_option("--real-ct", args->real_ct,
+                  "Also render every mode over an orbit of this chest CT (DICOM folder, e.g. "
+                  "../shared/data/lidc-idri-0001) with its detected findings as focus");
   cmd->callback([args] { runBench(*args); });
 }
 

@@ -152,15 +152,8 @@ void runRender(const RenderArgs& a) {
   const int frames = std::max(1, a.orbit);
   json statsOut = json::array();
   for (int f = 0; f < frames; ++f) {
-    importance::Camera cam = renderer.scene().camera;
-    if (frames > 1) {
-      const double angle = 2.0 * std::numbers::pi * f / frames;
-      const Vec3 up = normalized(cam.view_up);
-      const Vec3 v = cam.position - cam.focal_point;
-      const Vec3 rotated = std::cos(angle) * v + std::sin(angle) * cross(up, v) +
-                           (dot(up, v) * (1 - std::cos(angle))) * up;
-      cam.position = cam.focal_point + rotated;
-    }
+    const importance::Camera cam =
+        renderer.scene().camera.orbited(2.0 * std::numbers::pi * f / frames);
     importance::RenderStats stats;
     importance::RenderBuffers buffers;
     const importance::RgbaImage image = renderer.render(&cam, &stats, {}, &buffers);

@@ -101,4 +101,14 @@ Camera Camera::framing(const Geometry& g, Vec3 from, Vec3 up, int width, int hei
   return c;
 }
 
+Camera Camera::orbited(double angle_rad) const {
+  Camera c = *this;
+  const Vec3 up = normalized(view_up);
+  const Vec3 v = position - focal_point;
+  const Vec3 rotated = std::cos(angle_rad) * v + std::sin(angle_rad) * cross(up, v) +
+                       (dot(up, v) * (1.0 - std::cos(angle_rad))) * up;
+  c.position = focal_point + rotated;
+  return c;
+}
+
 }  // namespace idv::importance

@@ -101,12 +101,19 @@ struct Renderer::Prepared {
         std::clamp<std::int64_t>(static_cast<std::int64_t>((z + 0.5f) / kBrick), 0, bz - 1);
     return static_cast<std::size_t>(i + bx * (j + by * k));
   }
+  /// The nearest voxel index along an axis of n voxels, clamped to the grid: floor(x + 0.5)
+  /// (std::lround, a library call, was 7% of a frame in the sample loop).
+  static std::int64_t nearest(float x, std::int64_t n) {
+    const float f = x + 0.5f;
+    if (!(f >= 0.0f)) {
+      return 0;  // below the grid, or NaN
+    }
+    const float top = static_cast<float>(n - 1);
+    return f >= top ? n - 1 : static_cast<std::int64_t>(f);
+  }
   [[nodiscard]] int objectAt(float x, float y, float z) const {
     const Size3& n = objects.size();
-    const auto i = std::clamp<std::int64_t>(std::lround(x), 0, n.x - 1);
-    const auto j = std::clamp<std::int64_t>(std::lround(y), 0, n.y - 1);
-    const auto k = std::clamp<std::int64_t>(std::lround(z), 0, n.z - 1);
-    return static_cast<int>(objects.at(i, j, k)) - 1;
+    return static_cast<int>(objects.at(nearest(x, n.x), nearest(y, n.y), nearest(z, n.z))) - 1;
   }
 };
 
@@ -138,15 +145,32 @@ void Renderer::prepare(RenderStats* stats) {
           }
           // The value range of the finite voxels (NaN and infinities would make the transfer-
           // function table's range undefined); non-finite samples map to the table's ends.
-          float lo = std::numeric_limits<float>::max();
-          float hi = std::numeric_limits<float>::lowest();
-          for (const T x : vol->voxels()) {
-            const auto f = static_cast<float>(x);
-            if (std::isfinite(f)) {
-              lo = std::min(lo, f);
-              hi = std::max(hi, f);
+          // Slice by slice in parallel (a serial pass was 120 ms of a 512x512x133 prepare).
+          const Size3 vn = vol->size();
+          std::vector<float> sliceLo(static_cast<std::size_t>(vn.z),
+                                     std::numeric_limits<float>::max());
+          std::vector<float> sliceHi(static_cast<std::size_t>(vn.z),
+                                     std::numeric_limits<float>::lowest());
+          parallelFor(std::int64_t{0}, vn.z, [&](std::int64_t k) {
+            float a = std::numeric_limits<float>::max();
+            float b = std::numeric_limits<float>::lowest();
+            for (const T x : vol->slice(k)) {
+              const auto f = static_cast<float>(x);
+              if constexpr (std::is_same_v<T, std::int16_t>) {
+                a = std::min(a, f);  // always finite
+                b = std::max(b, f);
+              } else if (std::isfinite(f)) {
+                a = std::min(a, f);
+                b = std::max(b, f);
+              }
             }
-          }
+            sliceLo[static_cast<std::size_t>(k)] = a;
+            sliceHi[static_cast<std::size_t>(k)] = b;
+          });
+          const float lo = sliceLo.empty() ? std::numeric_limits<float>::max()
+                                           : *std::min_element(sliceLo.begin(), sliceLo.end());
+          const float hi = sliceHi.empty() ? std::numeric_limits<float>::lowest()
+                                           : *std::max_element(sliceHi.begin(), sliceHi.end());
           v.lo = lo <= hi ? lo : 0.0f;
           v.hi = lo <= hi ? hi : 0.0f;
         },
@@ -181,7 +205,37 @@ void Renderer::prepare(RenderStats* stats) {
     return x.source.kind != ObjectSource::Kind::Everything &&
            y.source.kind == ObjectSource::Kind::Everything;
   });
-  parallelFor(std::int64_t{0}, n.z, [&](std::int64_t k) {
+  // Objects drawn from the label volume and the whole volume only (a detected chest: findings,
+  // their context bands, the rest): the claiming object depends on the label value alone, a
+  // table lookup per voxel instead of a walk over the objects.
+  const bool byLabel = scene_.labels != nullptr &&
+                       std::all_of(scene_.objects.begin(), scene_.objects.end(), [](const auto& o) {
+                         return o.source.kind == ObjectSource::Kind::Label ||
+                                o.source.kind == ObjectSource::Kind::Everything;
+                       });
+  if (byLabel) {
+    std::vector<std::uint8_t> claimant(std::size_t{65536}, 0);
+    for (std::size_t l = 0; l < claimant.size(); ++l) {
+      for (const std::size_t o : order) {
+        const ObjectSource& s = scene_.objects[o].source;
+        if (s.kind == ObjectSource::Kind::Everything ||
+            (s.label == 0 ? l != 0 : l == static_cast<std::size_t>(s.label))) {
+          claimant[l] = static_cast<std::uint8_t>(o + 1);
+          break;
+        }
+      }
+    }
+    const std::uint16_t* labels = scene_.labels->voxels().data();
+    std::uint8_t* objects = p->objects.data();
+    const auto plane = static_cast<std::size_t>(n.x * n.y);
+    parallelFor(std::int64_t{0}, n.z, [&](std::int64_t k) {
+      const std::size_t at = static_cast<std::size_t>(k) * plane;
+      for (std::size_t v = at; v < at + plane; ++v) {
+        objects[v] = claimant[labels[v]];
+      }
+    });
+  }
+  parallelFor(std::int64_t{0}, byLabel ? 0 : n.z, [&](std::int64_t k) {
     for (std::int64_t j = 0; j < n.y; ++j) {
       for (std::int64_t i = 0; i < n.x; ++i) {
         Vec3 lps{};
@@ -356,6 +410,8 @@ void Renderer::prepare(RenderStats* stats) {
   }
   // Fine cell blocks: block B holds the trilinear cells i in [4B, 4B + 3], whose voxels (and
   // nearest voxels) are 4B .. 4B + 4; transparent blocks inside visible bricks are not sampled.
+  // A block's voxels lie inside the bordered range its brick (B / 2) was classified over, so a
+  // block in an empty brick is empty without a look at its voxels.
   p->cx = (n.x + kCell - 1) / kCell;
   p->cy = (n.y + kCell - 1) / kCell;
   p->cz = (n.z + kCell - 1) / kCell;
@@ -366,10 +422,13 @@ void Renderer::prepare(RenderStats* stats) {
     std::vector<std::uint8_t> present(nObj);
     for (std::int64_t jc = 0; jc < p->cy; ++jc) {
       for (std::int64_t ic = 0; ic < p->cx; ++ic) {
-        const BlockClass c =
-            classify(ic * kCell, ic * kCell + kCell, jc * kCell, jc * kCell + kCell, kc * kCell,
-                     kc * kCell + kCell, lo, hi, present);
-        p->cellEmpty[static_cast<std::size_t>(ic + p->cx * (jc + p->cy * kc))] = c.empty ? 1 : 0;
+        static_assert(kBrick == 2 * kCell, "a cell block is half a brick");
+        const auto brick = static_cast<std::size_t>(ic / 2 + p->bx * (jc / 2 + p->by * (kc / 2)));
+        const bool empty = (p->brickFlags[brick] & 1) != 0 ||
+                           classify(ic * kCell, ic * kCell + kCell, jc * kCell, jc * kCell + kCell,
+                                    kc * kCell, kc * kCell + kCell, lo, hi, present)
+                               .empty;
+        p->cellEmpty[static_cast<std::size_t>(ic + p->cx * (jc + p->cy * kc))] = empty ? 1 : 0;
       }
     }
   });

@@ -45,6 +45,24 @@ Scene twoSpheres() {
   return s;
 }
 
+// An orbit's views turn the eye about the focal point around view_up: the distance to the
+// focal point and the height along up stay, a quarter turn moves the eye a quarter circle
+// (anterior to the patient's left for up = superior), a full turn comes back.
+TEST(CameraOrbit, TurnsTheEyeAboutTheFocalPointAroundUp) {
+  Camera c;
+  c.position = {10, -300, 50};
+  c.focal_point = {10, 0, 20};
+  c.view_up = {0, 0, 2};  // not unit: orbited normalises it
+  const Camera q = c.orbited(0.5 * 3.14159265358979);
+  EXPECT_NEAR(norm(q.position - q.focal_point), norm(c.position - c.focal_point), 1e-9);
+  EXPECT_NEAR(q.position[2], 50.0, 1e-9);
+  EXPECT_NEAR(q.position[0], 10.0 + 300.0, 1e-9);  // -y turned about +z: +x
+  EXPECT_NEAR(q.position[1], 0.0, 1e-9);
+  const Camera full = c.orbited(2.0 * 3.14159265358979);
+  EXPECT_NEAR(norm(full.position - c.position), 0.0, 1e-6);
+  EXPECT_EQ(q.focal_point, c.focal_point);
+}
+
 TEST(RendererPick, MostImportantObjectBehindALessImportantOne) {
   Renderer r(twoSpheres());
   const Camera cam = r.scene().camera;

@@ -36,6 +36,9 @@ struct Camera {
   [[nodiscard]] std::optional<std::array<double, 2>> project(const Vec3& p) const;
   /// Size in mm of one pixel at distance t from the eye.
   [[nodiscard]] double pixelSizeAt(double t_mm) const;
+  /// The same camera with its eye turned by `angle_rad` about the focal point, around view_up
+  /// (an orbit's views: `idv render --orbit`, the benchmarks).
+  [[nodiscard]] Camera orbited(double angle_rad) const;
 
   /// A camera looking at the centre of `g` from direction `from` (LPS, pointing from the
   /// centre towards the eye), framing the whole volume.
