@@ -24,14 +24,6 @@ struct Counters {
                 cells = 0;
 };
 
-/// x^20 by squaring (the specular exponent; std::pow is far slower).
-inline double pow20(double x) {
-  const double x2 = x * x;
-  const double x4 = x2 * x2;
-  const double x8 = x4 * x4;
-  return x8 * x8 * x4;
-}
-
 /// Distance along the ray from t to where it leaves the brick containing p(t) (>= 0).
 inline float distanceToBrickExit(const IndexRay& r, float t) {
   const float p[3] = {r.ox + t * r.dx, r.oy + t * r.dy, r.oz + t * r.dz};
@@ -173,8 +165,9 @@ inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& view) {
   return l;
 }
 
-/// Phong with ambient 0.3, diffuse 0.7, specular 0.2 (power 20) for N.L = nl, as the general
-/// loop does; the premultiplied colour stays <= alpha so composited pixels stay within [0, 1].
+/// The renderer's one Phong model (the kernel and the general loop both shade through it):
+/// ambient 0.3, diffuse 0.7, specular 0.2 (power 20, by squaring) for N.L = nl; the
+/// premultiplied colour stays <= alpha so composited pixels stay within [0, 1].
 inline void shadeWithNl(Rgba& s, float nl) {
   const float shade = 0.3f + 0.7f * nl;
   const float n2 = nl * nl;

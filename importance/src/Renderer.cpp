@@ -42,7 +42,6 @@ using detail::KernelLight;
 using detail::KernelMode;
 using detail::KernelPixel;
 using detail::kInf;
-using detail::pow20;
 
 constexpr int kTile = 16;
 constexpr int kMacro = 4;  // bricks per macro cell edge (coverage rays)
@@ -1327,11 +1326,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
               s.g = s.a * (k * (0.3f + 0.5f * bg) + (1 - k) * (0.25f * bg));
               s.b = s.a * (k * (0.5f * bb) + (1 - k) * (0.55f + 0.25f * bb));
             } else {
-              const float shade = static_cast<float>(0.3 + 0.7 * nl);
-              const float spec = static_cast<float>(0.2 * pow20(nl)) * s.a;
-              s.r = std::min(s.r * shade + spec, s.a);  // premultiplied colour <= alpha
-              s.g = std::min(s.g * shade + spec, s.a);
-              s.b = std::min(s.b * shade + spec, s.a);
+              detail::shadeWithNl(s, static_cast<float>(nl));  // the kernel's Phong model
             }
           }
           if (S < 1.0f) {
