@@ -38,6 +38,7 @@ endforeach()
 if(IDV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+include(IdvInstall)
 
 if(IDV_BUILD_FUZZ)
   add_subdirectory(fuzz)

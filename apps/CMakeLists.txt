@@ -22,8 +22,7 @@ add_executable(idv
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
 target_link_libraries(idv PRIVATE idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
-target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}"
-  IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}")
 idv_target_defaults(idv)
 # CLI11 and nlohmann-json are header-only and heavy; every command file includes both.
 target_precompile_headers(idv PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <filesystem> <iostream>

@@ -2,8 +2,11 @@
 # No Qt, no DCMTK.
 idv_add_module(core
   SOURCES src/Geometry.cpp src/LabelVolume.cpp src/Finding.cpp src/FindingsJson.cpp
-          src/StagedPath.cpp src/Progress.cpp src/RegionAxes.cpp
+          src/StagedPath.cpp src/Progress.cpp src/RegionAxes.cpp src/ResourceDir.cpp
   PUBLIC_DEPS TBB::tbb nlohmann_json::nlohmann_json)
+# The build tree's fallback for resourceDir(); an install finds <prefix>/share/idv instead.
+set_source_files_properties(src/ResourceDir.cpp PROPERTIES
+  COMPILE_DEFINITIONS IDV_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 
 # Zero-copy adapters, kept as separate targets so modules that need neither toolkit do not
 # pay for their headers.

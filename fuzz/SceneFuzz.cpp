@@ -10,6 +10,7 @@
 #include <string>
 
 #include "idv/core/Errors.h"
+#include "idv/core/ResourceDir.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
 
@@ -18,10 +19,7 @@ namespace {
 using namespace idv;
 
 std::filesystem::path resources() {
-  if (const char* env = std::getenv("IDV_RESOURCES")) {
-    return env;
-  }
-  return IDV_RESOURCES_DIR;
+  return idv::resourceDir();
 }
 
 }  // namespace

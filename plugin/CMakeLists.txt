@@ -52,5 +52,4 @@ endfunction()
 # ... and the modules the host loads.
 idv_add_plugin(idv-importance SOURCES importance/module/ImportancePluginModule.cpp
   DEPS idv_importance_plugin_ui)
-target_compile_definitions(idv-importance PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_add_plugin(idv-slices SOURCES slices/SlicesPlugin.cpp DEPS idv_plugin_api)

@@ -21,6 +21,8 @@ PACKAGES=(
   xvfb xauth
   # DICOM validators used by the tests
   dcmtk dicom3tools
+  # packaging: cpack's dependency list (dpkg-shlibdeps) and the desktop entry's validator
+  dpkg-dev desktop-file-utils
 )
 
 missing=()

@@ -1,5 +1,7 @@
 #include "SceneResolver.h"
 
+#include "idv/core/ResourceDir.h"
+
 #include "idv/core/FindingsJson.h"
 #include "idv/detection/NoduleDetector.h"
 
@@ -21,10 +23,7 @@ using importance::VolumeRef;
 using nlohmann::json;
 
 fs::path resourceDir() {
-  if (const char* env = std::getenv("IDV_RESOURCES")) {
-    return env;
-  }
-  return IDV_RESOURCES_DIR;
+  return idv::resourceDir();
 }
 
 namespace {

@@ -37,3 +37,12 @@ idv_add_gtest(report_flow_tests LABELS realdata
   SOURCES ReportFlowTest.cpp ../support/TestSupport.cpp
   DEPS idv_reading idv_dicom)
 add_dependencies(report_flow_tests idv)
+# The install layout and the Debian package (#22): cmake --install and cpack of this build tree.
+idv_add_gtest(install_tests LABELS slow NOT_SANITIZED
+  SOURCES InstallTest.cpp ../support/TestSupport.cpp
+  DEPS idv_core)
+target_compile_definitions(install_tests PRIVATE IDV_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(install_tests idv idv-workstation idv-fit-nodule-model idv-importance idv-slices)
+if(TARGET idv-plot)
+  add_dependencies(install_tests idv-plot)
+endif()

@@ -1,8 +1,8 @@
 // The importance-driven plugin as a Qt plugin module: metadata (importance-plugin.json) and the
 // entry object the host loads; the work is done by ImportancePlugin.
 #include <QObject>
-#include <cstdlib>
 
+#include "idv/core/ResourceDir.h"
 #include "idv/plugin/ImportancePlugin.h"
 
 namespace idv::plugin {
@@ -13,19 +13,13 @@ class ImportancePluginModule : public QObject, public WorkstationPlugin {
   Q_INTERFACES(idv::plugin::WorkstationPlugin)
 
  public:
-  ImportancePluginModule() : plugin_(resources(), this) {}
+  ImportancePluginModule() : plugin_(resourceDir(), this) {}
   void attach(PluginHost& host) override { plugin_.attach(host); }
   void datasetChanged() override { plugin_.datasetChanged(); }
   void cursorChanged(const void* source) override { plugin_.cursorChanged(source); }
   [[nodiscard]] bool busy() const override { return plugin_.busy(); }
 
  private:
-  static std::filesystem::path resources() {
-    if (const char* env = std::getenv("IDV_RESOURCES")) {
-      return env;
-    }
-    return IDV_RESOURCES_DIR;
-  }
   ImportancePlugin plugin_;
 };
 
