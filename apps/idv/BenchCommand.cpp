@@ -19,6 +19,7 @@
 #include "BenchRealCt.h"
 #include "BenchScenes.h"
 #include "BenchSupport.h"
+#include "RssSampler.h"
 #include "Commands.h"
 #include "SceneResolver.h"
 #include "idv/core/Errors.h"
@@ -41,17 +42,6 @@ struct BenchArgs {
   bool quick = false;
   std::string real_ct;  ///< a chest CT folder for the real-CT rows (none: skipped)
 };
-
-double peakRssMb() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) {
-      return std::stod(line.substr(6)) / 1024.0;
-    }
-  }
-  return 0.0;
-}
 
 double frameMs(Renderer& r, const RenderOptions& o = {}) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -120,7 +110,7 @@ void runBench(const BenchArgs& a) {
 
   // ---- effect costs ------------------------------------------------------------------------
   const Scene base = bench::thoraxNodulesScene(a.quick, image, resourceDir());
-  memory.emplace_back("phantom", peakRssMb());
+  memory.emplace_back("phantom", bench::peakRssMb());
   std::vector<std::pair<std::string, Scene>> variants;
   variants.emplace_back("plain DVR", base);
   {
@@ -188,12 +178,12 @@ void runBench(const BenchArgs& a) {
     rep.md << row;
   }
   renderers.clear();
-  memory.emplace_back("effect costs", peakRssMb());
+  memory.emplace_back("effect costs", bench::peakRssMb());
 
   // ---- the same modes on a real chest CT, over an orbit --------------------------------------
   if (!a.real_ct.empty()) {
     benchRealCt(a.real_ct, 8, dir, rep.md);
-    memory.emplace_back("real CT", peakRssMb());
+    memory.emplace_back("real CT", bench::peakRssMb());
   }
 
   // ---- sampling distance against RMSE --------------------------------------------------------
@@ -256,7 +246,7 @@ void runBench(const BenchArgs& a) {
     rep.plot("preview.csv", "ms", "rmse", "", "Preview: RMSE against time (downsample 8, 4, 2, 1)",
              "preview.png", false);
   }
-  memory.emplace_back("accuracy", peakRssMb());
+  memory.emplace_back("accuracy", bench::peakRssMb());
 
   // ---- scaling ----------------------------------------------------------------------------------
   {
@@ -311,7 +301,7 @@ void runBench(const BenchArgs& a) {
     rep.plot("scaling.csv", "size", "ms", "kind", "Time against volume size and image size",
              "scaling.png", false);
   }
-  memory.emplace_back("scaling", peakRssMb());
+  memory.emplace_back("scaling", bench::peakRssMb());
 
   // ---- the bench programs, when built
   // ------------------------------------------------------------
@@ -412,7 +402,7 @@ void runBench(const BenchArgs& a) {
   } else {
     rep.md << "\n(VTK peer skipped: idv_bench_render not built or xvfb-run missing)\n";
   }
-  memory.emplace_back("VTK peer (child process)", peakRssMb());
+  memory.emplace_back("VTK peer (child process)", bench::peakRssMb());
   if (fs::exists(self / "idv_bench_detection")) {
     // One scan in --quick (256x256x100), two otherwise (512x512x198), seeds not used to fit.
     const int scans = a.quick ? 1 : 2;

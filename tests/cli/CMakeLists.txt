@@ -14,7 +14,7 @@ idv_add_gtest(seg_export_tests LABELS phantom NOT_SANITIZED
   DEPS idv_core)
 add_dependencies(seg_export_tests idv)
 idv_add_gtest(render_cli_tests LABELS phantom NOT_SANITIZED
-  SOURCES RenderCliTest.cpp ../support/TestSupport.cpp
+  SOURCES RenderCliTest.cpp ../support/TestSupport.cpp ../support/GoldenImage.cpp
   DEPS idv_importance nlohmann_json::nlohmann_json)
 add_dependencies(render_cli_tests idv)
 # `idv bench --quick` produces its report (a smoke test: no timing assertions).

@@ -1,11 +1,12 @@
 // `idv render` on the phantom example scenes: stats JSON, orbit frames, golden images
-// (tolerance as in tests/importance/GoldenImageTest.cpp; IDV_UPDATE_GOLDEN=1 regenerates).
+// (compared as tests/support/GoldenImage.h says; IDV_UPDATE_GOLDEN=1 regenerates).
 #include <cstdlib>
 #include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "GoldenImage.h"
 #include "TestSupport.h"
 #include "idv/importance/Image.h"
 
@@ -14,27 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 const fs::path kScenes = IDV_SOURCE_DIR "/resources/scenes";
-const fs::path kGolden = IDV_SOURCE_DIR "/tests/golden";
-
-void expectGolden(const std::string& name, const fs::path& actual) {
-  const fs::path golden = kGolden / (name + ".png");
-  if (std::getenv("IDV_UPDATE_GOLDEN") != nullptr) {
-    fs::copy_file(actual, golden, fs::copy_options::overwrite_existing);
-    GTEST_SKIP() << "regenerated " << golden;
-  }
-  ASSERT_TRUE(fs::exists(golden)) << golden;
-  const auto a = importance::readPng(actual);
-  const auto g = importance::readPng(golden);
-  ASSERT_EQ(a.width, g.width);
-  int bad = 0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    const float d =
-        std::max({std::abs(a.pixels[i].r - g.pixels[i].r), std::abs(a.pixels[i].g - g.pixels[i].g),
-                  std::abs(a.pixels[i].b - g.pixels[i].b)});
-    bad += d * 255.0f > 6.0f ? 1 : 0;
-  }
-  EXPECT_LE(bad, static_cast<int>(0.005 * static_cast<double>(a.pixels.size()))) << name;
-}
 
 TEST(RenderCli, ThoraxNodulesSceneWritesImageStatsAndMatchesItsGolden) {
   test::TempDir dir("render");
@@ -57,7 +37,7 @@ TEST(RenderCli, ThoraxNodulesSceneWritesImageStatsAndMatchesItsGolden) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_GT(j["samples_cut"].get<long>(), 0);
-  expectGolden("thorax-nodules", dir / "t.png");
+  test::expectMatchesGolden("thorax-nodules", dir / "t.png");
 }
 
 TEST(RenderCli, BreastTumourSceneMatchesItsGoldenAndOrbitWritesFrames) {
@@ -69,7 +49,7 @@ TEST(RenderCli, BreastTumourSceneMatchesItsGoldenAndOrbitWritesFrames) {
                 &out),
       0)
       << out;
-  expectGolden("breast-tumour", dir / "b.png");
+  test::expectMatchesGolden("breast-tumour", dir / "b.png");
   ASSERT_EQ(test::run(std::string(IDV_CLI) + " render " + (kScenes / "body-organ.json").string() +
                           " --width 64 --height 64 --orbit 3 --out " + (dir / "o.png").string(),
                       &out),

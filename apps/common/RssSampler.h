@@ -1,6 +1,7 @@
-// Resident memory of a benchmark process: the peak so far (getrusage), the current resident
-// set (/proc/self/statm), and a sampler that records it every 5 ms on its own thread so that a
-// stage's or a run's peak can be read off its time window. MB = 2^20 bytes.
+// Resident memory of a benchmark process (idv bench and the bench/ programs): the peak so far
+// (getrusage), the current resident set (/proc/self/statm), and a sampler that records it every 5
+// ms on its own thread so that a stage's or a run's peak can be read off its time window. MB = 2^20
+// bytes.
 #pragma once
 
 #include <sys/resource.h>
