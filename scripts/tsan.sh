@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# ThreadSanitizer run of the concurrent code: the renderer's tiles (importance_tests; the
-# renderer's parallel loops use std::threads in TSan builds, see core/Parallel.h), the 3D view's
-# render thread with its cancel and pick requests (view3d_tests) and the host's job runner
-# (plugin_host_tests). Qt and oneTBB are not instrumented; scripts/tsan.supp names what is
+# ThreadSanitizer run of the concurrent code: the renderer's tiles (importance_tests), the
+# detection's scale space, lung mask and candidate loops (detection_unit_tests, and
+# detection_phantom_tests' lung masks), the DICOM scanner's and loader's parallel header reads
+# and slice decoding (dicom_import_tests) -- every parallel loop goes through core/Parallel.h,
+# which uses std::threads in TSan builds -- the 3D view's render thread with its cancel and pick
+# requests (view3d_tests) and the host's job runner (plugin_host_tests). Qt and oneTBB are not instrumented; scripts/tsan.supp names what is
 # suppressed in them and why. Exits non-zero on any report.
 #   bash scripts/tsan.sh
 set -euo pipefail
@@ -14,8 +16,10 @@ export QT_QPA_PLATFORM=offscreen
 status=0
 # plugin_host_tests: the job runner and the plugin registry (the host-window cases write
 # phantoms through the idv CLI, which is what the release and asan runs cover).
-declare -A filter=([importance_tests]='*' [view3d_tests]='*' [plugin_host_tests]='JobRunner.*:PluginRegistry.*Refused*:PluginRegistry.DefaultFolders*')
-for t in importance_tests view3d_tests plugin_host_tests; do
+# detection_phantom_tests: the lung masks (the 1 mm working-grid case takes minutes under TSan).
+declare -A filter=([importance_tests]='*' [view3d_tests]='*' [plugin_host_tests]='JobRunner.*:PluginRegistry.*Refused*:PluginRegistry.DefaultFolders*'
+  [detection_unit_tests]='*' [detection_phantom_tests]='LungMask*' [dicom_import_tests]='*')
+for t in importance_tests view3d_tests plugin_host_tests detection_unit_tests detection_phantom_tests dicom_import_tests; do
   echo "== $t"
   if ! "build/tsan/bin/$t" --gtest_brief=1 --gtest_filter="${filter[$t]}" 2> "build/tsan/$t.tsan.log"; then
     status=1

@@ -1,11 +1,11 @@
 #include "idv/detection/BallMorphology.h"
 
 #include <itkBinaryBallStructuringElement.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <vector>
 
+#include "idv/core/Parallel.h"
 #include "idv/detection/IndexBox.h"
 
 namespace idv::detection {
@@ -42,7 +42,7 @@ Volume<std::uint8_t> erodeBall(const Volume<std::uint8_t>& mask, const Index3& r
   const std::vector<Index3> ball = ballOffsets(radius);
   const Size3 n = mask.size();
   Volume<std::uint8_t> out(mask.geometry(), 0);
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
+  parallelFor(std::int64_t{0}, n.z, [&](std::int64_t k) {
     for (std::int64_t j = 0; j < n.y; ++j) {
       for (std::int64_t i = 0; i < n.x; ++i) {
         if (mask.at(i, j, k) == 0) {
@@ -85,7 +85,7 @@ Volume<std::uint8_t> dilateBall(const Volume<std::uint8_t>& mask, const Index3& 
   }
   box = box.grown(radius, n);
   const std::vector<Index3> ball = ballOffsets(radius);  // symmetric: gather = scatter
-  tbb::parallel_for(box.lo.k, box.hi.k, [&](std::int64_t k) {
+  parallelFor(box.lo.k, box.hi.k, [&](std::int64_t k) {
     for (std::int64_t j = box.lo.j; j < box.hi.j; ++j) {
       for (std::int64_t i = box.lo.i; i < box.hi.i; ++i) {
         for (const Index3& d : ball) {

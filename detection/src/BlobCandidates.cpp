@@ -1,10 +1,9 @@
 #include "idv/detection/BlobCandidates.h"
 
-#include <tbb/combinable.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include "idv/core/Parallel.h"
 
 namespace idv::detection {
 
@@ -12,13 +11,14 @@ std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double 
                                      std::size_t max_count) {
   const FloatVolume& r = level.response;
   const Size3 m = r.size();
-  tbb::combinable<std::vector<BlobMaximum>> found;
+  std::vector<std::vector<BlobMaximum>> found(
+      static_cast<std::size_t>(std::max<std::int64_t>(m.z, 0)));  // per slice
   const auto t = static_cast<float>(threshold);
   if (m.x < 3 || m.y < 3 || m.z < 3) {
     return {};
   }
-  tbb::parallel_for(std::int64_t{1}, m.z - 1, [&](std::int64_t k) {
-    auto& local = found.local();
+  parallelFor(std::int64_t{1}, m.z - 1, [&](std::int64_t k) {
+    auto& local = found[static_cast<std::size_t>(k)];
     for (std::int64_t j = 1; j < m.y - 1; ++j) {
       for (std::int64_t i = 1; i < m.x - 1; ++i) {
         const float v = r.at(i, j, k);
@@ -56,8 +56,9 @@ std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double 
     }
   });
   std::vector<BlobMaximum> all;
-  found.combine_each(
-      [&](const std::vector<BlobMaximum>& v) { all.insert(all.end(), v.begin(), v.end()); });
+  for (const std::vector<BlobMaximum>& v : found) {
+    all.insert(all.end(), v.begin(), v.end());
+  }
   // Deterministic whatever the thread schedule: by response, then position.
   std::sort(all.begin(), all.end(), [](const BlobMaximum& a, const BlobMaximum& b) {
     if (a.response != b.response) {

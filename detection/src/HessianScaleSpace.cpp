@@ -1,8 +1,5 @@
 #include "idv/detection/HessianScaleSpace.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <array>
 
 #include <algorithm>
@@ -10,6 +7,7 @@
 #include <sstream>
 
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 #include "idv/detection/BlobMeasure.h"
 
 namespace idv::detection {
@@ -158,41 +156,40 @@ void smoothInPlane(const FloatVolume& image, double sigma_mm, const Index3& f, F
   const std::vector<float> wy = gaussianKernel(sigma_mm / g.spacing()[1]);
   const auto rx = static_cast<std::int64_t>(wx.size() / 2);
   const auto ry = static_cast<std::int64_t>(wy.size() / 2);
-  tbb::parallel_for(
-      tbb::blocked_range<std::int64_t>(0, n.z), [&](const tbb::blocked_range<std::int64_t>& r) {
-        std::vector<float> ax(static_cast<std::size_t>(m.x * n.y));
-        for (std::int64_t k = r.begin(); k != r.end(); ++k) {
-          for (std::int64_t j = 0; j < n.y; ++j) {
-            const float* src = image.data() + image.offset(0, j, k);
-            float* dst = ax.data() + j * m.x;
-            for (std::int64_t i = 0; i < m.x; ++i) {
-              const std::int64_t c = i * f.i;
-              float acc = 0.0F;
-              if (c - rx >= 0 && c + rx < n.x) {
-                for (std::int64_t t = -rx; t <= rx; ++t) {
-                  acc += wx[static_cast<std::size_t>(t + rx)] * src[c + t];
-                }
-              } else {
-                for (std::int64_t t = -rx; t <= rx; ++t) {
-                  acc += wx[static_cast<std::size_t>(t + rx)] * src[clampIndex(c + t, n.x)];
-                }
-              }
-              dst[i] = acc;
+  parallelForChunks(std::int64_t{0}, n.z, [&](std::int64_t first, std::int64_t last) {
+    std::vector<float> ax(static_cast<std::size_t>(m.x * n.y));
+    for (std::int64_t k = first; k != last; ++k) {
+      for (std::int64_t j = 0; j < n.y; ++j) {
+        const float* src = image.data() + image.offset(0, j, k);
+        float* dst = ax.data() + j * m.x;
+        for (std::int64_t i = 0; i < m.x; ++i) {
+          const std::int64_t c = i * f.i;
+          float acc = 0.0F;
+          if (c - rx >= 0 && c + rx < n.x) {
+            for (std::int64_t t = -rx; t <= rx; ++t) {
+              acc += wx[static_cast<std::size_t>(t + rx)] * src[c + t];
+            }
+          } else {
+            for (std::int64_t t = -rx; t <= rx; ++t) {
+              acc += wx[static_cast<std::size_t>(t + rx)] * src[clampIndex(c + t, n.x)];
             }
           }
-          for (std::int64_t j = 0; j < m.y; ++j) {
-            float* dst = xy.data() + xy.offset(0, j, k);
-            std::fill_n(dst, m.x, 0.0F);
-            for (std::int64_t t = -ry; t <= ry; ++t) {
-              const float w = wy[static_cast<std::size_t>(t + ry)];
-              const float* src = ax.data() + clampIndex(j * f.j + t, n.y) * m.x;
-              for (std::int64_t i = 0; i < m.x; ++i) {
-                dst[i] += w * src[i];
-              }
-            }
+          dst[i] = acc;
+        }
+      }
+      for (std::int64_t j = 0; j < m.y; ++j) {
+        float* dst = xy.data() + xy.offset(0, j, k);
+        std::fill_n(dst, m.x, 0.0F);
+        for (std::int64_t t = -ry; t <= ry; ++t) {
+          const float w = wy[static_cast<std::size_t>(t + ry)];
+          const float* src = ax.data() + clampIndex(j * f.j + t, n.y) * m.x;
+          for (std::int64_t i = 0; i < m.x; ++i) {
+            dst[i] += w * src[i];
           }
         }
-      });
+      }
+    }
+  });
 }
 
 SliceKernels sliceKernels(double sigma_mm, double slice_mm) {
@@ -317,61 +314,60 @@ ScaleLevel blobResponse(const FloatVolume& hu, const Volume<std::uint8_t>& mask,
   const double s2 = sigma_mm * sigma_mm;
   const auto plane = static_cast<std::size_t>(m.x * m.y);
   const bool interior = m.x >= 3 && m.y >= 3 && m.z >= 3;
-  tbb::parallel_for(
-      tbb::blocked_range<std::int64_t>(0, m.z), [&](const tbb::blocked_range<std::int64_t>& r) {
-        // s, s_z, s_zz of the current slice; without derivative kernels the smoothed slices
-        // below and above it too, rolled along the range.
-        std::vector<float> s(plane);
-        std::vector<float> sz(plane);
-        std::vector<float> szz(plane);
-        std::vector<float> below(plane);
-        std::vector<float> above(plane);
-        bool rolled = false;
-        for (std::int64_t k = r.begin(); k != r.end(); ++k) {
-          float* out = level.response.data() + static_cast<std::size_t>(k) * plane;
-          if (!interior || k == 0 || k == m.z - 1) {
-            std::fill_n(out, plane, 0.0F);
-            rolled = false;
+  parallelForChunks(std::int64_t{0}, m.z, [&](std::int64_t first, std::int64_t last) {
+    // s, s_z, s_zz of the current slice; without derivative kernels the smoothed slices
+    // below and above it too, rolled along the range.
+    std::vector<float> s(plane);
+    std::vector<float> sz(plane);
+    std::vector<float> szz(plane);
+    std::vector<float> below(plane);
+    std::vector<float> above(plane);
+    bool rolled = false;
+    for (std::int64_t k = first; k != last; ++k) {
+      float* out = level.response.data() + static_cast<std::size_t>(k) * plane;
+      if (!interior || k == 0 || k == m.z - 1) {
+        std::fill_n(out, plane, 0.0F);
+        rolled = false;
+        continue;
+      }
+      if (level.z.derivative) {
+        slicePass(level, k, 0, plane, s.data(), sz.data(), szz.data());
+      } else {
+        if (rolled) {
+          std::swap(below, s);
+          std::swap(s, above);
+        } else {
+          slicePass(level, k - 1, 0, plane, below.data(), nullptr, nullptr);
+          slicePass(level, k, 0, plane, s.data(), nullptr, nullptr);
+        }
+        slicePass(level, std::min(k + 1, m.z - 1), 0, plane, above.data(), nullptr, nullptr);
+        centralDifferences(below.data(), s.data(), above.data(), plane, lg.spacing()[2], sz.data(),
+                           szz.data());
+        rolled = true;
+      }
+      std::fill_n(out, m.x, 0.0F);
+      std::fill_n(out + (m.y - 1) * m.x, m.x, 0.0F);
+      for (std::int64_t j = 1; j < m.y - 1; ++j) {
+        const std::uint8_t* mrow = mask.data() + mask.offset(0, j * f.j, k * f.k);
+        float* row = out + j * m.x;
+        row[0] = 0.0F;
+        row[m.x - 1] = 0.0F;
+        for (std::int64_t i = 1; i < m.x - 1; ++i) {
+          row[i] = 0.0F;
+          if (mrow[i * f.i] == 0) {
             continue;
           }
-          if (level.z.derivative) {
-            slicePass(level, k, 0, plane, s.data(), sz.data(), szz.data());
-          } else {
-            if (rolled) {
-              std::swap(below, s);
-              std::swap(s, above);
-            } else {
-              slicePass(level, k - 1, 0, plane, below.data(), nullptr, nullptr);
-              slicePass(level, k, 0, plane, s.data(), nullptr, nullptr);
-            }
-            slicePass(level, std::min(k + 1, m.z - 1), 0, plane, above.data(), nullptr, nullptr);
-            centralDifferences(below.data(), s.data(), above.data(), plane, lg.spacing()[2],
-                               sz.data(), szz.data());
-            rolled = true;
+          const SymMat3 h =
+              hessianFromPlanes(s.data(), sz.data(), szz.data(),
+                                static_cast<std::size_t>(i + j * m.x), m.x, lg.spacing());
+          if (!negativeDefinite(h)) {
+            continue;
           }
-          std::fill_n(out, m.x, 0.0F);
-          std::fill_n(out + (m.y - 1) * m.x, m.x, 0.0F);
-          for (std::int64_t j = 1; j < m.y - 1; ++j) {
-            const std::uint8_t* mrow = mask.data() + mask.offset(0, j * f.j, k * f.k);
-            float* row = out + j * m.x;
-            row[0] = 0.0F;
-            row[m.x - 1] = 0.0F;
-            for (std::int64_t i = 1; i < m.x - 1; ++i) {
-              row[i] = 0.0F;
-              if (mrow[i * f.i] == 0) {
-                continue;
-              }
-              const SymMat3 h =
-                  hessianFromPlanes(s.data(), sz.data(), szz.data(),
-                                    static_cast<std::size_t>(i + j * m.x), m.x, lg.spacing());
-              if (!negativeDefinite(h)) {
-                continue;
-              }
-              row[i] = static_cast<float>(s2 * dotMeasure(eigenvaluesByMagnitude(h)));
-            }
-          }
+          row[i] = static_cast<float>(s2 * dotMeasure(eigenvaluesByMagnitude(h)));
         }
-      });
+      }
+    }
+  });
   return level;
 }
 

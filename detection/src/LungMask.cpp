@@ -2,7 +2,6 @@
 
 #include <itkConnectedComponentImageFilter.h>
 #include <itkSignedMaurerDistanceMapImageFilter.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "idv/core/ItkView.h"
+#include "idv/core/Parallel.h"
 #include "idv/detection/BallMorphology.h"
 
 namespace idv::detection {
@@ -34,7 +34,7 @@ FloatVolume blockMean(const CtVolume& ct, std::int64_t f, std::int64_t fz, Geome
                 g.spacing()[2] * static_cast<double>(fz)},
                g.indexToLps(Vec3{c, c, cz}), g.direction());
   FloatVolume out(coarse);
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t kk) {
+  parallelFor(std::int64_t{0}, n.z, [&](std::int64_t kk) {
     for (std::int64_t jj = 0; jj < n.y; ++jj) {
       for (std::int64_t ii = 0; ii < n.x; ++ii) {
         double sum = 0.0;
@@ -112,7 +112,7 @@ std::vector<ComponentStats> statistics(const Labels& labels, std::uint32_t count
 bool removeTrachea(Mask& air, const FloatVolume& hu, const LungMaskOptions& o, double midline_x) {
   const Geometry& g = air.geometry();
   Mask dark(g);
-  tbb::parallel_for(std::size_t{0}, dark.voxelCount(), [&](std::size_t v) {
+  parallelFor(std::size_t{0}, dark.voxelCount(), [&](std::size_t v) {
     dark.data()[v] =
         air.data()[v] != 0 && static_cast<double>(hu.data()[v]) < o.airway_threshold_hu ? 1 : 0;
   });
@@ -141,11 +141,11 @@ bool removeTrachea(Mask& air, const FloatVolume& hu, const LungMaskOptions& o, d
     return false;
   }
   Mask trachea(g);
-  tbb::parallel_for(std::size_t{0}, trachea.voxelCount(),
-                    [&](std::size_t v) { trachea.data()[v] = cc.data()[v] == best ? 1 : 0; });
+  parallelFor(std::size_t{0}, trachea.voxelCount(),
+              [&](std::size_t v) { trachea.data()[v] = cc.data()[v] == best ? 1 : 0; });
   const Index3 grow{r.i + 1, r.j + 1, 1};
   Mask wide = dilateBall(trachea, grow);
-  tbb::parallel_for(std::size_t{0}, air.voxelCount(), [&](std::size_t v) {
+  parallelFor(std::size_t{0}, air.voxelCount(), [&](std::size_t v) {
     if (wide.data()[v] != 0) {
       air.data()[v] = 0;
     }
@@ -156,7 +156,7 @@ bool removeTrachea(Mask& air, const FloatVolume& hu, const LungMaskOptions& o, d
 /// Per slice, fills 4-connected holes of label `l` up to `max_pixels` pixels.
 void fillHoles(Mask& lung, std::uint8_t l, std::int64_t max_pixels) {
   const Size3 n = lung.size();
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
+  parallelFor(std::int64_t{0}, n.z, [&](std::int64_t k) {
     std::vector<std::int32_t> seen(static_cast<std::size_t>(n.x * n.y), 0);
     std::vector<std::int64_t> stack;
     std::vector<std::int64_t> region;
@@ -295,7 +295,7 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
   scope.update(0.1);
 
   Mask air(cg);
-  tbb::parallel_for(std::size_t{0}, air.voxelCount(), [&](std::size_t v) {
+  parallelFor(std::size_t{0}, air.voxelCount(), [&](std::size_t v) {
     air.data()[v] = static_cast<double>(hu.data()[v]) < o.air_threshold_hu ? 1 : 0;
   });
 
@@ -321,7 +321,7 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
     body_x = n > 0 ? sum / static_cast<double>(n) : 0.0;
   }
   // Outside air leaves the mask.
-  tbb::parallel_for(std::size_t{0}, air.voxelCount(), [&](std::size_t v) {
+  parallelFor(std::size_t{0}, air.voxelCount(), [&](std::size_t v) {
     const std::uint32_t l = cc.data()[v];
     air.data()[v] = l != 0 && !stats[l].touches_border ? 1 : 0;
   });
@@ -395,7 +395,7 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
 
   // Back to the CT's grid; volumes and the bounding box on the way.
   auto& dst = out.labels.voxels();
-  tbb::parallel_for(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
+  parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
     const std::int64_t kk = std::min(k / fz, cg.size().z - 1);
     for (std::int64_t j = 0; j < g.size().y; ++j) {
       const std::int64_t jj = std::min(j / f, cg.size().y - 1);

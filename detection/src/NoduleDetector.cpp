@@ -3,8 +3,6 @@
 #include "idv/detection/NoduleMeasurements.h"
 #include "idv/detection/ScanSuitability.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include <unordered_set>
 
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 #include "idv/detection/BlobCandidates.h"
 
 namespace idv::detection {
@@ -146,7 +145,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   out.search_grid = slices.grid;
   FloatVolume hu(slices.grid);
   Volume<std::uint8_t> mask(slices.grid);
-  tbb::parallel_for(std::int64_t{0}, slices.grid.size().z, [&](std::int64_t kw) {
+  parallelFor(std::int64_t{0}, slices.grid.size().z, [&](std::int64_t kw) {
     const auto& taps = slices.taps[static_cast<std::size_t>(kw)];
     const std::int64_t nearest = box.lo.k + slices.nearest[static_cast<std::size_t>(kw)];
     for (std::int64_t j = 0; j < cg.size().y; ++j) {
@@ -182,7 +181,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     // The lungs alone in the window, in place: the plain path is done with the HU crop.
     const auto lo = static_cast<float>(o.subsolid.window_low_hu);
     const auto hi = static_cast<float>(o.subsolid.window_high_hu);
-    tbb::parallel_for(std::size_t{0}, hu.voxelCount(), [&](std::size_t v) {
+    parallelFor(std::size_t{0}, hu.voxelCount(), [&](std::size_t v) {
       float& x = hu.data()[v];
       x = mask.data()[v] != 0 ? std::clamp(x, lo, hi) : lo;
     });
@@ -213,7 +212,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   out.stages.push_back({"merge", clock.lap()});
 
   out.candidates.resize(blobs.size());
-  tbb::parallel_for(std::size_t{0}, blobs.size(), [&](std::size_t n) {
+  parallelFor(std::size_t{0}, blobs.size(), [&](std::size_t n) {
     out.candidates[n] = measureCandidate(ct, out.lungs.labels, blobs[n]);
     if (o.model) {
       out.candidates[n].probability = o.model->probability(out.candidates[n]);

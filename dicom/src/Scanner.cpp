@@ -9,12 +9,10 @@
 #include <mutex>
 #include <set>
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "DcmtkSupport.h"
 #include "DicomdirReader.h"
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 
 namespace idv::dicom {
 
@@ -301,20 +299,20 @@ ScanResult scanFiles(const std::vector<fs::path>& files, const ScanOptions& opti
   std::vector<std::optional<ImageHeader>> headers(files.size());
   std::vector<std::string> errors(files.size());
   std::atomic<std::size_t> done{0};
-  tbb::task_arena arena(std::max(1, options.threads));
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
-      try {
-        headers[i] = readImageHeader(files[i]);
-      } catch (const InputError& e) {
-        errors[i] = e.what();
-      }
-      const std::size_t n = ++done;
-      if (n % 32 == 0 || n == files.size()) {
-        scope.update(static_cast<double>(n) / static_cast<double>(files.size()));
-      }
-    });
-  });
+  parallelFor(
+      std::size_t{0}, files.size(),
+      [&](std::size_t i) {
+        try {
+          headers[i] = readImageHeader(files[i]);
+        } catch (const InputError& e) {
+          errors[i] = e.what();
+        }
+        const std::size_t n = ++done;
+        if (n % 32 == 0 || n == files.size()) {
+          scope.update(static_cast<double>(n) / static_cast<double>(files.size()));
+        }
+      },
+      std::max(1, options.threads));
 
   std::map<std::string, PatientInfo> patients;
   std::map<std::string, std::map<std::string, StudyInfo>> studies;

@@ -10,11 +10,9 @@
 #include <mutex>
 #include <set>
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "PixelDecoder.h"
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 
 namespace idv::dicom {
 
@@ -255,42 +253,42 @@ class StackLoader {
         jobs.emplace_back(p, k);
       }
     }
-    tbb::task_arena arena(std::max(1, options_.threads));
-    arena.execute([&] {
-      tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t jobIndex) {
-        const auto [p, k] = jobs[jobIndex];
-        const SliceRecipe& r = stacks[p].recipes[k];
-        std::vector<float> sa;
-        std::vector<float> sb;
-        const float* a = frameData(r.a, sa);
-        const float* b = (r.b == r.a) ? a : frameData(r.b, sb);
-        auto dst = phases[p].slice(static_cast<std::int64_t>(k));
-        const bool shifted = r.du_a != 0.0 || r.dv_a != 0.0 || r.du_b != 0.0 || r.dv_b != 0.0;
-        if (!shifted && r.weight == 0.0) {
-          for (std::size_t i = 0; i < perSlice; ++i) {
-            dst[i] = store<T>(a[i], clamped_);
-          }
-        } else {
-          for (std::int64_t j = 0; j < ny; ++j) {
-            for (std::int64_t i = 0; i < nx; ++i) {
-              const double ui = static_cast<double>(i);
-              const double vj = static_cast<double>(j);
-              const float va = shifted
-                                   ? sampleBilinear(a, nx, ny, ui - r.du_a, vj - r.dv_a, padding)
-                                   : a[i + nx * j];
-              const float vb = shifted
-                                   ? sampleBilinear(b, nx, ny, ui - r.du_b, vj - r.dv_b, padding)
-                                   : b[i + nx * j];
-              dst[static_cast<std::size_t>(i + nx * j)] =
-                  store<T>(static_cast<float>((1.0 - r.weight) * static_cast<double>(va) +
-                                              r.weight * static_cast<double>(vb)),
-                           clamped_);
+    parallelFor(
+        std::size_t{0}, jobs.size(),
+        [&](std::size_t jobIndex) {
+          const auto [p, k] = jobs[jobIndex];
+          const SliceRecipe& r = stacks[p].recipes[k];
+          std::vector<float> sa;
+          std::vector<float> sb;
+          const float* a = frameData(r.a, sa);
+          const float* b = (r.b == r.a) ? a : frameData(r.b, sb);
+          auto dst = phases[p].slice(static_cast<std::int64_t>(k));
+          const bool shifted = r.du_a != 0.0 || r.dv_a != 0.0 || r.du_b != 0.0 || r.dv_b != 0.0;
+          if (!shifted && r.weight == 0.0) {
+            for (std::size_t i = 0; i < perSlice; ++i) {
+              dst[i] = store<T>(a[i], clamped_);
+            }
+          } else {
+            for (std::int64_t j = 0; j < ny; ++j) {
+              for (std::int64_t i = 0; i < nx; ++i) {
+                const double ui = static_cast<double>(i);
+                const double vj = static_cast<double>(j);
+                const float va = shifted
+                                     ? sampleBilinear(a, nx, ny, ui - r.du_a, vj - r.dv_a, padding)
+                                     : a[i + nx * j];
+                const float vb = shifted
+                                     ? sampleBilinear(b, nx, ny, ui - r.du_b, vj - r.dv_b, padding)
+                                     : b[i + nx * j];
+                dst[static_cast<std::size_t>(i + nx * j)] =
+                    store<T>(static_cast<float>((1.0 - r.weight) * static_cast<double>(va) +
+                                                r.weight * static_cast<double>(vb)),
+                             clamped_);
+              }
             }
           }
-        }
-        scope.update(static_cast<double>(++done) / static_cast<double>(total));
-      });
-    });
+          scope.update(static_cast<double>(++done) / static_cast<double>(total));
+        },
+        std::max(1, options_.threads));
   }
 
   detail::DecodedFrames decodeOrFail(std::size_t image, float padding) {

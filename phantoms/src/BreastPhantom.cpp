@@ -5,9 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include <tbb/parallel_for.h>
-
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 #include "idv/phantoms/Rng.h"
 #include "idv/phantoms/Shapes.h"
 
@@ -276,7 +275,7 @@ BreastPhantom makeBreastDce(const BreastDceSpec& spec) {
       }
       auto src = work.voxels();
       auto dst = phase.voxels();
-      tbb::parallel_for(std::size_t{0}, src.size(), [&](std::size_t v) {
+      parallelFor(std::size_t{0}, src.size(), [&](std::size_t v) {
         dst[v] = static_cast<std::uint16_t>(std::clamp(std::lround(src[v]), 0L, 65535L));
       });
     }

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <sstream>
 
-#include <tbb/parallel_for.h>
 #include <nlohmann/json.hpp>
 
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 #include "idv/phantoms/Rng.h"
 
 namespace idv::phantoms {
@@ -95,7 +95,7 @@ void convolveAxis(FloatVolume& v, int axis, const std::vector<double>& kernel) {
   // Lines are enumerated by their first voxel.
   const std::int64_t lines = n.count() / len;
   float* data = v.data();
-  tbb::parallel_for(std::int64_t{0}, lines, [&](std::int64_t line) {
+  parallelFor(std::int64_t{0}, lines, [&](std::int64_t line) {
     std::int64_t startOffset = 0;
     if (axis == 0) {
       startOffset = line * n.x;
@@ -198,7 +198,7 @@ void applyBiasField(FloatVolume& v, double amplitude, std::uint64_t seed) {
     norm1 += std::abs(x);
   }
   const Size3 n = v.size();
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
+  parallelFor(std::int64_t{0}, n.z, [&](std::int64_t k) {
     const double z =
         2.0 * static_cast<double>(k) / std::max<double>(1.0, static_cast<double>(n.z - 1)) - 1.0;
     for (std::int64_t j = 0; j < n.y; ++j) {
@@ -219,14 +219,14 @@ void applyBiasField(FloatVolume& v, double amplitude, std::uint64_t seed) {
 
 void addGaussianNoise(FloatVolume& v, double sigma, std::uint64_t seed) {
   auto data = v.voxels();
-  tbb::parallel_for(std::size_t{0}, data.size(), [&](std::size_t i) {
+  parallelFor(std::size_t{0}, data.size(), [&](std::size_t i) {
     data[i] = static_cast<float>(static_cast<double>(data[i]) + sigma * hashedNormal(seed, i, 0));
   });
 }
 
 void addRicianNoise(FloatVolume& v, double sigma, std::uint64_t seed) {
   auto data = v.voxels();
-  tbb::parallel_for(std::size_t{0}, data.size(), [&](std::size_t i) {
+  parallelFor(std::size_t{0}, data.size(), [&](std::size_t i) {
     const double re = static_cast<double>(data[i]) + sigma * hashedNormal(seed, i, 0);
     const double im = sigma * hashedNormal(seed, i, 1);
     data[i] = static_cast<float>(std::sqrt(re * re + im * im));

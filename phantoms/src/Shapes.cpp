@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
-
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 
 namespace idv::phantoms {
 
@@ -127,7 +126,7 @@ void paint(Volume<MaterialId>& classes, const BackgroundFn* background,
                                   static_cast<std::int64_t>(std::floor((hi - origin) / spacing)));
   };
 
-  tbb::parallel_for(std::int64_t{0}, n.z, [&](std::int64_t k) {
+  parallelFor(std::int64_t{0}, n.z, [&](std::int64_t k) {
     auto slice = classes.slice(k);
     if (background != nullptr) {
       (*background)(k, slice, g);
@@ -206,8 +205,7 @@ Volume<T> mapClasses(const Volume<MaterialId>& classes, std::span<const T> table
   Volume<T> out(classes.geometry());
   const auto in = classes.voxels();
   auto dst = out.voxels();
-  tbb::parallel_for(std::size_t{0}, in.size(), std::size_t{1} << 16, [&](std::size_t begin) {
-    const std::size_t end = std::min(in.size(), begin + (std::size_t{1} << 16));
+  parallelForChunks(std::size_t{0}, in.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
       dst[v] = table[in[v]];
     }

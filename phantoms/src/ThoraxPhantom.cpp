@@ -5,10 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include <tbb/parallel_for.h>
-
 #include "ThoraxAnatomy.h"
 #include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
 #include "idv/phantoms/Shapes.h"
 
 namespace idv::phantoms {
@@ -304,7 +303,7 @@ ThoraxPhantom makeThorax(const ThoraxSpec& spec) {
     out.hu = CtVolume(g);
     auto src = work.voxels();
     auto dst = out.hu.voxels();
-    tbb::parallel_for(std::size_t{0}, src.size(), [&](std::size_t v) {
+    parallelFor(std::size_t{0}, src.size(), [&](std::size_t v) {
       dst[v] = static_cast<std::int16_t>(std::clamp(std::lround(src[v]), -1024L, 3071L));
     });
   }
@@ -314,7 +313,7 @@ ThoraxPhantom makeThorax(const ThoraxSpec& spec) {
   out.lungs = LabelVolume(g);
   out.lungs.setLabel({1, "right lung", {80, 160, 255}});
   out.lungs.setLabel({2, "left lung", {255, 200, 80}});
-  tbb::parallel_for(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
+  parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
     for (std::int64_t j = 0; j < g.size().y; ++j) {
       for (std::int64_t i = 0; i < g.size().x; ++i) {
         const int side = anatomy.lungSide(g.indexToLps(Index3{i, j, k}));
