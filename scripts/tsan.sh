@@ -13,6 +13,11 @@ cmake --preset tsan > /dev/null
 cmake --build --preset tsan
 export TSAN_OPTIONS="suppressions=$PWD/scripts/tsan.supp halt_on_error=0 exitcode=66 second_deadlock_stack=1"
 export QT_QPA_PLATFORM=offscreen
+# ITK's filters (the lung mask's components and distance maps) on the calling thread: its pool
+# joins inside the uninstrumented libITKCommon, so TSan would report every filter's output as a
+# race (323 reports in detection_unit_tests with the pool, 0 without). idv's own loops keep
+# their threads.
+export ITK_GLOBAL_DEFAULT_NUMBER_OF_THREADS=1
 status=0
 # plugin_host_tests: the job runner and the plugin registry (the host-window cases write
 # phantoms through the idv CLI, which is what the release and asan runs cover).
