@@ -318,9 +318,9 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
         g3[1] = lanes[2];
         g3[2] = lanes[3];
       }
-      const float w = (t - kp.cut_depth) / kp.wall_layer;
-      if (kp.wall && w >= 0.0f && w < 1.0f &&
-          P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
+      // Only pixels with a wall pay for its depth test (no division per sample elsewhere).
+      const float w = kp.wall ? (t - kp.cut_depth) / kp.wall_layer : -1.0f;
+      if (w >= 0.0f && w < 1.0f && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
         shadeWallSample(s, g3[0], g3[1], g3[2], w, light, kp);
       } else {
         shadeSample(s, g3[0], g3[1], g3[2], light);

@@ -1020,6 +1020,13 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   camera.basis(right, up);
   const Vec3 viewDir = camera.viewDirection();
   const KernelLight light = detail::kernelLight(P.gradientToLps, viewDir);
+  // The cut-out wall's normal at a pixel (LPS): the cone's slope along the direction to the
+  // nearest footprint pixel; the kernel and the general loop both blend it in behind the cut.
+  auto wallNormal = [&](std::size_t pix) {
+    const Vec3 u =
+        static_cast<double>(cut.dir_x[pix]) * right + static_cast<double>(-cut.dir_y[pix]) * up;
+    return normalized((1.0 / scene_.effects.cutout_slope) * u + viewDir);
+  };
   auto gradientBricksBuilt = [&P] {
     std::uint64_t n = 0;
     for (const detail::VolumeGradients& vg : P.gradients) {
@@ -1079,9 +1086,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
             // Shaded: the wall just behind the cut takes the wall's normal (general loop: the
             // same blend in double precision).
             if (kernelShaded && cut.distance_px[pix] > 0.0f && std::isfinite(kp.cut_depth)) {
-              const Vec3 u = static_cast<double>(cut.dir_x[pix]) * right +
-                             static_cast<double>(-cut.dir_y[pix]) * up;
-              const Vec3 wall = normalized((1.0 / scene_.effects.cutout_slope) * u + viewDir);
+              const Vec3 wall = wallNormal(pix);
               kp.wall = true;
               kp.wall_layer = static_cast<float>(scene_.effects.wall_layer_mm);
               detail::gradientSpace(P.gradientToLps, wall, kp.wall_x, kp.wall_y, kp.wall_z);
@@ -1301,9 +1306,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
                 cut.distance_px[pix] > 0.0f && std::isfinite(cutDepth) && t >= cutDepth &&
                 static_cast<double>(t) <
                     static_cast<double>(cutDepth) + scene_.effects.wall_layer_mm) {
-              const Vec3 u = static_cast<double>(cut.dir_x[pix]) * right +
-                             static_cast<double>(-cut.dir_y[pix]) * up;
-              const Vec3 wall = normalized((1.0 / scene_.effects.cutout_slope) * u + viewDir);
+              const Vec3 wall = wallNormal(pix);
               const double w = static_cast<double>(t - cutDepth) / scene_.effects.wall_layer_mm;
               normal = normalized((1.0 - w) * wall + w * normal);
             }

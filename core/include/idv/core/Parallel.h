@@ -1,9 +1,8 @@
 // Parallel loops over an index range, for every module (renderer, detection, DICOM loading,
-// phantoms): oneTBB's
-// parallel_for (in an arena of `threads` when > 0). In ThreadSanitizer builds plain std::threads
-// take indices from an atomic counter instead, because Debian's oneTBB is not instrumented and
-// TSan would not see its synchronisation (every tile would be reported as a race). An exception
-// thrown by `fn` is rethrown to the caller in both.
+// phantoms): oneTBB's parallel_for (in an arena of `threads` when > 0). In ThreadSanitizer
+// builds plain std::threads take indices from an atomic counter instead, because Debian's oneTBB
+// is not instrumented and TSan would not see its synchronisation (every tile would be reported
+// as a race). An exception thrown by `fn` is rethrown to the caller in both.
 #pragma once
 
 #include <algorithm>

@@ -10,7 +10,4 @@ namespace idv {
 
 std::filesystem::path resourceDir();
 
-/// The folder of the running program (/proc/self/exe), empty when it cannot be read.
-std::filesystem::path programDir();
-
 }  // namespace idv
