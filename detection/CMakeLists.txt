@@ -20,3 +20,5 @@ idv_add_module(detection
 # third-party code, so that one UBSan check is off for this file only; ASan and every other
 # UBSan check stay on.
 set_source_files_properties(src/LungMask.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=pointer-overflow")
+# The scale space's separable passes are multiply-adds over rows of voxels: -O3 vectorises them.
+set_source_files_properties(src/HessianScaleSpace.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>")

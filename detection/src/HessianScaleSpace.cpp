@@ -158,23 +158,30 @@ void smoothInPlane(const FloatVolume& image, double sigma_mm, const Index3& f, F
   const auto ry = static_cast<std::int64_t>(wy.size() / 2);
   parallelForChunks(std::int64_t{0}, n.z, [&](std::int64_t first, std::int64_t last) {
     std::vector<float> ax(static_cast<std::size_t>(m.x * n.y));
+    // A row with its edge voxels replicated rx times on each side: the taps need no clamping,
+    // and the loop over taps runs outside the loop over voxels (vectorised; every output sums
+    // its taps in the same order as a per-voxel loop).
+    std::vector<float> padded(static_cast<std::size_t>(n.x + 2 * rx));
     for (std::int64_t k = first; k != last; ++k) {
       for (std::int64_t j = 0; j < n.y; ++j) {
         const float* src = image.data() + image.offset(0, j, k);
+        std::fill_n(padded.begin(), rx, src[0]);
+        std::copy_n(src, n.x, padded.begin() + rx);
+        std::fill_n(padded.begin() + rx + n.x, rx, src[n.x - 1]);
         float* dst = ax.data() + j * m.x;
-        for (std::int64_t i = 0; i < m.x; ++i) {
-          const std::int64_t c = i * f.i;
-          float acc = 0.0F;
-          if (c - rx >= 0 && c + rx < n.x) {
-            for (std::int64_t t = -rx; t <= rx; ++t) {
-              acc += wx[static_cast<std::size_t>(t + rx)] * src[c + t];
+        std::fill_n(dst, m.x, 0.0F);
+        for (std::int64_t t = 0; t <= 2 * rx; ++t) {
+          const float w = wx[static_cast<std::size_t>(t)];
+          const float* p = padded.data() + t;
+          if (f.i == 1) {
+            for (std::int64_t i = 0; i < m.x; ++i) {
+              dst[i] += w * p[i];
             }
           } else {
-            for (std::int64_t t = -rx; t <= rx; ++t) {
-              acc += wx[static_cast<std::size_t>(t + rx)] * src[clampIndex(c + t, n.x)];
+            for (std::int64_t i = 0; i < m.x; ++i) {
+              dst[i] += w * p[i * f.i];
             }
           }
-          dst[i] = acc;
         }
       }
       for (std::int64_t j = 0; j < m.y; ++j) {
