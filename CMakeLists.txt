@@ -29,7 +29,7 @@ include(IdvDependencies)
 # Modules, lowest first: dependencies point down only (see docs/architecture.md).
 add_subdirectory(core)
 add_subdirectory(dicom)
-foreach(dir phantoms detection reading importance views report plugin apps)
+foreach(dir phantoms detection breast reading importance views report plugin apps)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

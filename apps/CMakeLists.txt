@@ -10,6 +10,7 @@ add_executable(idv
   idv/BenchCommand.cpp
   idv/BenchRealCt.cpp
   idv/ConvertCommand.cpp
+  idv/DceCommand.cpp
   idv/DemoCommand.cpp
   idv/DetectCommand.cpp
   idv/InfoCommand.cpp
@@ -21,7 +22,7 @@ add_executable(idv
   idv/SceneResolver.cpp
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
-target_link_libraries(idv PRIVATE idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_link_libraries(idv PRIVATE idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_breast idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}")
 idv_target_defaults(idv)
 # CLI11 and nlohmann-json are header-only and heavy; every command file includes both.

@@ -45,6 +45,11 @@ target_link_libraries(idv_bench_detection_slices PRIVATE idv_bench_scenes idv_de
 target_compile_definitions(idv_bench_detection_slices PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 idv_target_defaults(idv_bench_detection_slices)
 
+# Breast DCE: motion correction on and off, time against accuracy (#20).
+add_executable(idv_bench_dce DceCost.cpp)
+target_link_libraries(idv_bench_dce PRIVATE idv_bench_scenes idv_breast idv_phantoms)
+idv_target_defaults(idv_bench_dce)
+
 # Micro-benchmarks of the inner loops (Google Benchmark).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

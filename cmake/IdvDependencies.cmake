@@ -15,7 +15,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage Imag
              FiltersCore FiltersGeneral IOGeometry)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM
              ITKConnectedComponents ITKDistanceMap ITKBinaryMathematicalMorphology
-             ITKImageFeature ITKThresholding ITKSmoothing)
+             ITKImageFeature ITKThresholding ITKSmoothing ITKRegistrationMethodsv4 ITKMetricsv4
+             ITKOptimizersv4 ITKTransform ITKImageGrid ITKImageFunction)
 
 # ITK as an interface target without ITK_USE_FILE's global include directories.
 add_library(idv_itk INTERFACE)

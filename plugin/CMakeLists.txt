@@ -13,14 +13,14 @@ add_library(idv_plugin_host STATIC
   host/src/DatasetSources.cpp
   host/include/idv/plugin/JobRunner.h host/include/idv/plugin/HostWindow.h)
 target_include_directories(idv_plugin_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include)
-target_link_libraries(idv_plugin_host PUBLIC idv_plugin_api idv_dicom idv_phantoms)
+target_link_libraries(idv_plugin_host PUBLIC idv_plugin_api idv_dicom idv_phantoms idv_breast)
 set_target_properties(idv_plugin_host PROPERTIES AUTOMOC ON)
 idv_target_defaults(idv_plugin_host)
 
 # The importance-driven plugin's logic and widgets (tests link this directly) ...
 add_library(idv_importance_plugin_ui STATIC
   importance/src/WorkstationScene.cpp importance/src/TumourAnalysis.cpp
-  importance/src/SurfaceExport.cpp importance/src/FindingsModel.cpp
+  importance/src/FindingsModel.cpp
   importance/src/FindingsPanel.cpp importance/src/RenderingPanel.cpp
   importance/src/DcePanel.cpp importance/src/ImportanceWorkspace.cpp
   importance/src/ImportancePlugin.cpp importance/src/ImportancePluginReading.cpp
@@ -30,8 +30,8 @@ add_library(idv_importance_plugin_ui STATIC
   importance/include/idv/plugin/ImportancePlugin.h)
 target_include_directories(idv_importance_plugin_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/importance/include)
 target_link_libraries(idv_importance_plugin_ui
-  PUBLIC idv_plugin_api idv_views idv_importance idv_reading Qt6::Charts
-  PRIVATE idv_report idv_detection idv_phantoms VTK::FiltersGeneral VTK::FiltersCore VTK::IOGeometry)
+  PUBLIC idv_plugin_api idv_views idv_importance idv_reading idv_breast Qt6::Charts
+  PRIVATE idv_report idv_detection idv_phantoms)
 set_target_properties(idv_importance_plugin_ui PROPERTIES AUTOMOC ON)
 idv_target_defaults(idv_importance_plugin_ui)
 

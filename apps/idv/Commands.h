@@ -23,5 +23,7 @@ void addBenchCommand(CLI::App& app);
 void addReportCommand(CLI::App& app);
 /// `idv slice`: a slice or thick slab as PNG (SliceCommand.cpp).
 void addSliceCommand(CLI::App& app);
+/// `idv dce PATH [--mask FILE] [--no-motion-correction] --out DIR` (DceCommand.cpp).
+void addDceCommand(CLI::App& app);
 
 }  // namespace idv::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   idv::cli::addBenchCommand(app);
   idv::cli::addReportCommand(app);
   idv::cli::addSliceCommand(app);
+  idv::cli::addDceCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

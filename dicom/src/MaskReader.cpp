@@ -103,6 +103,7 @@ static LoadedMask readSegmentationUnguarded(const fs::path& file, const Geometry
                      str(ds, DCM_SOPClassUID) + ")");
   }
   LoadedMask out;
+  out.modality = "SEG";
   collectReferencedSeries(ds, out.referenced_series_uids);
   checkReference(file, out.referenced_series_uids, expected);
   out.labels = LabelVolume(grid);
@@ -259,6 +260,7 @@ static LoadedMask readRtStructUnguarded(const fs::path& file, const Geometry& gr
                      str(ds, DCM_SOPClassUID) + ")");
   }
   LoadedMask out;
+  out.modality = "RTSTRUCT";
   collectReferencedSeries(ds, out.referenced_series_uids);
   checkReference(file, out.referenced_series_uids, expected);
   out.labels = LabelVolume(grid);
@@ -376,6 +378,33 @@ LoadedMask readRtStruct(const fs::path& file, const Geometry& grid,
                         const std::string& expected_series_uid) {
   return detail::guardDcmtk(file,
                             [&] { return readRtStructUnguarded(file, grid, expected_series_uid); });
+}
+
+std::optional<LoadedMask> findMaskFor(const ScanResult& scan, const Geometry& grid,
+                                      const std::vector<std::string>& series_uids,
+                                      std::vector<std::string>& warnings) {
+  for (const SeriesInfo* s : scan.allSeries()) {
+    for (const ImageHeader& h : s->others) {
+      const bool seg = h.modality == "SEG";
+      if (!seg && h.modality != "RTSTRUCT") {
+        continue;
+      }
+      try {
+        LoadedMask m = seg ? readSegmentation(h.file, grid) : readRtStruct(h.file, grid);
+        const bool ours = std::any_of(m.referenced_series_uids.begin(),
+                                      m.referenced_series_uids.end(), [&](const std::string& uid) {
+                                        return std::find(series_uids.begin(), series_uids.end(),
+                                                         uid) != series_uids.end();
+                                      });
+        if (ours) {
+          return m;
+        }
+      } catch (const std::exception& e) {
+        warnings.emplace_back(e.what());
+      }
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace idv::dicom

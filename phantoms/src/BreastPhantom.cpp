@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "idv/core/Errors.h"
 #include "idv/core/Parallel.h"
@@ -70,6 +71,28 @@ class ValueNoise {
   std::uint64_t seed_;
 };
 
+constexpr double kNippleRadius = 5.0;
+constexpr double kNippleLength = 6.0;  // in front of the breast's apex
+
+/// The nipple's most anterior point (LPS mm) on breast `side`.
+Vec3 nippleTip(int side, double zc) {
+  return {side * kBreastCx, kChestWallY - kBreastSemi[1] - kNippleLength, zc};
+}
+
+/// Signed distance (mm, > 0 outside) to the torso: x in [-170, 170] and y in [kChestWallY - 4,
+/// 150] with corners rounded by 40 mm.
+double torsoDistance(const Vec3& p) {
+  constexpr double r = 40.0;
+  const double cx = 0.0;
+  const double cy = 0.5 * (kChestWallY - 4.0 + 150.0);
+  const double hx = 170.0 - r;
+  const double hy = 0.5 * (150.0 - (kChestWallY - 4.0)) - r;
+  const double qx = std::abs(p[0] - cx) - hx;
+  const double qy = std::abs(p[1] - cy) - hy;
+  const double outside = std::hypot(std::max(qx, 0.0), std::max(qy, 0.0));
+  return outside + std::min(std::max(qx, qy), 0.0) - r;
+}
+
 /// Normalised ellipsoid radius of p in breast `side` (< 1 inside), or a large value behind
 /// the chest wall.
 double breastRadius(const Vec3& p, int side, double zc) {
@@ -80,6 +103,33 @@ double breastRadius(const Vec3& p, int side, double zc) {
   const double y = (p[1] - kChestWallY) / kBreastSemi[1];
   const double z = (p[2] - zc) / kBreastSemi[2];
   return std::sqrt(x * x + y * y + z * z);
+}
+
+/// Surface-to-surface distance (mm) from the union of `shapes` to point q.
+double distanceTo(std::span<const Shape> shapes, const Vec3& q) {
+  double d = 1e9;
+  for (const Shape& s : shapes) {
+    d = std::min(d, s.distance(q));
+  }
+  return d;
+}
+
+/// Distance (mm) from the union of `shapes` to breast `side`'s outer surface (the skin's
+/// outside), over a 0.25-degree sampling of the half-ellipsoid in front of the chest wall.
+double distanceToBreastSurface(std::span<const Shape> shapes, int side) {
+  double d = 1e9;
+  constexpr int kSteps = 720;
+  for (int a = 0; a <= kSteps / 2; ++a) {
+    const double theta = std::numbers::pi * a / kSteps;  // from -y (apex) to the base plane
+    for (int b = 0; b < kSteps; ++b) {
+      const double phi = 2.0 * std::numbers::pi * b / kSteps;
+      const Vec3 q{side * kBreastCx + kBreastSemi[0] * std::sin(theta) * std::cos(phi),
+                   kChestWallY - kBreastSemi[1] * std::cos(theta),
+                   kScanCentreZ + kBreastSemi[2] * std::sin(theta) * std::sin(phi)};
+      d = std::min(d, distanceTo(shapes, q));
+    }
+  }
+  return d;
 }
 
 struct Tissue {
@@ -104,21 +154,35 @@ class BreastModel {
         return (n + 0.45 * (1.0 - rho) > 0.82) ? kFibroglandular : kFat;
       }
     }
-    // Posterior body: skin, subcutaneous fat, pectoral muscle, then the thorax.
-    const double ex = p[0] / 175.0;
-    const double ey = (p[1] - 78.0) / 70.0;
-    const double e = ex * ex + ey * ey;
-    if (p[1] < kChestWallY - 4.0 || e > 1.0) {
+    // A nipple at each breast's apex: a rounded cylinder of skin-like tissue.
+    for (int side : {-1, +1}) {
+      const Vec3 d = p - nippleTip(side, zc_);
+      const double radial = std::hypot(d[0], d[2]);
+      if (radial <= kNippleRadius && d[1] >= 0.0 && d[1] <= kNippleLength + 1.0 &&
+          (d[1] >= kNippleRadius ||
+           radial * radial + (kNippleRadius - d[1]) * (kNippleRadius - d[1]) <=
+               kNippleRadius * kNippleRadius)) {
+        return kSkin;
+      }
+    }
+    // The torso: a rounded box whose flat front carries the breasts, skin and subcutaneous fat
+    // around it, the pectoral muscle behind the breasts (their base lies on it), then the
+    // thorax.
+    const double t = torsoDistance(p);  // > 0 outside, mm
+    if (t > 0.0) {
       return kAir;
     }
-    if (e > 0.97) {
+    if (t > -2.0) {
       return kSkin;
     }
-    if (e > 0.86 || p[1] < kChestWallY) {
-      return kFat;
+    if (p[1] < kChestWallY) {
+      return kFat;  // subcutaneous, between the skin and the pectoral surface
     }
-    if (p[1] < kChestWallY + 14.0) {
+    if (p[1] < kChestWallY + 14.0 && std::abs(p[0]) < 150.0) {
       return kMuscle;
+    }
+    if (t > -8.0) {
+      return kFat;  // subcutaneous, around the sides and the back
     }
     const double hx = (p[0] - 15.0) / 55.0;
     const double hy = (p[1] - 62.0) / 40.0;
@@ -186,7 +250,9 @@ BreastPhantom makeBreastDce(const BreastDceSpec& spec) {
     }
     placed.emplace_back(c, r);
     const auto m = static_cast<MaterialId>(kFirstTumour + n);
+    const std::size_t firstShape = shapes.size();
     appendLesionShapes(shapes, req.shape, c, r, m, tumourRng);
+    const std::span<const Shape> own(shapes.data() + firstShape, shapes.size() - firstShape);
     KineticCurve curve = KineticCurve::typical(req.kinetics, req.enhancement);
     tissues[m] = {kTumourBaseline, curve};
     LesionTruth t;
@@ -204,6 +270,15 @@ BreastPhantom makeBreastDce(const BreastDceSpec& spec) {
     t.enhancement = curve.enhancement;
     t.wash_slope = curve.late_slope;
     t.uptake_tau_s = curve.uptake_tau_s;
+    t.distance_to_skin_mm = distanceToBreastSurface(own, req.side);
+    t.distance_to_nipple_mm = distanceTo(own, nippleTip(req.side, kScanCentreZ));
+    t.distance_to_chest_wall_mm = 1e9;
+    for (const Shape& sh : own) {
+      Vec3 lo;
+      Vec3 hi;
+      sh.bounds(lo, hi);
+      t.distance_to_chest_wall_mm = std::min(t.distance_to_chest_wall_mm, kChestWallY - hi[1]);
+    }
     out.truth.lesions.push_back(t);
   }
 
@@ -232,20 +307,35 @@ BreastPhantom makeBreastDce(const BreastDceSpec& spec) {
     out.tumours.setLabel({t.label, t.name, {255, 210, 0}});
   }
 
+  // With motion, every phase averages four samplings spread over each voxel's extent along
+  // the grid's columns (y): the chest wall, the torso's front and the breasts' base are planes
+  // across y, and a single sampling would move them by whole voxels however far the patient
+  // moved, so the phases would not carry the sub-voxel shift the truth records.
+  const auto renderMoved = [&](const Vec3& shift, std::span<const float> table) {
+    FloatVolume sum(g, 0.0F);
+    constexpr int kTaps = 4;
+    const Vec3 column = g.spacing()[1] * idv::column(g.direction(), 1);
+    for (int q = 0; q < kTaps; ++q) {
+      const double f = (static_cast<double>(q) + 0.5) / kTaps - 0.5;
+      const Geometry sampled(g.size(), g.spacing(), g.origin() - shift + f * column, g.direction());
+      const FloatVolume part = mapClasses<float>(rasterize(sampled, background, shapes), table);
+      parallelFor(std::size_t{0}, sum.voxelCount(), [&](std::size_t v) {
+        sum.data()[v] += part.data()[v] / static_cast<float>(kTaps);
+      });
+    }
+    return sum;
+  };
   for (int p = 0; p < spec.phases; ++p) {
     const double t = p * spec.phase_interval_s;
     out.truth.phase_times_s.push_back(t);
     // Motion: the patient shifts rigidly between phases; sampling the model on a grid moved
     // the other way is the same thing. Phase 0 is the reference.
-    Volume<MaterialId> moved;
-    const Volume<MaterialId>* classes = &reference;
+    Vec3 shift{0.0, 0.0, 0.0};
     if (spec.effects.motion && p > 0) {
       const double s = spec.effects.motion_mm / std::sqrt(3.0);
-      const Vec3 shift{s * motionRng.normal(), s * motionRng.normal(), s * motionRng.normal()};
-      const Geometry shifted(g.size(), g.spacing(), g.origin() - shift, g.direction());
-      moved = rasterize(shifted, background, shapes);
-      classes = &moved;
+      shift = {s * motionRng.normal(), s * motionRng.normal(), s * motionRng.normal()};
     }
+    out.truth.phase_shifts_mm.push_back(shift);
     std::array<float, 256> table{};
     for (std::size_t m = 0; m < table.size(); ++m) {
       table[m] = static_cast<float>(tissues[m].baseline * (1.0 + tissues[m].curve.relative(t)));
@@ -255,10 +345,11 @@ BreastPhantom makeBreastDce(const BreastDceSpec& spec) {
       std::array<std::uint16_t, 256> rounded{};
       std::transform(table.begin(), table.end(), rounded.begin(),
                      [](float v) { return static_cast<std::uint16_t>(std::lround(v)); });
-      Volume<std::uint16_t> mapped = mapClasses<std::uint16_t>(*classes, rounded);
+      Volume<std::uint16_t> mapped = mapClasses<std::uint16_t>(reference, rounded);
       phase = std::move(mapped);
     } else {
-      FloatVolume work = mapClasses<float>(*classes, table);
+      FloatVolume work =
+          spec.effects.motion ? renderMoved(shift, table) : mapClasses<float>(reference, table);
       if (spec.effects.slice_thickness) {
         applySliceProfile(work, spec.effects.slice_thickness_mm);
       }
@@ -282,6 +373,7 @@ BreastPhantom makeBreastDce(const BreastDceSpec& spec) {
     Volume<std::uint16_t> placedPhase = std::move(phase);
     out.dce.addPhase(t, std::move(placedPhase));
   }
+  out.truth.nipples_lps = {nippleTip(-1, kScanCentreZ), nippleTip(+1, kScanCentreZ)};
   out.truth.kind = "breast-dce";
   out.truth.seed = spec.seed;
   out.truth.effects = spec.effects;

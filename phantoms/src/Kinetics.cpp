@@ -58,30 +58,4 @@ KineticCurve KineticCurve::typical(KineticType k, double enhancement) {
   return c;
 }
 
-KineticType classifyCurve(std::span<const double> times, std::span<const double> signal) {
-  if (times.size() < 3 || signal.size() != times.size()) {
-    return KineticType::Plateau;  // too few phases to tell
-  }
-  const double t0 = times[0];
-  std::size_t peak = 1;
-  for (std::size_t i = 1; i < times.size(); ++i) {
-    if (times[i] - t0 <= 150.0 && signal[i] > signal[peak]) {
-      peak = i;
-    }
-  }
-  const double early = signal[peak];
-  const double late = signal.back();
-  if (peak == times.size() - 1 || std::abs(early) < 1e-12) {
-    return KineticType::Persistent;
-  }
-  const double change = (late - early) / std::abs(early);
-  if (change > 0.10) {
-    return KineticType::Persistent;
-  }
-  if (change < -0.10) {
-    return KineticType::Washout;
-  }
-  return KineticType::Plateau;
-}
-
 }  // namespace idv::phantoms

@@ -17,6 +17,12 @@ json PhantomTruth::toJson() const {
   if (!phase_times_s.empty()) {
     j["phase_times_s"] = phase_times_s;
   }
+  if (!phase_shifts_mm.empty()) {
+    j["phase_shifts_mm"] = phase_shifts_mm;
+  }
+  if (!nipples_lps.empty()) {
+    j["nipples_lps"] = nipples_lps;
+  }
   json lesionsJson = json::array();
   for (const LesionTruth& l : lesions) {
     json e;
@@ -44,6 +50,9 @@ json PhantomTruth::toJson() const {
       e["enhancement"] = l.enhancement;
       e["wash_slope_per_300s"] = l.wash_slope;
       e["uptake_tau_s"] = l.uptake_tau_s;
+      e["distance_to_skin_mm"] = l.distance_to_skin_mm;
+      e["distance_to_chest_wall_mm"] = l.distance_to_chest_wall_mm;
+      e["distance_to_nipple_mm"] = l.distance_to_nipple_mm;
     }
     lesionsJson.push_back(e);
   }
@@ -64,6 +73,12 @@ PhantomTruth PhantomTruth::fromJson(const json& j) {
     t.effects.bias_field = fx.contains("bias");
     if (j.contains("phase_times_s")) {
       t.phase_times_s = j["phase_times_s"].get<std::vector<double>>();
+    }
+    if (j.contains("phase_shifts_mm")) {
+      t.phase_shifts_mm = j["phase_shifts_mm"].get<std::vector<Vec3>>();
+    }
+    if (j.contains("nipples_lps")) {
+      t.nipples_lps = j["nipples_lps"].get<std::vector<Vec3>>();
     }
     for (const json& e : j.at(t.kind == "thorax" ? "nodules" : "tumours")) {
       LesionTruth l;
@@ -88,6 +103,9 @@ PhantomTruth PhantomTruth::fromJson(const json& j) {
       l.enhancement = e.value("enhancement", 0.0);
       l.wash_slope = e.value("wash_slope_per_300s", 0.0);
       l.uptake_tau_s = e.value("uptake_tau_s", 0.0);
+      l.distance_to_skin_mm = e.value("distance_to_skin_mm", 0.0);
+      l.distance_to_chest_wall_mm = e.value("distance_to_chest_wall_mm", 0.0);
+      l.distance_to_nipple_mm = e.value("distance_to_nipple_mm", 0.0);
       t.lesions.push_back(l);
     }
   } catch (const json::exception& e) {

@@ -13,6 +13,10 @@ idv_add_gtest(seg_export_tests LABELS phantom NOT_SANITIZED
   SOURCES SegExportTest.cpp ../support/TestSupport.cpp
   DEPS idv_core)
 add_dependencies(seg_export_tests idv)
+idv_add_gtest(dce_cli_tests LABELS phantom NOT_SANITIZED
+  SOURCES DceCliTest.cpp ../support/TestSupport.cpp
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(dce_cli_tests idv)
 idv_add_gtest(render_cli_tests LABELS phantom NOT_SANITIZED
   SOURCES RenderCliTest.cpp ../support/TestSupport.cpp ../support/GoldenImage.cpp
   DEPS idv_importance nlohmann_json::nlohmann_json)

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "idv/breast/Kinetics.h"
+
 #include "idv/core/Errors.h"
 #include "idv/phantoms/BreastPhantom.h"
 
@@ -63,7 +65,9 @@ TEST(BreastPhantom, TumourSignalFollowsItsKineticCurveExactlyWithoutEffects) {
     for (std::size_t n = 0; n < times.size(); ++n) {
       EXPECT_NEAR(curve[n], std::round(l.value * (1.0 + k.relative(times[n]))), 1e-9) << l.name;
     }
-    EXPECT_EQ(std::string(toString(classifyCurve(times, curve))), l.kinetics) << l.name;
+    const auto kinetics = breast::assessKinetics(times, curve);
+    ASSERT_TRUE(kinetics.has_value()) << l.name;
+    EXPECT_EQ(std::string(breast::toString(kinetics->type)), l.kinetics) << l.name;
   }
 }
 
@@ -79,11 +83,44 @@ TEST(BreastPhantom, MotionShiftsLaterPhasesAndKeepsTheFirst) {
   spec.effects = EffectSpec::parse("motion");
   spec.effects.motion_mm = 4.0;
   const BreastPhantom moved = makeBreastDce(spec);
-  const auto& a = cleanPhantom().dce;
+  spec.effects.motion_mm = 0.0;  // the same sampling, no movement
+  const BreastPhantom still = makeBreastDce(spec);
+  const auto& a = still.dce;
   EXPECT_TRUE(std::equal(a.phase(0).volume.voxels().begin(), a.phase(0).volume.voxels().end(),
                          moved.dce.phase(0).volume.voxels().begin()));
   EXPECT_FALSE(std::equal(a.phase(3).volume.voxels().begin(), a.phase(3).volume.voxels().end(),
                           moved.dce.phase(3).volume.voxels().begin()));
+  // The truth records each phase's shift: none for phase 0, about 4 mm RMS for the others.
+  ASSERT_EQ(moved.truth.phase_shifts_mm.size(), static_cast<std::size_t>(spec.phases));
+  EXPECT_EQ(norm(moved.truth.phase_shifts_mm[0]), 0.0);
+  double sum2 = 0.0;
+  for (std::size_t p = 1; p < moved.truth.phase_shifts_mm.size(); ++p) {
+    sum2 += dot(moved.truth.phase_shifts_mm[p], moved.truth.phase_shifts_mm[p]);
+    EXPECT_EQ(norm(still.truth.phase_shifts_mm[p]), 0.0);
+  }
+  EXPECT_GT(std::sqrt(sum2 / static_cast<double>(spec.phases - 1)), 1.0);
+  EXPECT_LT(std::sqrt(sum2 / static_cast<double>(spec.phases - 1)), 10.0);
+}
+
+// The anatomy a surgeon measures against: a nipple at each breast's apex (most anterior body
+// point, as the truth records it) and the breasts' base on the pectoral muscle.
+TEST(BreastPhantom, NipplesAndChestWallAreWhereTheTruthSaysAndDistancesArePositive) {
+  const BreastPhantom& p = cleanPhantom();
+  ASSERT_EQ(p.truth.nipples_lps.size(), 2U);
+  const Geometry& g = p.dce.geometry();
+  const auto& pre = p.dce.phase(0).volume;
+  for (const Vec3& tip : p.truth.nipples_lps) {
+    Index3 v;
+    ASSERT_TRUE(g.nearestVoxel(g.lpsToIndex(tip + Vec3{0.0, 2.0, 0.0}), v));
+    EXPECT_GT(pre.at(v.i, v.j, v.k), 300) << "nipple tissue just behind the tip";
+    ASSERT_TRUE(g.nearestVoxel(g.lpsToIndex(tip - Vec3{0.0, 3.0, 0.0}), v));
+    EXPECT_EQ(pre.at(v.i, v.j, v.k), 0) << "air in front of the tip";
+  }
+  for (const LesionTruth& l : p.truth.lesions) {
+    EXPECT_GT(l.distance_to_skin_mm, 0.0) << l.name;
+    EXPECT_GT(l.distance_to_chest_wall_mm, 8.0 - 1e-9) << l.name;  // placement keeps 8 mm
+    EXPECT_GT(l.distance_to_nipple_mm, l.distance_to_skin_mm - 1e-9) << l.name;
+  }
 }
 
 TEST(BreastPhantom, RicianNoiseNeverGoesNegativeAndRaisesTheAirFloor) {

@@ -2,8 +2,8 @@
 # discovery and job runner with deliberately bad plugins, and the plugin in the real host
 # window (gui, offscreen).
 idv_add_gtest(plugin_logic_tests LABELS unit NOT_SANITIZED
-  SOURCES WorkstationSceneTest.cpp TumourAnalysisTest.cpp SurfaceExportTest.cpp
-    ../support/TestSupport.cpp
+  SOURCES WorkstationSceneTest.cpp TumourAnalysisTest.cpp
+    ../support/TestSupport.cpp ../support/ProneBreast.cpp
   DEPS idv_importance_plugin_ui idv_phantoms)
 
 set(IDV_BAD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/bad-plugins)

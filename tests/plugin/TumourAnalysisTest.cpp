@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "ProneBreast.h"
 #include "idv/core/Errors.h"
 #include "idv/phantoms/BreastPhantom.h"
 #include "idv/plugin/TumourAnalysis.h"
@@ -14,45 +15,10 @@ namespace {
 using namespace idv;
 using namespace idv::plugin;
 
-// Prone breast on a 1 x 1 x 2 mm grid: torso for y >= 10 mm (skin 2 mm, fat 4 mm, then muscle
-// from y = 15.5 mm), two hemispherical breasts of radius 25 mm centred at (+-30, 10, z) with a
-// 2 mm skin (spheres cut at the chest), and a spherical tumour of radius 5 mm at (30, -5, 0).
-struct Layout {
-  std::shared_ptr<CtVolume> image;
-  std::shared_ptr<LabelVolume> mask;
-};
-
-Layout proneBreast() {
-  const Geometry g({120, 100, 30}, {1.0, 1.0, 2.0}, {-60.0, -50.0, -30.0});
-  Layout l{std::make_shared<CtVolume>(g), std::make_shared<LabelVolume>(g)};
-  for (std::int64_t k = 0; k < 30; ++k) {
-    for (std::int64_t j = 0; j < 100; ++j) {
-      for (std::int64_t i = 0; i < 120; ++i) {
-        const Vec3 p = g.indexToLps(Index3{i, j, k});
-        std::int16_t v = 0;
-        if (p[1] >= 10.0 && std::abs(p[0]) <= 55.0) {
-          v = p[1] < 12.0 ? 350 : (p[1] < 16.0 ? 160 : 260);
-        } else if (p[1] < 10.0) {
-          for (const double cx : {-30.0, 30.0}) {
-            const double r = norm(p - Vec3{cx, 10.0, 0.0});
-            if (r <= 25.0) {
-              v = r > 23.0 ? 350 : 160;
-            }
-          }
-        }
-        if (norm(p - Vec3{30.0, -5.0, 0.0}) <= 5.0) {
-          v = 300;
-          l.mask->voxels().at(i, j, k) = 1;
-        }
-        l.image->at(i, j, k) = v;
-      }
-    }
-  }
-  return l;
-}
+using test::proneBreast;
 
 TEST(TumourMeasures, ProneBreastDistancesVolumeAndDiameter) {
-  const Layout l = proneBreast();
+  const test::ProneBreast l = proneBreast();
   const TumourMeasures m = measureTumour(*l.image, *l.mask);
   const double sphere = 4.0 / 3.0 * std::numbers::pi * 125.0;
   EXPECT_NEAR(m.volume_mm3, sphere, 0.12 * sphere);
@@ -71,7 +37,7 @@ TEST(TumourMeasures, ProneBreastDistancesVolumeAndDiameter) {
 }
 
 TEST(TumourMeasures, EmptyMaskAndWrongGridAreErrors) {
-  const Layout l = proneBreast();
+  const test::ProneBreast l = proneBreast();
   EXPECT_THROW((void)measureTumour(*l.image, *l.mask, 7), InputError);
   const LabelVolume other(Geometry({10, 10, 10}, {1, 1, 1}, {0, 0, 0}));
   EXPECT_THROW((void)measureTumour(*l.image, other), InputError);

@@ -7,4 +7,4 @@ idv_add_gtest(core_view_tests LABELS unit
   DEPS idv_core_itk idv_core_vtk)
 idv_add_gtest(phantom_unit_tests LABELS unit
   SOURCES EffectsTest.cpp KineticsTest.cpp ShapesTest.cpp
-  DEPS idv_phantoms)
+  DEPS idv_phantoms idv_breast)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "idv/breast/DceSeries.h"
 #include "idv/core/Errors.h"
 #include "idv/dicom/MaskReader.h"
 #include "idv/phantoms/BreastPhantom.h"
@@ -65,35 +66,17 @@ std::shared_ptr<Dataset> datasetFromSeries(dicom::LoadedSeries series) {
 
 bool attachMask(Dataset& dataset, const dicom::ScanResult& scan,
                 const std::vector<std::string>& series_uids) {
-  for (const dicom::SeriesInfo* s : scan.allSeries()) {
-    for (const dicom::ImageHeader& h : s->others) {
-      const bool seg = h.modality == "SEG";
-      if (!seg && h.modality != "RTSTRUCT") {
-        continue;
-      }
-      try {
-        dicom::LoadedMask m = seg ? dicom::readSegmentation(h.file, dataset.geometry())
-                                  : dicom::readRtStruct(h.file, dataset.geometry());
-        const bool ours = std::any_of(m.referenced_series_uids.begin(),
-                                      m.referenced_series_uids.end(), [&](const std::string& uid) {
-                                        return std::find(series_uids.begin(), series_uids.end(),
-                                                         uid) != series_uids.end();
-                                      });
-        if (!ours) {
-          continue;
-        }
-        dataset.mask = std::make_shared<const LabelVolume>(std::move(m.labels));
-        dataset.mask_name = seg ? "SEG" : "RTSTRUCT";
-        for (std::string& w : m.warnings) {
-          dataset.warnings.push_back(std::move(w));
-        }
-        return true;
-      } catch (const std::exception& e) {
-        dataset.warnings.push_back(e.what());
-      }
-    }
+  std::optional<dicom::LoadedMask> m =
+      dicom::findMaskFor(scan, dataset.geometry(), series_uids, dataset.warnings);
+  if (!m) {
+    return false;
   }
-  return false;
+  dataset.mask = std::make_shared<const LabelVolume>(std::move(m->labels));
+  dataset.mask_name = m->modality;
+  for (std::string& w : m->warnings) {
+    dataset.warnings.push_back(std::move(w));
+  }
+  return true;
 }
 
 phantoms::ThoraxSpec thoraxDemoSpec(std::uint64_t seed) {
@@ -122,15 +105,9 @@ std::shared_ptr<Dataset> breastDemo(std::uint64_t seed) {
   phantoms::BreastPhantom p = phantoms::makeBreastDce(spec);
   auto d = std::make_shared<Dataset>();
   d->modality = "MR";
-  for (std::size_t t = 0; t < p.dce.phaseCount(); ++t) {
-    const MrVolume& mr = p.dce.phase(t).volume;
-    auto v = std::make_shared<CtVolume>(mr.geometry());
-    std::transform(
-        mr.voxels().begin(), mr.voxels().end(), v->voxels().begin(),
-        [](std::uint16_t x) { return static_cast<std::int16_t>(std::min<int>(x, 32767)); });
-    d->phases.push_back(std::move(v));
-  }
-  d->phase_times_s = p.dce.times();
+  breast::DceSeries series = breast::DceSeries::fromMr(p.dce);
+  d->phases = std::move(series.phases);
+  d->phase_times_s = std::move(series.times_s);
   d->mask = std::make_shared<const LabelVolume>(std::move(p.tumours));
   d->mask_name = "tumour";
   d->title = "MR breast DCE phantom " + sizeText(d->geometry()) + ", " +

@@ -7,12 +7,12 @@
 
 #include <tuple>
 
+#include "idv/breast/SurfaceExport.h"
 #include "idv/core/Errors.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/importance/BestView.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/VisibilityBalance.h"
-#include "idv/plugin/SurfaceExport.h"
 
 namespace idv::plugin {
 namespace {
@@ -308,10 +308,10 @@ void ImportancePlugin::exportSurface(const std::filesystem::path& file) {
     host_->showStatus(tr("No mask to export"));
     return;
   }
-  auto stats = std::make_shared<SurfaceStats>();
+  auto stats = std::make_shared<breast::SurfaceStats>();
   host_->runJob(Job{
       "Exporting the tumour surface",
-      [d, file, stats](ProgressDelegate&) { *stats = exportSurfaceStl(*d->mask, 0, file); },
+      [d, file, stats](ProgressDelegate&) { *stats = breast::exportSurfaceStl(*d->mask, 0, file); },
       [this, file, stats] {
         host_->showStatus(tr("Wrote %1: %2 triangles, %3 mL")
                               .arg(QString::fromStdString(file.string()))

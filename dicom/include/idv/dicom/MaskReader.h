@@ -9,14 +9,17 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "idv/core/LabelVolume.h"
+#include "idv/dicom/Scanner.h"
 
 namespace idv::dicom {
 
 struct LoadedMask {
+  std::string modality;  ///< SEG | RTSTRUCT
   LabelVolume labels;
   std::vector<std::string> referenced_series_uids;
   std::vector<std::string> warnings;
@@ -32,5 +35,12 @@ LoadedMask readSegmentation(const std::filesystem::path& file, const Geometry& g
 /// reference to another series when `expected_series_uid` is given.
 LoadedMask readRtStruct(const std::filesystem::path& file, const Geometry& grid,
                         const std::string& expected_series_uid = "");
+
+/// The first SEG or RTSTRUCT of `scan` that references one of `series_uids` and fits `grid`
+/// (a tumour delivered with the study). Masks that reference another series are skipped;
+/// unreadable ones add a warning naming the file. Empty when there is none.
+std::optional<LoadedMask> findMaskFor(const ScanResult& scan, const Geometry& grid,
+                                      const std::vector<std::string>& series_uids,
+                                      std::vector<std::string>& warnings);
 
 }  // namespace idv::dicom

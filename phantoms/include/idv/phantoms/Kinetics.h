@@ -1,6 +1,7 @@
 // Contrast kinetics of breast DCE-MRI: the relative enhancement curve of a tissue over time
 // (seconds after the pre-contrast phase) and its clinical classification by the late-phase
-// slope (persistent type I, plateau type II, washout type III).
+// slope (persistent type I, plateau type II, washout type III); curves are classified by
+// breast/Kinetics.h, which reads them as a reader would.
 #pragma once
 
 #include <optional>
@@ -26,10 +27,5 @@ struct KineticCurve {
   /// The standard shape for a kinetic type.
   static KineticCurve typical(KineticType k, double enhancement);
 };
-
-/// Classifies signal samples (one per phase, phase 0 pre-contrast): the early peak is the
-/// maximum within the first 150 s after the first phase; the late change compares the last
-/// phase with it: > +10% persistent, < -10% washout, otherwise plateau.
-KineticType classifyCurve(std::span<const double> times_s, std::span<const double> signal);
 
 }  // namespace idv::phantoms

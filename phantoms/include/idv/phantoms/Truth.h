@@ -33,6 +33,12 @@ struct LesionTruth {
   double enhancement = 0.0;  ///< peak relative enhancement A
   double wash_slope = 0.0;   ///< late slope per 300 s
   double uptake_tau_s = 0.0;
+  // Breast DCE: surface-to-surface distances (mm) from the tumour's shapes to the model's skin
+  // (the breast's outer surface), chest wall (the pectoral surface its base lies on) and the
+  // nipple's tip, computed on the analytic model, not on voxels.
+  double distance_to_skin_mm = 0.0;
+  double distance_to_chest_wall_mm = 0.0;
+  double distance_to_nipple_mm = 0.0;
 };
 
 struct PhantomTruth {
@@ -41,6 +47,10 @@ struct PhantomTruth {
   EffectSpec effects;
   std::vector<LesionTruth> lesions;
   std::vector<double> phase_times_s;  ///< breast DCE only
+  /// Breast DCE with motion: each phase's content relative to phase 0 (mm, LPS; {0,0,0} for
+  /// phase 0 and without motion).
+  std::vector<Vec3> phase_shifts_mm;
+  std::vector<Vec3> nipples_lps;  ///< breast DCE: right, then left nipple tip
 
   [[nodiscard]] nlohmann::json toJson() const;
   static PhantomTruth fromJson(const nlohmann::json& j);

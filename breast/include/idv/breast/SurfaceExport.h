@@ -10,7 +10,7 @@
 
 #include "idv/core/LabelVolume.h"
 
-namespace idv::plugin {
+namespace idv::breast {
 
 struct SurfaceOptions {
   int smoothing_iterations = 20;  ///< 0: the raw marching-cubes surface
@@ -29,4 +29,4 @@ SurfaceStats exportSurfaceStl(const LabelVolume& mask, std::uint16_t label,
                               const std::filesystem::path& file,
                               const SurfaceOptions& options = {});
 
-}  // namespace idv::plugin
+}  // namespace idv::breast

@@ -6,13 +6,13 @@
 #include <numbers>
 
 #include "TestSupport.h"
+#include "idv/breast/SurfaceExport.h"
 #include "idv/core/Errors.h"
-#include "idv/plugin/SurfaceExport.h"
 
 namespace {
 
 using namespace idv;
-using namespace idv::plugin;
+using namespace idv::breast;
 
 LabelVolume sphereMask(const Vec3& centre, double r) {
   const Geometry g({40, 40, 30}, {0.8, 0.8, 1.2}, {-16.0, -16.0, -18.0});

@@ -1,4 +1,4 @@
-#include "idv/plugin/SurfaceExport.h"
+#include "idv/breast/SurfaceExport.h"
 
 #include <vtkDiscreteMarchingCubes.h>
 #include <vtkImageData.h>
@@ -15,7 +15,7 @@
 #include "idv/core/Errors.h"
 #include "idv/core/StagedPath.h"
 
-namespace idv::plugin {
+namespace idv::breast {
 
 SurfaceStats exportSurfaceStl(const LabelVolume& mask, std::uint16_t label,
                               const std::filesystem::path& file, const SurfaceOptions& options) {
@@ -100,4 +100,4 @@ SurfaceStats exportSurfaceStl(const LabelVolume& mask, std::uint16_t label,
   return stats;
 }
 
-}  // namespace idv::plugin
+}  // namespace idv::breast

@@ -1,0 +1,134 @@
+// Lesions of a tumour mask and their measurements on layouts whose answers are known: one label
+// holding two tumours, stray voxels, 26-connectivity, touching labels, and a prone breast whose
+// skin, chest wall and nipple distances follow from its geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "ProneBreast.h"
+#include "idv/breast/BreastAnatomy.h"
+#include "idv/breast/LesionMeasures.h"
+#include "idv/breast/Lesions.h"
+#include "idv/core/Errors.h"
+
+namespace idv::breast {
+namespace {
+
+void paintSphere(LabelVolume& m, const Vec3& c, double r, std::uint16_t label) {
+  const Geometry& g = m.geometry();
+  for (std::int64_t k = 0; k < g.size().z; ++k) {
+    for (std::int64_t j = 0; j < g.size().y; ++j) {
+      for (std::int64_t i = 0; i < g.size().x; ++i) {
+        if (norm(g.indexToLps(Index3{i, j, k}) - c) <= r) {
+          m.voxels().at(i, j, k) = label;
+        }
+      }
+    }
+  }
+}
+
+TEST(Lesions, OneLabelHoldingTwoTumoursIsTwoLesionsLargestFirst) {
+  LabelVolume mask(Geometry({80, 60, 40}, {1.0, 1.0, 1.0}, {0.0, 0.0, 0.0}));
+  mask.setLabel({1, "tumour", {255, 0, 0}});
+  paintSphere(mask, {20, 30, 20}, 4.0, 1);
+  paintSphere(mask, {60, 30, 20}, 8.0, 1);
+  const LesionSet s = splitLesions(mask);
+  ASSERT_EQ(s.lesions.size(), 2U);
+  EXPECT_EQ(s.lesions[0].name, "tumour part 1");
+  EXPECT_EQ(s.lesions[1].name, "tumour part 2");
+  EXPECT_GT(s.lesions[0].voxels.size(), 7 * s.lesions[1].voxels.size());  // (8/4)^3 = 8
+  EXPECT_EQ(s.lesions[0].mask_label, 1);
+  EXPECT_EQ(s.labels.voxels().at(60, 30, 20), 1);
+  EXPECT_EQ(s.labels.voxels().at(20, 30, 20), 2);
+  EXPECT_EQ(static_cast<std::size_t>(s.labels.countVoxels(2)), s.lesions[1].voxels.size());
+  EXPECT_TRUE(s.warnings.empty());
+}
+
+TEST(Lesions, StrayVoxelsAreDroppedWithAWarningAndDiagonalsConnect) {
+  LabelVolume mask(Geometry({30, 30, 30}, {1.0, 1.0, 1.0}, {0.0, 0.0, 0.0}));
+  paintSphere(mask, {10, 10, 10}, 4.0, 3);
+  mask.voxels().at(25, 25, 25) = 3;  // 1 mm^3: not a lesion
+  // A diagonal chain of 30 voxels (only corners touch): one lesion under 26-connectivity.
+  LabelVolume chain(Geometry({40, 40, 40}, {1.0, 1.0, 1.0}, {0.0, 0.0, 0.0}));
+  for (int n = 0; n < 30; ++n) {
+    chain.voxels().at(5 + n, 5 + n, 5 + n) = 1;
+  }
+  const LesionSet s = splitLesions(mask);
+  ASSERT_EQ(s.lesions.size(), 1U);
+  EXPECT_EQ(s.lesions[0].name, "label 3");
+  ASSERT_EQ(s.warnings.size(), 1U);
+  EXPECT_NE(s.warnings[0].find("mask label 3"), std::string::npos) << s.warnings[0];
+  const LesionSet c = splitLesions(chain);
+  ASSERT_EQ(c.lesions.size(), 1U);
+  EXPECT_EQ(c.lesions[0].voxels.size(), 30U);
+}
+
+TEST(Lesions, TouchingLabelsStayTwoLesionsAndAnEmptyMaskHasNone) {
+  LabelVolume mask(Geometry({30, 30, 30}, {1.0, 1.0, 1.0}, {0.0, 0.0, 0.0}));
+  for (std::int64_t k = 10; k < 20; ++k) {
+    for (std::int64_t j = 10; j < 20; ++j) {
+      for (std::int64_t i = 5; i < 25; ++i) {
+        mask.voxels().at(i, j, k) = i < 15 ? 1 : 2;
+      }
+    }
+  }
+  const LesionSet s = splitLesions(mask);
+  ASSERT_EQ(s.lesions.size(), 2U);
+  EXPECT_NE(s.lesions[0].mask_label, s.lesions[1].mask_label);
+  EXPECT_EQ(s.lesions[0].voxels.size(), 1000U);
+  EXPECT_TRUE(splitLesions(LabelVolume(mask.geometry())).lesions.empty());
+}
+
+// The prone breast layout (ProneBreast.h): nipple, skin and chest wall at known distances.
+TEST(LesionMeasures, ProneBreastNippleSkinAndChestWall) {
+  const test::ProneBreast l = test::proneBreast();
+  const CtVolume& image = *l.image;
+  std::vector<std::int64_t> tumour;
+  for (std::size_t v = 0; v < l.mask->voxels().voxelCount(); ++v) {
+    if (l.mask->voxels().data()[v] != 0) {
+      tumour.push_back(static_cast<std::int64_t>(v));
+    }
+  }
+  const BreastAnatomy a = findBreastAnatomy(image);
+  ASSERT_TRUE(a.nipple_left.has_value());
+  ASSERT_TRUE(a.nipple_right.has_value());
+  // The apex voxel's anterior face.
+  EXPECT_NEAR(norm(*a.nipple_left - Vec3{30.0, -15.5, 0.0}), 0.0, 1e-9);
+  EXPECT_NEAR(norm(*a.nipple_right - Vec3{-30.0, -15.5, 0.0}), 0.0, 1e-9);
+  EXPECT_NEAR(a.midline_x, 0.0, 0.6);
+  const LesionMeasures m = measureLesion(a, tumour);
+  EXPECT_EQ(m.side, BodySide::Left);
+  // Nipple and skin both 5 mm from the tumour along -y (surface to surface, within a voxel).
+  ASSERT_TRUE(m.distance_to_nipple_mm.has_value());
+  EXPECT_NEAR(*m.distance_to_nipple_mm, 5.0, 1.0);
+  ASSERT_TRUE(m.distance_to_skin_mm.has_value());
+  EXPECT_NEAR(*m.distance_to_skin_mm, 5.0, 1.0);
+  ASSERT_TRUE(m.distance_to_chest_wall_mm.has_value());
+  EXPECT_NEAR(*m.distance_to_chest_wall_mm, 15.5, 1.0);
+  // Extents: 10 mm plus up to a voxel along each axis (centres inside the sphere).
+  EXPECT_NEAR(m.extent_mm[0], 11.0, 1.0);
+  EXPECT_NEAR(m.extent_mm[1], 11.0, 1.0);
+  EXPECT_NEAR(m.extent_mm[2], 11.0, 1.1);
+  EXPECT_NEAR(m.largest_diameter_mm, 11.0, 1.0);
+  EXPECT_NEAR(norm(m.diameter_to_lps - m.diameter_from_lps) + 1.0, m.largest_diameter_mm, 1.0);
+  const double sphere = 4.0 / 3.0 * std::numbers::pi * 125.0;
+  EXPECT_NEAR(m.volume_mm3, sphere, 0.12 * sphere);
+  EXPECT_THROW((void)measureLesion(a, {}), InputError);
+}
+
+TEST(LesionMeasures, AFieldOfViewWithoutAirOrBreastsLeavesDistancesOutWithNotes) {
+  // Tissue everywhere: no air around the body, no nipple, no chest wall.
+  const Geometry g({20, 20, 10}, {1.0, 1.0, 1.0}, {0.0, 0.0, 0.0});
+  CtVolume image(g, 200);
+  const BreastAnatomy a = findBreastAnatomy(image);
+  const LesionMeasures m = measureLesion(a, {static_cast<std::int64_t>(image.offset(10, 10, 5))});
+  EXPECT_FALSE(m.distance_to_skin_mm.has_value());
+  EXPECT_FALSE(m.distance_to_chest_wall_mm.has_value());
+  EXPECT_EQ(m.voxels, 1U);
+  EXPECT_NEAR(m.largest_diameter_mm, 1.0, 1e-9);  // one voxel: its own width
+  EXPECT_GE(m.notes.size(), 2U);
+}
+
+}  // namespace
+}  // namespace idv::breast
