@@ -22,10 +22,11 @@ add_library(idv_importance_plugin_ui STATIC
   importance/src/WorkstationScene.cpp importance/src/TumourAnalysis.cpp
   importance/src/FindingsModel.cpp
   importance/src/FindingsPanel.cpp importance/src/RenderingPanel.cpp
-  importance/src/DcePanel.cpp importance/src/ImportanceWorkspace.cpp
+  importance/src/DcePanel.cpp importance/src/LesionsPanel.cpp importance/src/ImportanceWorkspace.cpp
   importance/src/ImportancePlugin.cpp importance/src/ImportancePluginReading.cpp
   importance/include/idv/plugin/FindingsModel.h importance/include/idv/plugin/FindingsPanel.h
   importance/include/idv/plugin/RenderingPanel.h importance/include/idv/plugin/DcePanel.h
+  importance/include/idv/plugin/LesionsPanel.h
   importance/include/idv/plugin/ImportanceWorkspace.h
   importance/include/idv/plugin/ImportancePlugin.h)
 target_include_directories(idv_importance_plugin_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/importance/include)

@@ -3,6 +3,7 @@
 // skin, chest wall and nipple distances follow from its geometry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -115,6 +116,23 @@ TEST(LesionMeasures, ProneBreastNippleSkinAndChestWall) {
   const double sphere = 4.0 / 3.0 * std::numbers::pi * 125.0;
   EXPECT_NEAR(m.volume_mm3, sphere, 0.12 * sphere);
   EXPECT_THROW((void)measureLesion(a, {}), InputError);
+}
+
+TEST(LesionMeasures, ObliqueGridLeavesTheChestWallOutWithANote) {
+  const double c = std::cos(0.6);
+  const double s = std::sin(0.6);
+  const Geometry g({40, 40, 10}, {1, 1, 1}, {0, 0, 0}, {c, -s, 0, s, c, 0, 0, 0, 1});
+  CtVolume img(g, 200);
+  const BreastAnatomy a = findBreastAnatomy(img);
+  EXPECT_NE(a.chest_wall_note.find("not along"), std::string::npos) << a.chest_wall_note;
+  const LesionMeasures m = measureLesion(a, {static_cast<std::int64_t>(img.offset(20, 20, 5))});
+  EXPECT_FALSE(m.distance_to_chest_wall_mm.has_value());
+  ASSERT_FALSE(m.notes.empty());
+  EXPECT_NE(
+      std::find_if(m.notes.begin(), m.notes.end(),
+                   [](const std::string& n) { return n.find("not along") != std::string::npos; }),
+      m.notes.end());
+  EXPECT_NEAR(m.volume_mm3, 1.0, 1e-9);
 }
 
 TEST(LesionMeasures, AFieldOfViewWithoutAirOrBreastsLeavesDistancesOutWithNotes) {

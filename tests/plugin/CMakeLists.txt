@@ -3,7 +3,7 @@
 # window (gui, offscreen).
 idv_add_gtest(plugin_logic_tests LABELS unit NOT_SANITIZED
   SOURCES WorkstationSceneTest.cpp TumourAnalysisTest.cpp
-    ../support/TestSupport.cpp ../support/ProneBreast.cpp
+    ../support/TestSupport.cpp
   DEPS idv_importance_plugin_ui idv_phantoms)
 
 set(IDV_BAD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/bad-plugins)

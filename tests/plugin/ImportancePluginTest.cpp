@@ -24,6 +24,7 @@
 #include "idv/plugin/DatasetSources.h"
 #include "idv/plugin/HostWindow.h"
 #include "idv/plugin/ImportancePlugin.h"
+#include "idv/plugin/LesionsPanel.h"
 #include "idv/reading/ReadingJson.h"
 
 namespace {
@@ -473,9 +474,32 @@ TEST(ImportancePlugin, BreastDcePhasesCurvesMeasuresAndStl) {
   ASSERT_NE(slider, nullptr);
   slider->setValue(4);
   EXPECT_EQ(w->phase(), 4u);
+  // One lesion per tumour, the first (the larger, washout) focused on opening: the cursor on its
+  // centre, its own curve and measurements in the DCE panel.
+  LesionsPanel* lesions = ws.plugin->lesionsPanel();
+  ASSERT_EQ(lesions->lesionCount(), 2);
+  EXPECT_EQ(lesions->selectedLesion(), 0);
+  const auto analysis = ws.plugin->dceAnalysis();
+  ASSERT_NE(analysis, nullptr);
+  const auto& mask0 = *ws.window.dataset()->mask;
+  const auto washout = mask0.centroidLps(1);
+  ASSERT_TRUE(washout.has_value());
+  EXPECT_LT(norm(analysis->lesions[0].measures.center_lps - *washout), 1.0);
+  EXPECT_LT(norm(ws.window.cursor()->position() - *washout), 2.0);
+  EXPECT_EQ(dce->curveType().toStdString(), "washout");
   auto* label = dce->findChild<QLabel*>("tumourMeasures");
-  EXPECT_NE(label->text().indexOf("Volume"), -1);
-  EXPECT_NE(label->text().indexOf("to the chest wall"), -1) << label->text().toStdString();
+  for (const char* part :
+       {"volume", "largest diameter", "to the skin", "to the chest wall", "to the nipple"}) {
+    EXPECT_NE(label->text().indexOf(part), -1) << part << ": " << label->text().toStdString();
+  }
+  // The other lesion: its own kinetics (not one curve over both tumours).
+  bool turned = false;
+  QObject::connect(ws.plugin, &ImportancePlugin::lesionViewApplied,
+                   [&](int l) { turned = l == 1; });
+  ws.plugin->goToLesion(1);
+  EXPECT_EQ(dce->curveType().toStdString(), "persistent");
+  EXPECT_EQ(lesions->selectedLesion(), 1);
+  ASSERT_TRUE(waitFor([&] { return turned; }));
   // Curve at the cursor on each tumour: its own kinetic type.
   auto* source = dce->findChild<QComboBox*>("curveSource");
   source->setCurrentIndex(1);

@@ -21,7 +21,7 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   phaseLabel_ = new QLabel(this);
   source_ = new QComboBox(this);
   source_->setObjectName("curveSource");
-  source_->addItems({tr("Curve over the tumour mask"), tr("Curve at the cursor (3x3x3)")});
+  source_->addItems({tr("Curve over the selected lesion"), tr("Curve at the cursor (3x3x3)")});
   series_ = new QLineSeries;
   auto* chart = new QChart;
   chart->addSeries(series_);
@@ -107,16 +107,37 @@ void DcePanel::showCurve(const EnhancementCurve& curve, const QString& where) {
                      : tr("%1: %2 (%3 voxels)").arg(where, curveType_).arg(curve.voxels));
 }
 
-void DcePanel::showMeasures(const TumourMeasures& m) {
-  QString text = tr("Volume %1 mL, largest diameter %2 mm")
-                     .arg(m.volume_mm3 / 1000.0, 0, 'f', 2)
-                     .arg(m.largest_diameter_mm, 0, 'f', 1);
-  text += "\n" + (m.skin_distance_mm ? tr("to the skin %1 mm").arg(*m.skin_distance_mm, 0, 'f', 1)
-                                     : tr("to the skin: not found"));
-  text += "\n" + (m.chest_wall_distance_mm
-                      ? tr("to the chest wall %1 mm").arg(*m.chest_wall_distance_mm, 0, 'f', 1)
-                      : tr("chest wall %1").arg(QString::fromStdString(m.chest_wall_note)));
-  measures_->setText(text);
+void DcePanel::showLesion(const breast::LesionReport& lesion, const std::vector<double>& times_s) {
+  EnhancementCurve c;
+  c.times_s = times_s;
+  c.signal = lesion.curve.signal;
+  c.relative = lesion.curve.relative;
+  c.voxels = lesion.measures.voxels;
+  if (lesion.curve.kinetics) {
+    c.type = std::string(breast::toString(lesion.curve.kinetics->type)) + ", " +
+             std::string(breast::toString(lesion.curve.kinetics->initial)) + " uptake";
+  }
+  showCurve(c, QString::fromStdString(lesion.lesion.name));
+  curveType_ =
+      lesion.curve.kinetics
+          ? QString::fromStdString(std::string(breast::toString(lesion.curve.kinetics->type)))
+          : QString();
+  const breast::LesionMeasures& m = lesion.measures;
+  const auto distance = [](const std::optional<double>& d, const QString& what) {
+    return d ? tr("to the %1 %2 mm").arg(what).arg(*d, 0, 'f', 1)
+             : tr("to the %1: not found").arg(what);
+  };
+  measures_->setText(tr("%1: volume %2 mL, largest diameter %3 mm\n"
+                        "extent LR %4 x AP %5 x CC %6 mm\n%7\n%8\n%9")
+                         .arg(QString::fromStdString(lesion.lesion.name))
+                         .arg(m.volume_mm3 / 1000.0, 0, 'f', 2)
+                         .arg(m.largest_diameter_mm, 0, 'f', 1)
+                         .arg(m.extent_mm[0], 0, 'f', 1)
+                         .arg(m.extent_mm[1], 0, 'f', 1)
+                         .arg(m.extent_mm[2], 0, 'f', 1)
+                         .arg(distance(m.distance_to_skin_mm, tr("skin")),
+                              distance(m.distance_to_chest_wall_mm, tr("chest wall")),
+                              distance(m.distance_to_nipple_mm, tr("nipple"))));
 }
 
 }  // namespace idv::plugin

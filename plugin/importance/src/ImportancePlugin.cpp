@@ -13,6 +13,7 @@
 #include "idv/importance/BestView.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/VisibilityBalance.h"
+#include "idv/plugin/LesionsPanel.h"
 
 namespace idv::plugin {
 namespace {
@@ -35,6 +36,7 @@ void ImportancePlugin::attach(PluginHost& host) {
   findings_ = new FindingsPanel;
   rendering_ = new RenderingPanel;
   dce_ = new DcePanel;
+  lesions_ = new LesionsPanel;
   QStringList presets;
   for (const QString& f : QDir(QString::fromStdString((resources_ / "tf").string()))
                               .entryList({"*.json"}, QDir::Files, QDir::Name)) {
@@ -47,6 +49,9 @@ void ImportancePlugin::attach(PluginHost& host) {
   host.addDock(dock(tr("Rendering"), "renderingDock", rendering_));
   dceDock_ = dock(tr("DCE-MRI and tumour"), "dceDock", dce_);
   host.addDock(dceDock_);
+  lesionsDock_ = dock(tr("Lesions"), "lesionsDock", lesions_);
+  host.addDock(lesionsDock_);
+  connect(lesions_, &LesionsPanel::goToRequested, this, &ImportancePlugin::goToLesion);
 
   auto* detectAction = new QAction(tr("Detect nodules"), workspace_);
   detectAction->setShortcut(QKeySequence(tr("Ctrl+D")));
@@ -144,6 +149,9 @@ void ImportancePlugin::datasetChanged() {
   rendering_->setModality(mr ? "MR" : "CT");
   dce_->setDataset(d, workspace_->phase());
   dceDock_->setVisible(mr);
+  lesionsDock_->setVisible(mr);
+  analysis_.reset();
+  lesions_->clear(mr && d && d->mask ? tr("analysing the study...") : tr("no tumour mask"));
   findingsDock_->setVisible(!mr);
   if (!d) {
     return;
@@ -154,21 +162,77 @@ void ImportancePlugin::datasetChanged() {
   if (mr) {
     updateCurve();
   }
-  if (d->mask) {
+  if (mr && d->isDce() && d->mask) {
+    // Lesions, their measurements and kinetics on motion-corrected phases; the first lesion is
+    // focused when they arrive.
     const std::uint64_t gen = generation_;
-    auto measures = std::make_shared<TumourMeasures>();
-    host_->runJob(Job{"Measuring the tumour",
-                      [d, measures](ProgressDelegate&) {
-                        *measures = measureTumour(*d->phases.front(), *d->mask);
+    auto analysis = std::make_shared<breast::DceAnalysis>();
+    host_->runJob(Job{"Analysing the DCE study",
+                      [d, analysis](ProgressDelegate& progress) {
+                        breast::DceSeries series{d->phases, d->phase_times_s};
+                        *analysis = breast::analyseDce(series, d->mask.get(), {}, &progress);
                       },
-                      [this, gen, measures] {
-                        if (gen == generation_) {
-                          dce_->showMeasures(*measures);
-                          emit measuresShown();
+                      [this, gen, analysis] {
+                        if (gen != generation_) {
+                          return;
                         }
+                        analysis_ = analysis;
+                        QString status =
+                            tr("%n lesion(s)", "", static_cast<int>(analysis->lesions.size()));
+                        if (!analysis->motion.empty()) {
+                          double moved = 0.0;
+                          for (const breast::PhaseAlignment& a : analysis->motion) {
+                            moved = std::max(moved, a.max_displacement_mm);
+                          }
+                          status +=
+                              tr(", phases motion-corrected (up to %1 mm)").arg(moved, 0, 'f', 1);
+                        }
+                        lesions_->setLesions(analysis->lesions, status);
+                        if (!analysis->lesions.empty()) {
+                          goToLesion(0);
+                        }
+                        emit measuresShown();
                       },
-                      {}});
+                      [this, gen](const std::string& why) {
+                        if (gen == generation_) {
+                          lesions_->clear(tr("analysis: %1").arg(QString::fromStdString(why)));
+                        }
+                      }});
   }
+}
+
+void ImportancePlugin::goToLesion(int index) {
+  if (!analysis_ || index < 0 || static_cast<std::size_t>(index) >= analysis_->lesions.size()) {
+    return;
+  }
+  const breast::LesionReport& l = analysis_->lesions[static_cast<std::size_t>(index)];
+  lesions_->selectLesion(index);
+  dce_->showLesion(l, analysis_->dce.times_s);
+  workspace_->moveCursorTo(l.measures.center_lps);
+  host_->cursorMoved(this);
+  if (!dce_->curveOverMask()) {
+    updateCurve();
+  }
+  if (!workspace_->scene()) {
+    return;
+  }
+  const importance::Scene scene = *workspace_->scene();
+  const Vec3 centre = l.measures.center_lps;
+  const std::uint64_t gen = generation_;
+  auto camera = std::make_shared<importance::Camera>();
+  host_->runJob(Job{"Finding the best view",
+                    [scene, centre, camera](ProgressDelegate&) {
+                      importance::BestViewOptions o;
+                      o.size = 64;
+                      *camera = importance::bestView(scene, centre, o).camera;
+                    },
+                    [this, gen, camera, index] {
+                      if (gen == generation_) {
+                        workspace_->view3d().setCamera(*camera);
+                        emit lesionViewApplied(index);
+                      }
+                    },
+                    {}});
 }
 
 void ImportancePlugin::cursorChanged(const void* source) {
@@ -295,8 +359,12 @@ void ImportancePlugin::updateCurve() {
   if (!d || !d->isDce()) {
     return;
   }
-  if (dce_->curveOverMask() && d->mask) {
-    dce_->showCurve(curveOverMask(*d, *d->mask), tr("Tumour mask"));
+  if (dce_->curveOverMask()) {
+    const int lesion = lesions_->selectedLesion();
+    if (analysis_ && lesion >= 0) {
+      dce_->showLesion(analysis_->lesions[static_cast<std::size_t>(lesion)],
+                       analysis_->dce.times_s);
+    }
   } else {
     dce_->showCurve(curveAtVoxel(*d, host_->cursor()->voxel()), tr("At the cursor"));
   }

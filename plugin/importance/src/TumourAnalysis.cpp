@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "idv/breast/BreastAnatomy.h"
 #include "idv/breast/Kinetics.h"
-#include "idv/breast/LesionMeasures.h"
 #include "idv/core/Errors.h"
 
 namespace idv::plugin {
@@ -56,58 +54,6 @@ EnhancementCurve curveAtVoxel(const Dataset& dce, const Index3& voxel, int radiu
     }
   }
   return finishCurve(dce, std::move(sums), count);
-}
-
-EnhancementCurve curveOverMask(const Dataset& dce, const LabelVolume& mask, std::uint16_t label) {
-  if (dce.phases.empty() || !mask.geometry().sameGrid(dce.geometry())) {
-    throw InputError("enhancement curve: the mask is not on the dataset's grid");
-  }
-  std::vector<double> sums(dce.phases.size(), 0.0);
-  std::size_t count = 0;
-  const auto labels = mask.voxels().voxels();
-  for (std::size_t v = 0; v < labels.size(); ++v) {
-    if (labels[v] != 0 && (label == 0 || labels[v] == label)) {
-      for (std::size_t p = 0; p < dce.phases.size(); ++p) {
-        sums[p] += dce.phases[p]->data()[v];
-      }
-      ++count;
-    }
-  }
-  return finishCurve(dce, std::move(sums), count);
-}
-
-TumourMeasures measureTumour(const CtVolume& anatomy, const LabelVolume& mask,
-                             std::uint16_t label) {
-  const Geometry& g = anatomy.geometry();
-  if (!mask.geometry().sameGrid(g)) {
-    throw InputError("tumour measurement: the mask is not on the image's grid");
-  }
-  std::vector<std::int64_t> voxels;
-  const auto labels = mask.voxels().voxels();
-  for (std::size_t v = 0; v < labels.size(); ++v) {
-    if (labels[v] != 0 && (label == 0 || labels[v] == label)) {
-      voxels.push_back(static_cast<std::int64_t>(v));
-    }
-  }
-  if (voxels.empty()) {
-    throw InputError("tumour measurement: the mask has no voxel with label " +
-                     std::to_string(label));
-  }
-  const breast::LesionMeasures l =
-      breast::measureLesion(breast::findBreastAnatomy(anatomy), voxels);
-  TumourMeasures m;
-  m.voxels = l.voxels;
-  m.volume_mm3 = l.volume_mm3;
-  m.largest_diameter_mm = l.largest_diameter_mm;
-  m.centroid_lps = l.center_lps;
-  m.skin_distance_mm = l.distance_to_skin_mm;
-  m.chest_wall_distance_mm = l.distance_to_chest_wall_mm;
-  for (const std::string& note : l.notes) {
-    if (note.rfind("chest wall: ", 0) == 0) {
-      m.chest_wall_note = note.substr(12);
-    }
-  }
-  return m;
 }
 
 }  // namespace idv::plugin

@@ -1,12 +1,14 @@
 // The breast DCE-MRI panel: a phase slider for the 4D dataset, the enhancement curve (Qt Charts,
-// relative enhancement in % against seconds) at the cursor or over the tumour mask with its
+// relative enhancement in % against seconds) at the cursor or over the selected lesion with its
 // type (persistent / plateau / washout), and the surgical measurements of the tumour (volume,
-// largest diameter, distance to the skin and to the chest wall) with an STL export button.
+// largest diameter, distances to the skin, the chest wall and the nipple) with an STL export
+// button.
 #pragma once
 
 #include <QWidget>
 #include <memory>
 
+#include "idv/breast/DceAnalysis.h"
 #include "idv/plugin/Dataset.h"
 #include "idv/plugin/TumourAnalysis.h"
 
@@ -28,7 +30,9 @@ class DcePanel : public QWidget {
 
   void setDataset(const std::shared_ptr<const Dataset>& dataset, std::size_t phase);
   void showCurve(const EnhancementCurve& curve, const QString& where);
-  void showMeasures(const TumourMeasures& m);
+  /// A lesion's curve and its measurements (volume, diameter, extents, distances to skin, chest
+  /// wall and nipple).
+  void showLesion(const breast::LesionReport& lesion, const std::vector<double>& times_s);
   [[nodiscard]] bool curveOverMask() const;
   [[nodiscard]] int phase() const;
   /// The curve's type as shown ("washout", ...; "" when unknown).

@@ -16,9 +16,11 @@
 #include <memory>
 #include <vector>
 
+#include "idv/breast/DceAnalysis.h"
 #include "idv/plugin/DcePanel.h"
 #include "idv/plugin/FindingsPanel.h"
 #include "idv/plugin/ImportanceWorkspace.h"
+#include "idv/plugin/LesionsPanel.h"
 #include "idv/plugin/PluginApi.h"
 #include "idv/plugin/RenderingPanel.h"
 
@@ -52,6 +54,9 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   /// Writes the report of the reading into `folder` (a new folder; a host job; reportExported
   /// or reportFailed when done). Needs a CT loaded from DICOM.
   void exportReport(const std::filesystem::path& folder);
+  /// Breast DCE: cursor to the lesion's centre, its curve and measurements in the DCE panel, and
+  /// the 3D view to its best view (a host job). `index` into the analysis' lesions.
+  void goToLesion(int index);
   /// Writes the mask's surface (the tumour) as STL (a host job).
   void exportSurface(const std::filesystem::path& file);
   /// Detect as soon as a CT dataset arrives (default on).
@@ -61,11 +66,15 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   [[nodiscard]] FindingsPanel* findingsPanel() const { return findings_; }
   [[nodiscard]] RenderingPanel* renderingPanel() const { return rendering_; }
   [[nodiscard]] DcePanel* dcePanel() const { return dce_; }
+  [[nodiscard]] LesionsPanel* lesionsPanel() const { return lesions_; }
+  /// The open DCE study's analysis (null until its job has finished).
+  [[nodiscard]] std::shared_ptr<const breast::DceAnalysis> dceAnalysis() const { return analysis_; }
 
  signals:
   void detectionFinished(int findings);
   void bestViewApplied(int finding);
   void measuresShown();
+  void lesionViewApplied(int lesion);
   void surfaceExported(const QString& file);
   void noduleAdded(const QString& id);
   void noduleNotAdded(const QString& why);
@@ -95,6 +104,9 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   QPointer<DcePanel> dce_;
   QPointer<QDockWidget> findingsDock_;
   QPointer<QDockWidget> dceDock_;
+  QPointer<LesionsPanel> lesions_;
+  QPointer<QDockWidget> lesionsDock_;
+  std::shared_ptr<const breast::DceAnalysis> analysis_;
   std::shared_ptr<const LabelVolume> regions_;      ///< the detected findings' regions
   std::shared_ptr<const FloatVolume> probability_;  ///< nodule probability
   std::shared_ptr<const LabelVolume> lungs_;        ///< lung mask (from detection, or for a click)
