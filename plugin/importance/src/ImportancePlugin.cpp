@@ -213,23 +213,26 @@ void ImportancePlugin::goToLesion(int index) {
   if (!dce_->curveOverMask()) {
     updateCurve();
   }
+  turnToBestView(l.measures.center_lps, [this, index] { emit lesionViewApplied(index); });
+}
+
+void ImportancePlugin::turnToBestView(const Vec3& point, std::function<void()> applied) {
   if (!workspace_->scene()) {
     return;
   }
   const importance::Scene scene = *workspace_->scene();
-  const Vec3 centre = l.measures.center_lps;
   const std::uint64_t gen = generation_;
   auto camera = std::make_shared<importance::Camera>();
   host_->runJob(Job{"Finding the best view",
-                    [scene, centre, camera](ProgressDelegate&) {
+                    [scene, point, camera](ProgressDelegate&) {
                       importance::BestViewOptions o;
                       o.size = 64;
-                      *camera = importance::bestView(scene, centre, o).camera;
+                      *camera = importance::bestView(scene, point, o).camera;
                     },
-                    [this, gen, camera, index] {
+                    [this, gen, camera, applied = std::move(applied)] {
                       if (gen == generation_) {
                         workspace_->view3d().setCamera(*camera);
-                        emit lesionViewApplied(index);
+                        applied();
                       }
                     },
                     {}});
@@ -303,25 +306,7 @@ void ImportancePlugin::goToFinding(int index) {
   if (std::find(focus.begin(), focus.end(), index) == focus.end()) {
     findings_->select({index});  // makes it the focus, rebuilding the scene
   }
-  if (!workspace_->scene()) {
-    return;
-  }
-  const importance::Scene scene = *workspace_->scene();
-  const std::uint64_t gen = generation_;
-  auto camera = std::make_shared<importance::Camera>();
-  host_->runJob(Job{"Finding the best view",
-                    [scene, f, camera](ProgressDelegate&) {
-                      importance::BestViewOptions o;
-                      o.size = 64;
-                      *camera = importance::bestView(scene, f.center_lps, o).camera;
-                    },
-                    [this, gen, camera, index] {
-                      if (gen == generation_) {
-                        workspace_->view3d().setCamera(*camera);
-                        emit bestViewApplied(index);
-                      }
-                    },
-                    {}});
+  turnToBestView(f.center_lps, [this, index] { emit bestViewApplied(index); });
 }
 
 void ImportancePlugin::balanceIfGlobal() {

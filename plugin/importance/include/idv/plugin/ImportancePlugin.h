@@ -12,6 +12,7 @@
 #include <QObject>
 #include <QPointer>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <vector>
@@ -95,6 +96,9 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
 
   void updateCurve();
   void balanceIfGlobal();
+  /// Turns the 3D view to its best view of `point` (LPS mm; a host job), then calls `applied`;
+  /// dropped when the dataset changed meanwhile.
+  void turnToBestView(const Vec3& point, std::function<void()> applied);
 
   std::filesystem::path resources_;
   PluginHost* host_ = nullptr;
