@@ -1,5 +1,7 @@
 #include "idv/breast/DceAnalysis.h"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "idv/core/Errors.h"
@@ -54,7 +56,14 @@ DceAnalysis analyseDce(const DceSeries& dce, const LabelVolume* mask, const DceO
   }
   ProgressScope scope(progress, "Analysing the DCE study");
   DceAnalysis a;
-  if (o.motion_correction && dce.phases.size() > 1) {
+  const Size3 size = dce.geometry().size();
+  const bool registrable = std::min({size.x, size.y, size.z}) >= kMotionMinVoxels;
+  if (o.motion_correction && !registrable) {
+    a.warnings.push_back("motion correction skipped: the study has fewer than " +
+                         std::to_string(kMotionMinVoxels) +
+                         " voxels along an axis; phases analysed as acquired");
+  }
+  if (o.motion_correction && registrable && dce.phases.size() > 1) {
     MotionCorrected m = correctMotion(dce, o.motion, nullptr);
     a.dce = std::move(m.dce);
     a.motion = std::move(m.alignments);

@@ -84,6 +84,12 @@ Vec3 toVec(const itk::Vector<double, 3>& v) {
 MotionCorrected correctMotion(const DceSeries& dce, const MotionOptions& o,
                               ProgressDelegate* progress) {
   dce.validate();
+  const Size3 size = dce.geometry().size();
+  if (std::min({size.x, size.y, size.z}) < kMotionMinVoxels) {
+    throw InputError("motion correction needs at least " + std::to_string(kMotionMinVoxels) +
+                     " voxels along each axis; the study is " + std::to_string(size.x) + " x " +
+                     std::to_string(size.y) + " x " + std::to_string(size.z));
+  }
   ProgressScope scope(progress, "Correcting motion");
   MotionCorrected out;
   out.dce.phases.push_back(dce.phases.front());

@@ -140,5 +140,23 @@ TEST(MotionCorrection, RecoversAKnownSubvoxelTranslationDespiteEnhancement) {
   EXPECT_EQ(m.dce.phases[0].get(), d.phases[0].get());  // phase 0 shared, not copied
 }
 
+TEST(MotionCorrection, AFewSliceStudyIsRefusedAndTheAnalysisGoesOnWithoutIt) {
+  const Geometry g({48, 48, 3}, {1.5, 1.5, 3.0}, {-36.0, -36.0, -4.5});
+  DceSeries d;
+  d.phases = {blob(g, {0, 0, 0}, 1.0), blob(g, {0, 0, 0}, 1.5), blob(g, {0, 0, 0}, 1.2)};
+  d.times_s = {0.0, 60.0, 120.0};
+  try {
+    (void)correctMotion(d);
+    FAIL() << "a 3-slice study was registered";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("48 x 48 x 3"), std::string::npos) << e.what();
+  }
+  const DceAnalysis a = analyseDce(d, nullptr);
+  EXPECT_TRUE(a.motion.empty());
+  ASSERT_FALSE(a.warnings.empty());
+  EXPECT_NE(a.warnings[0].find("motion correction skipped"), std::string::npos);
+  EXPECT_EQ(a.dce.phases[1].get(), d.phases[1].get());  // as acquired
+}
+
 }  // namespace
 }  // namespace idv::breast

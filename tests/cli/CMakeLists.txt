@@ -17,6 +17,10 @@ idv_add_gtest(dce_cli_tests LABELS phantom NOT_SANITIZED
   SOURCES DceCliTest.cpp ../support/TestSupport.cpp
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(dce_cli_tests idv)
+idv_add_gtest(dce_realdata_tests LABELS realdata
+  SOURCES DceRealDataTest.cpp ../support/TestSupport.cpp
+  DEPS idv_core_itk nlohmann_json::nlohmann_json)
+add_dependencies(dce_realdata_tests idv)
 idv_add_gtest(render_cli_tests LABELS phantom NOT_SANITIZED
   SOURCES RenderCliTest.cpp ../support/TestSupport.cpp ../support/GoldenImage.cpp
   DEPS idv_importance nlohmann_json::nlohmann_json)

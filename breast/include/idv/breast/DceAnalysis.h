@@ -1,5 +1,6 @@
 // The breast DCE-MRI reading a surgeon plans from, as one call: phases motion-corrected to the
-// pre-contrast one (switchable), the tumour mask split into lesions, and per lesion its
+// pre-contrast one (switchable; skipped with a warning for a study of fewer than 8 voxels along
+// an axis), the tumour mask split into lesions, and per lesion its
 // measurements (LesionMeasures.h) and its kinetic curve (mean signal over the lesion per phase,
 // relative enhancement, BI-RADS type: Kinetics.h). lesionsJson() is the lesions.json of
 // `idv dce` and the workstation's export.

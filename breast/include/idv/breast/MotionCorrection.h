@@ -6,6 +6,7 @@
 // run on the corrected phases. Translations in mm (LPS), rotations in degrees.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "idv/breast/DceSeries.h"
@@ -41,7 +42,11 @@ struct MotionCorrected {
   std::vector<PhaseAlignment> alignments;  ///< one per post-contrast phase
 };
 
-/// Throws InputError for an invalid series (DceSeries::validate).
+/// The fewest voxels along each axis a study needs for the two-level registration.
+constexpr std::int64_t kMotionMinVoxels = 8;
+
+/// Throws InputError for an invalid series (DceSeries::validate) or a grid with fewer than
+/// kMotionMinVoxels along an axis (a few-slice study: the rigid motion along it is not defined).
 MotionCorrected correctMotion(const DceSeries& dce, const MotionOptions& options = {},
                               ProgressDelegate* progress = nullptr);
 
