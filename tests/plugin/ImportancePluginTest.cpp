@@ -8,6 +8,7 @@
 // view, all restored on reopening; File > Export report on a DICOM series.
 #include <gtest/gtest.h>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -500,6 +501,30 @@ TEST(ImportancePlugin, BreastDcePhasesCurvesMeasuresAndStl) {
   EXPECT_EQ(dce->curveType().toStdString(), "persistent");
   EXPECT_EQ(lesions->selectedLesion(), 1);
   ASSERT_TRUE(waitFor([&] { return turned; }));
+  // The slices show the subtraction of the shown phase, and the kinetic map over it: the washout
+  // tumour is washout, its subtraction bright.
+  const views::SliceViewer& axial = w->slice(views::SliceOrientation::Axial);
+  auto* display = dce->findChild<QComboBox*>("sliceDisplay");
+  auto* overlay = dce->findChild<QCheckBox*>("kineticMapOverlay");
+  ASSERT_NE(display, nullptr);
+  ASSERT_NE(overlay, nullptr);
+  EXPECT_NE(dce->findChild<QLabel*>("kineticMapLegend")->text().indexOf("washout"), -1);
+  display->setCurrentIndex(1);
+  overlay->setChecked(true);
+  Index3 v;
+  const Geometry& g = ws.window.dataset()->geometry();
+  ASSERT_TRUE(g.nearestVoxel(g.lpsToIndex(*washout), v));
+  const CtVolume& phases0 = *ws.window.dataset()->phases[0];
+  const std::size_t at = phases0.offset(v.i, v.j, v.k);  // phase 4 is shown (the slider above)
+  const auto& phases = analysis->dce.phases;
+  EXPECT_EQ(axial.volume()->data()[at], phases[4]->data()[at] - phases[0]->data()[at]);
+  EXPECT_GT(axial.volume()->data()[at], 100);
+  ASSERT_NE(axial.labels(), nullptr);
+  EXPECT_EQ(axial.labels()->label(axial.labels()->voxels().data()[at])->name, "washout");
+  display->setCurrentIndex(0);
+  overlay->setChecked(false);
+  EXPECT_EQ(axial.volume().get(), ws.window.dataset()->phases[4].get());
+  EXPECT_EQ(axial.labels().get(), ws.window.dataset()->mask.get());
   // Curve at the cursor on each tumour: its own kinetic type.
   auto* source = dce->findChild<QComboBox*>("curveSource");
   source->setCurrentIndex(1);

@@ -1,5 +1,6 @@
 #include "idv/plugin/DcePanel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLabel>
 #include <QPushButton>
@@ -42,6 +43,19 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   measures_ = new QLabel(this);
   measures_->setObjectName("tumourMeasures");
   measures_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  display_ = new QComboBox(this);
+  display_->setObjectName("sliceDisplay");
+  display_->addItems(
+      {tr("Slices show the phase"), tr("Slices show the subtraction (phase - pre)")});
+  kinetics_ = new QCheckBox(tr("Kinetic map overlay"), this);
+  kinetics_->setObjectName("kineticMapOverlay");
+  auto* legend = new QLabel(this);
+  legend->setObjectName("kineticMapLegend");
+  legend->setText(
+      tr("<span style='color:#286eff'>&#9632;</span> persistent "
+         "<span style='color:#ffdc00'>&#9632;</span> plateau "
+         "<span style='color:#eb1e1e'>&#9632;</span> washout "
+         "(initial enhancement &ge; 50%)"));
   export_ = new QPushButton(tr("Export tumour surface (STL)..."), this);
   export_->setObjectName("exportStl");
   auto* layout = new QVBoxLayout(this);
@@ -51,6 +65,9 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(chart_);
   layout->addWidget(type_);
   layout->addWidget(measures_);
+  layout->addWidget(display_);
+  layout->addWidget(kinetics_);
+  layout->addWidget(legend);
   layout->addWidget(export_);
   connect(phase_, &QSlider::valueChanged, this, [this](int p) {
     const double t = p >= 0 && static_cast<std::size_t>(p) < times_.size()
@@ -61,6 +78,8 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   });
   connect(source_, &QComboBox::currentIndexChanged, this, [this] { emit curveSourceChanged(); });
   connect(export_, &QPushButton::clicked, this, [this] { emit exportStlRequested(); });
+  connect(display_, &QComboBox::currentIndexChanged, this, [this] { emit sliceDisplayChanged(); });
+  connect(kinetics_, &QCheckBox::toggled, this, [this] { emit sliceDisplayChanged(); });
 }
 
 void DcePanel::setDataset(const std::shared_ptr<const Dataset>& dataset, std::size_t phase) {
@@ -71,9 +90,26 @@ void DcePanel::setDataset(const std::shared_ptr<const Dataset>& dataset, std::si
   phase_->setValue(static_cast<int>(phase));
   phaseLabel_->setText(tr("Phase %1 of %2").arg(phase + 1).arg(n));
   const bool mask = dataset && dataset->mask;
+  {
+    const QSignalBlocker b1(display_);
+    const QSignalBlocker b2(kinetics_);
+    display_->setCurrentIndex(0);
+    kinetics_->setChecked(false);
+    const bool dce = dataset && dataset->isDce();
+    display_->setEnabled(dce);
+    kinetics_->setEnabled(dce && dataset->phases.size() >= 3);
+  }
   source_->setCurrentIndex(mask ? 0 : 1);
   export_->setEnabled(mask);
   measures_->setText(mask ? tr("measuring...") : tr("no tumour mask"));
+}
+
+bool DcePanel::showSubtraction() const {
+  return display_->currentIndex() == 1;
+}
+
+bool DcePanel::showKineticMap() const {
+  return kinetics_->isChecked();
 }
 
 bool DcePanel::curveOverMask() const {

@@ -7,6 +7,8 @@
 
 #include <tuple>
 
+#include "idv/breast/KineticMap.h"
+#include "idv/breast/Subtraction.h"
 #include "idv/breast/SurfaceExport.h"
 #include "idv/core/Errors.h"
 #include "idv/detection/NoduleDetector.h"
@@ -123,8 +125,11 @@ void ImportancePlugin::attach(PluginHost& host) {
       updateCurve();
     }
   });
-  connect(dce_, &DcePanel::phaseChanged, workspace_,
-          [this](int p) { workspace_->setPhase(static_cast<std::size_t>(p)); });
+  connect(dce_, &DcePanel::phaseChanged, workspace_, [this](int p) {
+    workspace_->setPhase(static_cast<std::size_t>(p));
+    updateSliceDisplay();
+  });
+  connect(dce_, &DcePanel::sliceDisplayChanged, this, &ImportancePlugin::updateSliceDisplay);
   connect(dce_, &DcePanel::curveSourceChanged, this, &ImportancePlugin::updateCurve);
   connect(dce_, &DcePanel::exportStlRequested, this, [this] {
     const QString file = QFileDialog::getSaveFileName(workspace_, tr("Export tumour surface"),
@@ -151,6 +156,7 @@ void ImportancePlugin::datasetChanged() {
   dceDock_->setVisible(mr);
   lesionsDock_->setVisible(mr);
   analysis_.reset();
+  kineticMap_.reset();
   lesions_->clear(mr && d && d->mask ? tr("analysing the study...") : tr("no tumour mask"));
   findingsDock_->setVisible(!mr);
   if (!d) {
@@ -177,6 +183,8 @@ void ImportancePlugin::datasetChanged() {
                           return;
                         }
                         analysis_ = analysis;
+                        kineticMap_.reset();  // from the corrected phases from now on
+                        updateSliceDisplay();
                         QString status =
                             tr("%n lesion(s)", "", static_cast<int>(analysis->lesions.size()));
                         if (!analysis->motion.empty()) {
@@ -199,6 +207,37 @@ void ImportancePlugin::datasetChanged() {
                         }
                       }});
   }
+}
+
+void ImportancePlugin::updateSliceDisplay() {
+  const std::shared_ptr<const Dataset> d = host_->dataset();
+  if (!d || !d->isDce()) {
+    return;
+  }
+  // The motion-corrected phases once the analysis has them, the acquired ones before.
+  breast::DceSeries series{d->phases, d->phase_times_s};
+  if (analysis_) {
+    series = analysis_->dce;
+  }
+  const std::size_t phase = workspace_->phase();
+  std::shared_ptr<const CtVolume> image;
+  if (dce_->showSubtraction() && phase > 0) {
+    const FloatVolume sub = breast::subtraction(series, phase);
+    auto v = std::make_shared<CtVolume>(sub.geometry());
+    std::transform(sub.voxels().begin(), sub.voxels().end(), v->voxels().begin(), [](float x) {
+      return static_cast<std::int16_t>(std::clamp(x, -32768.0F, 32767.0F));
+    });
+    image = std::move(v);
+  }
+  workspace_->setSliceImage(image);
+  std::shared_ptr<const LabelVolume> labels;
+  if (dce_->showKineticMap() && series.phases.size() >= 3) {
+    if (!kineticMap_) {
+      kineticMap_ = std::make_shared<const LabelVolume>(breast::kineticMap(series));
+    }
+    labels = kineticMap_;
+  }
+  workspace_->setSliceLabels(labels);
 }
 
 void ImportancePlugin::goToLesion(int index) {

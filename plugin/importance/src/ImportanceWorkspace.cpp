@@ -88,6 +88,8 @@ void ImportanceWorkspace::setDataset(std::shared_ptr<const Dataset> dataset,
   probability_.reset();
   focus_.clear();
   phase_ = dataset_ && dataset_->isDce() ? 1 : 0;  // DCE: the first post-contrast phase
+  sliceImage_.reset();
+  sliceLabels_.reset();
   maskFocus_ = dataset_ && dataset_->mask != nullptr;
   scene_.reset();
   if (!dataset_) {
@@ -157,17 +159,41 @@ void ImportanceWorkspace::setPhase(std::size_t phase) {
     return;
   }
   phase_ = phase;
-  for (views::SliceViewer* v : slices_) {
-    v->setVolume(dataset_->phases[phase_], cursor_);
+  if (!sliceImage_) {
+    for (views::SliceViewer* v : slices_) {
+      v->setVolume(dataset_->phases[phase_], cursor_);
+    }
   }
   rebuild();
+}
+
+void ImportanceWorkspace::setSliceImage(std::shared_ptr<const CtVolume> volume) {
+  if (!dataset_ || (volume && !volume->geometry().sameGrid(dataset_->geometry()))) {
+    return;
+  }
+  sliceImage_ = std::move(volume);
+  for (views::SliceViewer* v : slices_) {
+    v->setVolume(sliceImage_ ? sliceImage_ : dataset_->phases[phase_], cursor_);
+  }
+  setSliceWindow(-1);
+}
+
+void ImportanceWorkspace::setSliceLabels(std::shared_ptr<const LabelVolume> labels) {
+  if (!dataset_ || (labels && !labels->geometry().sameGrid(dataset_->geometry()))) {
+    return;
+  }
+  sliceLabels_ = std::move(labels);
+  setOverlayOpacity(maskOpacity_, probabilityOpacity_);
 }
 
 void ImportanceWorkspace::setOverlayOpacity(double mask_opacity, double probability_opacity) {
   maskOpacity_ = mask_opacity;
   probabilityOpacity_ = probability_opacity;
   for (views::SliceViewer* v : slices_) {
-    v->setLabels(dataset_ && dataset_->mask ? dataset_->mask : regions_, maskOpacity_);
+    v->setLabels(sliceLabels_                 ? sliceLabels_
+                 : dataset_ && dataset_->mask ? dataset_->mask
+                                              : regions_,
+                 maskOpacity_);
     v->setProbability(probability_, probabilityOpacity_);
   }
 }
@@ -181,10 +207,10 @@ void ImportanceWorkspace::setSliceWindow(int preset) {
   if (preset >= 0 && static_cast<std::size_t>(preset) < presets.size()) {
     w = presets[static_cast<std::size_t>(preset)];
   } else {
-    // Scanner units (MR) have no fixed presets: the phase's 1st-99th percentiles.
-    Volume<float> f(dataset_->phases[phase_]->geometry());
-    std::copy(dataset_->phases[phase_]->voxels().begin(), dataset_->phases[phase_]->voxels().end(),
-              f.voxels().begin());
+    // Scanner units (MR) have no fixed presets: the shown image's 1st-99th percentiles.
+    const CtVolume& shown = sliceImage_ ? *sliceImage_ : *dataset_->phases[phase_];
+    Volume<float> f(shown.geometry());
+    std::copy(shown.voxels().begin(), shown.voxels().end(), f.voxels().begin());
     w = views::percentileWindow(f);
   }
   for (views::SliceViewer* v : slices_) {

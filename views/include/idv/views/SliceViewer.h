@@ -40,6 +40,8 @@ class SliceViewer : public QWidget {
   void setProbability(std::shared_ptr<const FloatVolume> probability, double opacity = 0.5,
                       double threshold = 0.1);
   [[nodiscard]] double labelOpacity() const { return labelOpacity_; }
+  [[nodiscard]] const std::shared_ptr<const CtVolume>& volume() const { return volume_; }
+  [[nodiscard]] const std::shared_ptr<const LabelVolume>& labels() const { return labels_; }
   void setWindow(const WindowLevel& window);
   [[nodiscard]] const WindowLevel& window() const { return window_; }
   /// The slab the view shows when slabs are on (default 10 mm MIP, how lungs are searched for

@@ -13,6 +13,7 @@
 #include "idv/plugin/TumourAnalysis.h"
 
 class QChartView;
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QLineSeries;
@@ -38,11 +39,16 @@ class DcePanel : public QWidget {
   /// The curve's type as shown ("washout", ...; "" when unknown).
   [[nodiscard]] QString curveType() const { return curveType_; }
   [[nodiscard]] int curvePoints() const;
+  /// The slice viewers show the subtraction (the shown phase minus the pre-contrast one).
+  [[nodiscard]] bool showSubtraction() const;
+  /// The slice viewers overlay the kinetic map.
+  [[nodiscard]] bool showKineticMap() const;
 
  signals:
   void phaseChanged(int phase);
   void curveSourceChanged();
   void exportStlRequested();
+  void sliceDisplayChanged();
 
  private:
   QSlider* phase_ = nullptr;
@@ -55,6 +61,8 @@ class DcePanel : public QWidget {
   QLabel* type_ = nullptr;
   QLabel* measures_ = nullptr;
   QPushButton* export_ = nullptr;
+  QComboBox* display_ = nullptr;
+  QCheckBox* kinetics_ = nullptr;
   std::vector<double> times_;
   QString curveType_;
 };

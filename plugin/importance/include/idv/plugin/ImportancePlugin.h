@@ -95,6 +95,8 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void exportReportDialog();
 
   void updateCurve();
+  /// Slice viewers: the phase or its subtraction, with or without the kinetic map (DCE dock).
+  void updateSliceDisplay();
   void balanceIfGlobal();
   /// Turns the 3D view to its best view of `point` (LPS mm; a host job), then calls `applied`;
   /// dropped when the dataset changed meanwhile.
@@ -111,6 +113,7 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   QPointer<LesionsPanel> lesions_;
   QPointer<QDockWidget> lesionsDock_;
   std::shared_ptr<const breast::DceAnalysis> analysis_;
+  std::shared_ptr<const LabelVolume> kineticMap_;   ///< of the phases the analysis read
   std::shared_ptr<const LabelVolume> regions_;      ///< the detected findings' regions
   std::shared_ptr<const FloatVolume> probability_;  ///< nodule probability
   std::shared_ptr<const LabelVolume> lungs_;        ///< lung mask (from detection, or for a click)

@@ -43,6 +43,12 @@ class ImportanceWorkspace : public QWidget {
   void setMaskFocus(bool on);
   void setSettings(const RenderSettings& settings);
   void setPhase(std::size_t phase);
+  /// The slice viewers show `volume` instead of the current phase (a DCE subtraction; null: the
+  /// phase again), windowed on its own percentiles; the 3D view keeps the phase.
+  void setSliceImage(std::shared_ptr<const CtVolume> volume);
+  /// The slice viewers' label overlay becomes `labels` (the kinetic map; null: the mask or the
+  /// findings again).
+  void setSliceLabels(std::shared_ptr<const LabelVolume> labels);
   void setOverlayOpacity(double mask_opacity, double probability_opacity);
   /// The slice viewers' window: a CT preset (index into views::ctWindowPresets()) or, for -1,
   /// the current phase's 1st-99th percentile window.
@@ -98,6 +104,8 @@ class ImportanceWorkspace : public QWidget {
   bool maskFocus_ = false;
   RenderSettings settings_;
   std::size_t phase_ = 0;
+  std::shared_ptr<const CtVolume> sliceImage_;      ///< shown instead of the phase when set
+  std::shared_ptr<const LabelVolume> sliceLabels_;  ///< overlay instead of mask/regions when set
   std::optional<importance::Scene> scene_;
   double maskOpacity_ = 0.4;
   double probabilityOpacity_ = 0.5;
