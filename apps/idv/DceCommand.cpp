@@ -106,6 +106,10 @@ void writePng(const std::vector<std::uint8_t>& rgb, const views::SliceFrame& f,
 
 void runDce(const DceArgs& a) {
   const auto start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  if (fs::exists(a.out) && !(fs::is_directory(a.out) && fs::is_empty(a.out, ec))) {
+    throw InputError(a.out + ": the output folder exists and is not empty");
+  }
   TerminalProgress progress;
   const dicom::ScanResult scan = dicom::scan(a.path, {}, &progress);
   dicom::LoadedSeries loaded = loadStudy(scan, &progress);

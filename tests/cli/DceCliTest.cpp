@@ -93,6 +93,15 @@ TEST(DceCli, CtOrTooFewPhasesAreRefusedAndLeaveNothing) {
                       &out),
             0);
   EXPECT_FALSE(fs::exists(target));
+  // A non-empty output folder is refused before any work, and left as it was.
+  fs::create_directories(dir / "full");
+  std::ofstream(dir / "full" / "keep.txt") << "mine";
+  EXPECT_NE(test::run(std::string(IDV_CLI) + " dce " + (dir / "two").string() + " --out " +
+                          (dir / "full").string(),
+                      &out),
+            0);
+  EXPECT_NE(out.find("exists and is not empty"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir / "full" / "keep.txt"));
 }
 
 }  // namespace
