@@ -387,6 +387,21 @@ void runBench(const BenchArgs& a) {
     }
     return rows;
   };
+  if (sibling("idv_bench_dce", quick, "dce.csv")) {
+    rep.md << "\n## Breast DCE-MRI: motion correction on and off\n\nThe analysis of `idv dce` on "
+              "the breast phantom (256 x 256 x 64 x 6, noise, partial volume, motion; `dce.csv`), "
+              "against its truth:\n\n| seed | motion correction | s | peak MB | residual (voxels) "
+              "| kinetics right | volume error % | distance error mm | tumour voxels typed right % "
+              "|\n|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& c : readCsv(dir / "dce.csv")) {
+      if (c.size() < 10 || c[0] == "seed") {
+        continue;
+      }
+      rep.md << "| " << c[0] << " | " << c[1] << " | " << std::stod(c[2]) / 1000.0 << " | "
+             << std::lround(std::stod(c[3])) << " | " << c[4] << " | " << c[5] << "/" << c[6]
+             << " | " << c[7] << " | " << c[8] << " | " << c[9] << " |\n";
+    }
+  }
   const bool xvfb = std::system("command -v xvfb-run > /dev/null 2>&1") == 0;
   if (fs::exists(self / "idv_bench_render") && xvfb) {
     const fs::path csv = dir / "peer-render-vs-vtk.csv";

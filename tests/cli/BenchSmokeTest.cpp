@@ -110,6 +110,10 @@ TEST(BenchSmoke, QuickReportIsProduced) {
   EXPECT_NE(md.find("| 1.25 | 2 mm working grid |"), std::string::npos);
   EXPECT_NE(md.find("| 1.25 | native slices |"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "r" / "micro.csv"));
+  // Breast DCE: the same study with motion correction off and on.
+  EXPECT_NE(md.find("## Breast DCE-MRI: motion correction on and off"), std::string::npos);
+  EXPECT_NE(md.find("| 301 | off |"), std::string::npos);
+  EXPECT_NE(md.find("| 301 | on |"), std::string::npos);
 }
 
 }  // namespace

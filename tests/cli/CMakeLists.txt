@@ -32,7 +32,7 @@ idv_add_gtest(bench_smoke_tests LABELS slow
 add_dependencies(bench_smoke_tests idv)
 if(IDV_BUILD_BENCH)
   add_dependencies(bench_smoke_tests idv_bench_render idv_bench_detection idv_bench_vpimc
-    idv_bench_detection_knobs idv_bench_detection_slices)
+    idv_bench_detection_knobs idv_bench_detection_slices idv_bench_dce)
   if(TARGET idv_micro_bench)
     add_dependencies(bench_smoke_tests idv_micro_bench)
   endif()

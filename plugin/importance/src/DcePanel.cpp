@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
 #include <QSlider>
@@ -37,7 +38,7 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   series_->attachAxis(axisY_);
   chart_ = new QChartView(chart, this);
   chart_->setObjectName("enhancementChart");
-  chart_->setMinimumHeight(180);
+  chart_->setMinimumHeight(140);
   type_ = new QLabel(this);
   type_->setObjectName("curveType");
   measures_ = new QLabel(this);
@@ -47,7 +48,7 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   display_->setObjectName("sliceDisplay");
   display_->addItems(
       {tr("Slices show the phase"), tr("Slices show the subtraction (phase - pre)")});
-  kinetics_ = new QCheckBox(tr("Kinetic map overlay"), this);
+  kinetics_ = new QCheckBox(tr("Kinetic map"), this);
   kinetics_->setObjectName("kineticMapOverlay");
   auto* legend = new QLabel(this);
   legend->setObjectName("kineticMapLegend");
@@ -65,8 +66,10 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(chart_);
   layout->addWidget(type_);
   layout->addWidget(measures_);
-  layout->addWidget(display_);
-  layout->addWidget(kinetics_);
+  auto* slices = new QHBoxLayout;
+  slices->addWidget(display_);
+  slices->addWidget(kinetics_);
+  layout->addLayout(slices);
   layout->addWidget(legend);
   layout->addWidget(export_);
   connect(phase_, &QSlider::valueChanged, this, [this](int p) {

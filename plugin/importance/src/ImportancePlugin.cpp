@@ -4,6 +4,7 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QMainWindow>
 
 #include <tuple>
 
@@ -53,6 +54,11 @@ void ImportancePlugin::attach(PluginHost& host) {
   host.addDock(dceDock_);
   lesionsDock_ = dock(tr("Lesions"), "lesionsDock", lesions_);
   host.addDock(lesionsDock_);
+  // The Lesions dock shares the DCE dock's place as a tab (both are MR-only; stacked, they
+  // would set the window's first layout, and its height, for CT too).
+  if (auto* window = qobject_cast<QMainWindow*>(lesionsDock_->parentWidget())) {
+    window->tabifyDockWidget(dceDock_, lesionsDock_);
+  }
   connect(lesions_, &LesionsPanel::goToRequested, this, &ImportancePlugin::goToLesion);
 
   auto* detectAction = new QAction(tr("Detect nodules"), workspace_);
