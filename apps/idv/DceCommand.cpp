@@ -148,9 +148,14 @@ void runDce(const DceArgs& a) {
   j["phases"] = dce.phases.size();
   j["times_s"] = dce.times_s;
   std::ofstream(dir / "lesions.json") << j.dump(2) << "\n";
+  // The early subtraction is kept for the key images below.
+  FloatVolume early;
   for (std::size_t p = 1; p < r.dce.phases.size(); ++p) {
-    writeVolumeFile(breast::subtraction(r.dce, p),
-                    dir / ("subtraction-" + std::to_string(p) + ".nrrd"));
+    FloatVolume sub = breast::subtraction(r.dce, p);
+    writeVolumeFile(sub, dir / ("subtraction-" + std::to_string(p) + ".nrrd"));
+    if (p == 1) {
+      early = std::move(sub);
+    }
   }
   const LabelVolume kinetics = breast::kineticMap(r.dce);
   writeVolumeFile(kinetics.voxels(), dir / "kinetic-map.nrrd");
@@ -161,7 +166,6 @@ void runDce(const DceArgs& a) {
   }
   // Key images: the early subtraction's axial MIP, and the kinetic map over the early
   // subtraction on the axial slice through the first lesion (or the study's centre).
-  const FloatVolume early = breast::subtraction(r.dce, 1);
   views::SliceCursor cursor(g);
   if (!r.lesions.empty()) {
     cursor.setPosition(r.lesions.front().measures.center_lps);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "idv/core/Errors.h"
 #include "idv/core/RegionAxes.h"
@@ -23,6 +25,25 @@ double surfaceDistance(const Geometry& g, const Vec3& a, const Vec3& b) {
     return 0.0;
   }
   return std::max(0.0, l - 0.5 * voxelWidthAlong(g, (1.0 / l) * d));
+}
+
+/// surfaceDistance from the lesion's surface voxel nearest to any of the targets (skin points,
+/// a nipple) to that target.
+std::optional<double> nearestSurfaceDistance(const Geometry& g, const std::vector<Vec3>& surface,
+                                             const std::vector<Vec3>& targets) {
+  double best = std::numeric_limits<double>::infinity();
+  std::optional<double> distance;
+  for (const Vec3& s : surface) {
+    for (const Vec3& t : targets) {
+      const Vec3 e = t - s;
+      const double l2 = dot(e, e);
+      if (l2 < best) {
+        best = l2;
+        distance = surfaceDistance(g, s, t);
+      }
+    }
+  }
+  return distance;
 }
 
 }  // namespace
@@ -110,17 +131,7 @@ LesionMeasures measureLesion(const BreastAnatomy& anatomy,
 
   // Skin: the nearest point of the skin's outer surface.
   if (!anatomy.skin.empty()) {
-    double bestD = std::numeric_limits<double>::infinity();
-    for (const Vec3& s : surface) {
-      for (const Vec3& a : anatomy.skin) {
-        const Vec3 e = a - s;
-        const double l2 = dot(e, e);
-        if (l2 < bestD) {
-          bestD = l2;
-          m.distance_to_skin_mm = surfaceDistance(g, s, a);
-        }
-      }
-    }
+    m.distance_to_skin_mm = nearestSurfaceDistance(g, surface, anatomy.skin);
   } else {
     m.notes.push_back("skin: no air around the body in this field of view");
   }
@@ -148,15 +159,7 @@ LesionMeasures measureLesion(const BreastAnatomy& anatomy,
   const std::optional<Vec3>& nipple =
       m.side == BodySide::Left ? anatomy.nipple_left : anatomy.nipple_right;
   if (nipple) {
-    double bestN = std::numeric_limits<double>::infinity();
-    for (const Vec3& s : surface) {
-      const Vec3 e = *nipple - s;
-      const double l2 = dot(e, e);
-      if (l2 < bestN) {
-        bestN = l2;
-        m.distance_to_nipple_mm = surfaceDistance(g, s, *nipple);
-      }
-    }
+    m.distance_to_nipple_mm = nearestSurfaceDistance(g, surface, {*nipple});
   } else {
     m.notes.push_back("nipple: no skin of this breast in the field of view");
   }
