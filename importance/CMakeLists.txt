@@ -5,6 +5,13 @@ idv_add_module(importance
     src/Camera.cpp
     src/BestView.cpp
     src/CutoutBuffer.cpp
+    src/CutoutPass.cpp
+    src/FootprintPass.cpp
+    src/GeneralRay.cpp
+    src/HaloPass.cpp
+    src/ImportancePass.cpp
+    src/MainCast.cpp
+    src/PrepareScene.cpp
     src/FindingImportance.cpp
     src/GradientBricks.cpp
     src/VisibilityBalance.cpp
@@ -14,5 +21,7 @@ idv_add_module(importance
     src/Scene.cpp
     src/SceneJson.cpp
     src/TransferFunction.cpp
+    src/VisibilityPass.cpp
+    src/VpimcLocalPass.cpp
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb VTK::IOImage VTK::CommonDataModel)

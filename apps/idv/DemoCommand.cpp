@@ -142,7 +142,7 @@ void runDemo(const DemoArgs& a) {
     importance::writePng(image, out);
     std::cout << "  rendered " << out.string() << " (" << importance::toString(mode) << "):";
     for (const auto& pass : stats.plan) {
-      std::cout << " " << pass.pass << " " << std::lround(pass.ms) << " ms";
+      std::cout << " " << importance::passName(pass.pass) << " " << std::lround(pass.ms) << " ms";
     }
     std::cout << "\n";
   }

@@ -53,7 +53,7 @@ importance::RgbaImage visibilityOverlay(const importance::RenderBuffers& b,
 json statsJson(const importance::RenderStats& s) {
   json plan = json::array();
   for (const auto& p : s.plan) {
-    plan.push_back({{"pass", p.pass}, {"ms", p.ms}});
+    plan.push_back({{"pass", importance::passName(p.pass)}, {"ms", p.ms}});
   }
   return {{"plan", plan},
           {"samples", s.samples},
@@ -170,7 +170,7 @@ void runRender(const RenderArgs& a) {
     if (!stats.objects.empty()) {
       s["objects"] = objectsJson(stats);
     }
-    if (renderer.plan().has("vpimc_local")) {
+    if (renderer.plan().has(importance::Pass::VpimcLocal)) {
       s["vpimc_local"] = {{"alpha_avg", stats.local_vpimc.alpha_avg},
                           {"target", stats.local_vpimc.target},
                           {"scale", stats.local_vpimc.scale},
@@ -185,7 +185,8 @@ void runRender(const RenderArgs& a) {
     std::cout << "wrote " << out.string() << " (" << image.width << "x" << image.height << ", "
               << total << " ms: ";
     for (std::size_t i = 0; i < stats.plan.size(); ++i) {
-      std::cout << (i ? ", " : "") << stats.plan[i].pass << " " << std::lround(stats.plan[i].ms);
+      std::cout << (i ? ", " : "") << importance::passName(stats.plan[i].pass) << " "
+                << std::lround(stats.plan[i].ms);
     }
     std::cout << ")\n";
   }

@@ -10,6 +10,7 @@
 
 #include "GradientBricks.h"
 #include "IndexRay.h"
+#include "PreparedScene.h"
 #include "VolumeView.h"
 #include "idv/importance/Compositing.h"
 #include "idv/importance/TransferFunction.h"
@@ -212,9 +213,9 @@ inline void shadeWallSample(Rgba& s, float gx, float gy, float gz, float w, cons
 /// brick the owner, the table and whether every trilinear cell is interior are fixed, and
 /// samples whose 4^3 cell block is transparent are not classified. Shaded samples take the
 /// cell's own gradient (`grads` null) or the central differences cached per brick in `grads`.
-template <typename T, bool Shaded, KernelMode M, typename PreparedT>
+template <typename T, bool Shaded, KernelMode M>
 void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& vol, const T* data,
-                const PreparedT& P, const KernelLight& light, bool skip,
+                const PreparedScene& P, const KernelLight& light, bool skip,
                 const GradientBricks<T>* grads, const KernelPixel& kp, Rgba& acc, Counters& c) {
   // Local accumulators: writes through the caller's references could alias the tables and
   // force reloads on every sample.
@@ -367,8 +368,8 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       // Wholly in front of the cut: the ray leaps the brick; its lattice samples count as cut.
       cutWhole = cutBelow && brickEnd < kp.cut_depth;
     }
-    if (skip && ((flags & 1) || cutWhole)) {
-      if (cutWhole && !(flags & 1)) {
+    if (skip && ((flags & kBrickEmpty) || cutWhole)) {
+      if (cutWhole && !(flags & kBrickEmpty)) {
         c_.cut += latticeSamples(std::max(tEnter, t), brickEnd);
       }
       ++c_.skipped;
@@ -419,7 +420,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
         } while (t < brickEnd && t - half < t1);
         return false;
       };
-      if ((flags & 4) ? run(std::true_type{}) : run(std::false_type{})) {
+      if ((flags & kBrickInterior) ? run(std::true_type{}) : run(std::false_type{})) {
         break;  // opaque
       }
     }

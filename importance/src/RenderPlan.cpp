@@ -4,7 +4,29 @@
 
 namespace idv::importance {
 
-bool RenderPlan::has(const std::string& pass) const {
+const char* passName(Pass pass) {
+  switch (pass) {
+    case Pass::Prepare:
+      return "prepare";
+    case Pass::Footprint:
+      return "footprint";
+    case Pass::Cutout:
+      return "cutout";
+    case Pass::Importance:
+      return "importance";
+    case Pass::MainCast:
+      return "main_cast";
+    case Pass::VpimcLocal:
+      return "vpimc_local";
+    case Pass::Visibility:
+      return "visibility";
+    case Pass::Halo:
+      return "halo";
+  }
+  return "?";
+}
+
+bool RenderPlan::has(Pass pass) const {
   return std::find(passes.begin(), passes.end(), pass) != passes.end();
 }
 
@@ -37,26 +59,26 @@ RenderPlan RenderPlan::build(const Scene& scene) {
   plan.visibility =
       scene.effects.visibility || localVp || scene.compositing == Compositing::VPImCGlobal;
   const bool halo = scene.effects.halo && !plan.focus.empty();
-  plan.passes.emplace_back("prepare");
+  plan.passes.push_back(Pass::Prepare);
   if (importanceMode || halo) {
-    plan.passes.emplace_back("footprint");
+    plan.passes.push_back(Pass::Footprint);
   }
   if (plan.cut_depth || halo) {
-    plan.passes.emplace_back("cutout");
+    plan.passes.push_back(Pass::Cutout);
   }
   if (importanceMode && (scene.compositing == Compositing::AImCImage ||
                          scene.compositing == Compositing::AImCObject)) {
-    plan.passes.emplace_back("importance");
+    plan.passes.push_back(Pass::Importance);
   }
-  plan.passes.emplace_back("main_cast");
+  plan.passes.push_back(Pass::MainCast);
   if (localVp) {
-    plan.passes.emplace_back("vpimc_local");
+    plan.passes.push_back(Pass::VpimcLocal);
   }
   if (plan.visibility) {
-    plan.passes.emplace_back("visibility");
+    plan.passes.push_back(Pass::Visibility);
   }
   if (halo) {
-    plan.passes.emplace_back("halo");
+    plan.passes.push_back(Pass::Halo);
   }
   return plan;
 }

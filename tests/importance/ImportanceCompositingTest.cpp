@@ -205,7 +205,7 @@ TEST(AImC, ZeroImportanceSumsAreDefinedNotNan) {
   Scene z = focusBehindSlab(Compositing::AImCImage);
   z.objects[0].importance = z.objects[1].importance = 0.0;
   Renderer zr(std::move(z));
-  EXPECT_EQ(zr.plan().passes, (std::vector<std::string>{"prepare", "main_cast"}));
+  EXPECT_EQ(zr.plan().passes, (std::vector<Pass>{Pass::Prepare, Pass::MainCast}));
 }
 
 TEST(Sparseness, SchemesThinTheContextInTheirOwnWay) {

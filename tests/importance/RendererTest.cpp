@@ -143,28 +143,28 @@ Scene twoObjects(Compositing mode, bool shaded = false, Style focusStyle = Style
 
 TEST(RenderPlan, NoFocusRunsNoFootprintOrCutOut) {
   EXPECT_EQ(RenderPlan::build(twoObjects(Compositing::None)).passes,
-            (std::vector<std::string>{"prepare", "main_cast"}));
+            (std::vector<Pass>{Pass::Prepare, Pass::MainCast}));
   // Equal importances: nothing stands out, so importance compositing has nothing to do.
   const auto equal =
       RenderPlan::build(twoObjects(Compositing::MImPConical, false, Style::DVR, 0.2));
   EXPECT_TRUE(equal.focus.empty());
-  EXPECT_EQ(equal.passes, (std::vector<std::string>{"prepare", "main_cast"}));
+  EXPECT_EQ(equal.passes, (std::vector<Pass>{Pass::Prepare, Pass::MainCast}));
 }
 
 TEST(RenderPlan, EachModeRunsExactlyItsPasses) {
-  using P = std::vector<std::string>;
+  using P = std::vector<Pass>;
   EXPECT_EQ(RenderPlan::build(twoObjects(Compositing::MImPCylindrical)).passes,
-            (P{"prepare", "footprint", "cutout", "main_cast"}));
+            (P{Pass::Prepare, Pass::Footprint, Pass::Cutout, Pass::MainCast}));
   EXPECT_EQ(RenderPlan::build(twoObjects(Compositing::MImPConical)).passes,
-            (P{"prepare", "footprint", "cutout", "main_cast"}));
+            (P{Pass::Prepare, Pass::Footprint, Pass::Cutout, Pass::MainCast}));
   EXPECT_EQ(RenderPlan::build(twoObjects(Compositing::AImCImage)).passes,
-            (P{"prepare", "footprint", "importance", "main_cast"}));
+            (P{Pass::Prepare, Pass::Footprint, Pass::Importance, Pass::MainCast}));
   EXPECT_EQ(RenderPlan::build(twoObjects(Compositing::AImCObject)).passes,
-            (P{"prepare", "footprint", "cutout", "importance", "main_cast"}));
+            (P{Pass::Prepare, Pass::Footprint, Pass::Cutout, Pass::Importance, Pass::MainCast}));
   Scene halo = twoObjects(Compositing::None);
   halo.effects.halo = true;
   EXPECT_EQ(RenderPlan::build(halo).passes,
-            (P{"prepare", "footprint", "cutout", "main_cast", "halo"}));
+            (P{Pass::Prepare, Pass::Footprint, Pass::Cutout, Pass::MainCast, Pass::Halo}));
 }
 
 TEST(RenderPlan, StatsReportThePassesRunAndUnusedEffectsCostNothing) {
@@ -172,7 +172,7 @@ TEST(RenderPlan, StatsReportThePassesRunAndUnusedEffectsCostNothing) {
     Renderer r(twoObjects(mode));
     RenderStats st;
     r.render(nullptr, &st);
-    std::vector<std::string> ran;
+    std::vector<Pass> ran;
     for (const auto& p : st.plan)
       ran.push_back(p.pass);
     EXPECT_EQ(ran, r.plan().passes);
@@ -195,7 +195,7 @@ TEST(RenderPlan, StatsReportThePassesRunAndUnusedEffectsCostNothing) {
   EXPECT_GT(st.segments, 0u);
   // The second frame reuses the prepared scene.
   mixed.render(nullptr, &st);
-  EXPECT_EQ(st.plan.front().pass, "prepare");
+  EXPECT_EQ(st.plan.front().pass, Pass::Prepare);
   EXPECT_EQ(st.plan.front().ms, 0.0);
 }
 

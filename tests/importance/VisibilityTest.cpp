@@ -62,7 +62,7 @@ TEST(Visibility, PerPixelVisibilitiesSumToThePixelOpacityAndMatchTheSlab) {
   Scene s = slabAndSphere(0.05, -30.0, -12.0);
   s.effects.visibility = true;
   Renderer r(s);
-  EXPECT_TRUE(r.plan().has("visibility"));
+  EXPECT_TRUE(r.plan().has(Pass::Visibility));
   RenderStats st;
   const RgbaImage img = r.render(nullptr, &st, {.jitter = false});
   ASSERT_EQ(st.objects.size(), 2u);
@@ -82,16 +82,16 @@ TEST(Visibility, PerPixelVisibilitiesSumToThePixelOpacityAndMatchTheSlab) {
 TEST(Visibility, NoPassUnlessAsked) {
   Scene s = slabAndSphere(0.05, -30.0, -12.0);
   Renderer r(s);
-  EXPECT_FALSE(r.plan().has("visibility"));
-  EXPECT_FALSE(r.plan().has("vpimc_local"));
+  EXPECT_FALSE(r.plan().has(Pass::Visibility));
+  EXPECT_FALSE(r.plan().has(Pass::VpimcLocal));
   RenderStats st;
   r.render(nullptr, &st);
   EXPECT_TRUE(st.objects.empty());
   s.compositing = Compositing::VPImCLocal;
   Renderer local(s);
   const auto& p = local.plan().passes;
-  EXPECT_EQ(p, (std::vector<std::string>{"prepare", "footprint", "cutout", "main_cast",
-                                         "vpimc_local", "visibility"}));
+  EXPECT_EQ(p, (std::vector<Pass>{Pass::Prepare, Pass::Footprint, Pass::Cutout, Pass::MainCast,
+                                  Pass::VpimcLocal, Pass::Visibility}));
 }
 
 /// The sphere behind a wedge: thickness along y grows with x, from 4 mm at x = -44 to 30 mm at

@@ -12,8 +12,23 @@
 
 namespace idv::importance {
 
+/// The passes of a frame, in the order they run (Renderer::render calls one unit per pass).
+enum class Pass {
+  Prepare,     ///< object map, tables, brick and cell grids, gradient caches (cached)
+  Footprint,   ///< where the focus (AImC: every object) projects, and its last hit
+  Cutout,      ///< cut depth e_i of Eq. 4.2, wall directions, distance to the footprint
+  Importance,  ///< levels of sparseness S_o of Eq. 4.1 per pixel and object
+  MainCast,    ///< the rays: classification, importance compositing, two-level segments
+  VpimcLocal,  ///< the occluding context rescaled to its target opacity (Eq. 5.1)
+  Visibility,  ///< each object's visibility (Sec. 5.1)
+  Halo,        ///< image-space halo around the footprint
+};
+
+/// The pass's name as `idv render --stats` prints it ("prepare", "main_cast", ...).
+[[nodiscard]] const char* passName(Pass pass);
+
 struct RenderPlan {
-  std::vector<std::string> passes;     ///< in execution order
+  std::vector<Pass> passes;            ///< in execution order
   std::vector<int> focus;              ///< focus object indices
   bool gradients = false;              ///< some object is shaded or uses a gradient-based style
   bool two_level = false;              ///< objects differ in local compositing
@@ -21,12 +36,12 @@ struct RenderPlan {
   bool cut_depth = false;              ///< a cut-out depth buffer is needed
   bool visibility = false;             ///< per-object visibility is accumulated (Sec. 5.1)
 
-  [[nodiscard]] bool has(const std::string& pass) const;
+  [[nodiscard]] bool has(Pass pass) const;
   static RenderPlan build(const Scene& scene);
 };
 
 struct PassTime {
-  std::string pass;
+  Pass pass = Pass::Prepare;
   double ms = 0.0;
 };
 

@@ -15,6 +15,10 @@
 
 namespace idv::importance {
 
+namespace detail {
+struct PreparedScene;
+}
+
 struct RenderOptions {
   int downsample = 1;  ///< > 1: a coarse preview (progressive refinement)
   int threads = 2;
@@ -68,13 +72,12 @@ class Renderer {
                    const RenderOptions& options = {}, RenderBuffers* buffers = nullptr);
 
  private:
-  struct Prepared;
   struct Frame;
   void prepare(RenderStats* stats);
 
   Scene scene_;
   RenderPlan plan_;
-  std::unique_ptr<Prepared> prepared_;
+  std::unique_ptr<detail::PreparedScene> prepared_;
   std::unique_ptr<Frame> frame_;  // per-frame buffers, reused by the next frame
 };
 

@@ -1,0 +1,261 @@
+#include <algorithm>
+#include <cmath>
+
+#include "FramePasses.h"
+
+namespace idv::importance::detail {
+
+namespace {
+
+/// Calls fn(x0, x1, y0, y1, farthest) for the pixel rectangle each brick holding a visible
+/// focus object projects to (clipped to the image) and the distance of its farthest corner.
+template <typename Fn>
+void forEachFocusBrickRect(const PreparedScene& P, const Geometry& g, const Camera& camera, Fn fn) {
+  Vec3 right;
+  Vec3 up;
+  camera.basis(right, up);
+  const Vec3 view = camera.viewDirection();
+  const int W = camera.width;
+  const int H = camera.height;
+  const double h = camera.parallel
+                       ? camera.parallel_scale_mm
+                       : std::tan(0.5 * camera.view_angle_deg * 3.14159265358979323846 / 180.0);
+  const double aspect = static_cast<double>(W) / H;
+  for (std::int64_t kb = 0; kb < P.bz; ++kb) {
+    for (std::int64_t jb = 0; jb < P.by; ++jb) {
+      for (std::int64_t ib = 0; ib < P.bx; ++ib) {
+        if (!(P.brickFlags[static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb))] & kBrickFocus)) {
+          continue;
+        }
+        double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30, dmax = -1e30;
+        for (int corner = 0; corner < 8; ++corner) {
+          const Vec3 ijk{static_cast<double>(ib * kBrick) - 0.5 + ((corner & 1) ? kBrick : 0),
+                         static_cast<double>(jb * kBrick) - 0.5 + ((corner & 2) ? kBrick : 0),
+                         static_cast<double>(kb * kBrick) - 0.5 + ((corner & 4) ? kBrick : 0)};
+          const Vec3 rel = g.indexToLps(ijk) - camera.position;
+          const double depth = dot(rel, view);
+          const double scale = camera.parallel ? 1.0 : 1.0 / std::max(depth, 1e-6);
+          const double px = (dot(rel, right) * scale / (h * aspect) + 1.0) * 0.5 * W - 0.5;
+          const double py = (1.0 - dot(rel, up) * scale / h) * 0.5 * H - 0.5;
+          xmin = std::min(xmin, px);
+          xmax = std::max(xmax, px);
+          ymin = std::min(ymin, py);
+          ymax = std::max(ymax, py);
+          dmax = std::max(dmax, camera.parallel ? depth : norm(rel));
+        }
+        const int x0 = std::max(0, static_cast<int>(std::ceil(xmin)));
+        const int x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
+        const int y0 = std::max(0, static_cast<int>(std::ceil(ymin)));
+        const int y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
+        if (x0 <= x1 && y0 <= y1) {
+          fn(x0, x1, y0, y1, static_cast<float>(dmax));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void footprintPass(const FrameContext& fc, Footprint& fp,
+                   std::vector<std::uint8_t>& focusCandidate) {
+  const PreparedScene& P = fc.P;
+  const Scene& scene = fc.scene;
+  const RenderPlan& plan = fc.plan;
+  const Camera& camera = fc.camera;
+  const RenderOptions& options = fc.options;
+  const PixelRays& rays = fc.rays;
+  const Geometry& g = scene.geometry();
+  const int W = fc.width();
+  const int H = fc.height();
+  const float step = P.step;
+  const std::size_t nObj = scene.objects.size();
+  const bool skip = options.skip_empty_space;
+  fp.coverage.clear();
+  fp.coverage_width = fp.coverage_height = 0;
+  const bool brickFootprint = scene.effects.fast_cutout && !plan.footprint_all_objects;
+  if (brickFootprint) {
+    // Fast approximate footprint (Sec. 4.4): the focus bricks' boxes, projected; their
+    // farthest corner gives the last hit.
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    fp.depth.width = W;
+    fp.depth.height = H;
+    fp.depth.last_hit.assign(n, kInf);
+    fp.depth.importance.assign(n, 0.0f);
+    float focusImportance = 0.0f;
+    for (std::size_t o = 0; o < nObj; ++o) {
+      if (P.focus[o]) {
+        focusImportance = std::max(focusImportance, P.importance[o]);
+      }
+    }
+    forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float dmax) {
+      for (int y = ya; y <= yb; ++y) {
+        for (int x = xa; x <= xb; ++x) {
+          float& f = fp.depth.last_hit[static_cast<std::size_t>(x + W * y)];
+          f = std::isfinite(f) ? std::max(f, dmax) : dmax;
+          fp.depth.importance[static_cast<std::size_t>(x + W * y)] = focusImportance;
+        }
+      }
+    });
+  } else {
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    fp.depth.width = W;
+    fp.depth.height = H;
+    fp.depth.last_hit.assign(n, kInf);
+    fp.depth.importance.assign(n, 0.0f);
+    const bool needCoverage = plan.footprint_all_objects;
+    // One ray: the focus's last visible hit and (coverage rays) the objects it meets; outside
+    // focus bricks coverage is taken per brick (the objects visible in it) and the ray jumps.
+    auto castFootprintRay = [&](const IndexRay& r, float jitter, bool coverage, float& last,
+                                float& imp, std::uint64_t& cover) {
+      if (!r.hit) {
+        return;
+      }
+      auto sampleAt = [&](float t) {
+        const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
+        const int o = P.objectAt(px, py, pz);
+        if (o < 0) {
+          return;
+        }
+        const auto uo = static_cast<std::size_t>(o);
+        if (!coverage && !P.focus[uo]) {
+          return;  // a depth ray looks for the focus only
+        }
+        const float v =
+            P.views[static_cast<std::size_t>(scene.objects[uo].volume)].sample(px, py, pz);
+        if (P.tables[uo].at(v).a <= 0.0f) {
+          return;
+        }
+        if (coverage) {
+          cover |= (std::uint64_t{1} << uo);
+        }
+        if (P.focus[uo]) {
+          last = t;
+          imp = std::max(imp, P.importance[uo]);
+        }
+      };
+      if (skip) {
+        // Brick DDA (Amanatides-Woo): visit the bricks along the ray in [t, tEnd); sample
+        // only inside bricks with a visible focus, take the others' coverage from their masks.
+        auto walkBricks = [&](detail::BrickWalk& walk, float t, float tEnd) {
+          while (t < tEnd) {
+            const std::size_t bi = walk.index();
+            const float tNext = std::min(walk.exit(), tEnd);
+            const std::uint8_t f = P.brickFlags[bi];
+            if (!(f & kBrickEmpty) && (f & kBrickFocus)) {
+              // Lattice samples t0 + (k + jitter) step inside [t, tNext). A coverage ray only
+              // learns which objects it meets: it stops sampling a brick once it has met every
+              // object visible there (no sample can add another).
+              const std::uint64_t want = coverage ? P.brickVisible[bi] : 0;
+              if (!coverage || (cover & want) != want) {
+                const float k0 = std::ceil((t - r.t0) / step - jitter);
+                // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t in mm on the ray
+                for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext;
+                     ts += step) {
+                  sampleAt(ts);
+                  if (coverage && (cover & want) == want) {
+                    break;
+                  }
+                }
+              }
+            } else if (coverage) {
+              cover |= P.brickVisible[bi];
+            }
+            t = tNext;
+            if (!walk.next()) {
+              break;
+            }
+          }
+        };
+        // Macro cells (4^3 bricks) first: a cell without a visible focus cannot change the
+        // focus depth, nor one whose visible objects the ray has all met its coverage: passed
+        // whole. A coverage ray (it records no depth) ends once it has met every object
+        // visible anywhere.
+        detail::BrickWalk macro(r, P.mx, P.my, P.mz, kBrick * kMacro);
+        const std::int64_t nb[3] = {P.bx, P.by, P.bz};
+        float t = r.t0;
+        while (t < r.t1) {
+          const std::size_t mi = macro.index();
+          const float tm = std::min(macro.exit(), r.t1);
+          if (coverage && cover == P.allVisible) {
+            break;
+          }
+          if (coverage ? (cover | P.macroVisible[mi]) != cover : P.macroFocus[mi] != 0) {
+            std::int64_t lo[3];
+            std::int64_t hi[3];
+            for (int a = 0; a < 3; ++a) {
+              lo[a] = macro.coord(a) * kMacro;
+              hi[a] = std::min(lo[a] + kMacro - 1, nb[a] - 1);
+            }
+            detail::BrickWalk walk(r, P.bx, P.by, P.bz, kBrick, t, lo, hi);
+            walkBricks(walk, t, tm);
+          }
+          t = tm;
+          if (!macro.next()) {
+            break;
+          }
+        }
+        return;
+      }
+      // Without skipping (benchmarks of the skipping itself): every sample.
+      // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t is distance along the ray
+      for (float t = r.t0 + jitter * step; t < r.t1; t += step) {
+        sampleAt(t);
+      }
+    };
+    // Focus depth at full resolution, only where a focus brick projects (one pixel margin),
+    // and only when a cut-out (or halo) will read it: image-space AImC needs coverage alone.
+    const bool needDepth = plan.has(Pass::Cutout);
+    focusCandidate.assign(n, skip || !needDepth ? 0 : 1);
+    if (skip && needDepth) {
+      forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float) {
+        for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
+          for (int x = std::max(0, xa - 1); x <= std::min(W - 1, xb + 1); ++x) {
+            focusCandidate[static_cast<std::size_t>(x + W * y)] = 1;
+          }
+        }
+      });
+    }
+    forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const std::size_t i = static_cast<std::size_t>(x + W * y);
+          if (!focusCandidate[i]) {
+            continue;
+          }
+          float last = kInf;
+          float imp = 0.0f;
+          std::uint64_t cover = 0;
+          castFootprintRay(rays.at(x, y), firstSampleOffset(options, x, y), false, last, imp,
+                           cover);
+          fp.depth.last_hit[i] = last;
+          fp.depth.importance[i] = imp;
+        }
+      }
+    });
+    // Object coverage for AImC at half resolution: the footprints are dilated and averaged
+    // into smooth weights anyway (Sec. 4.2), so one ray per 2 x 2 pixels is enough.
+    if (needCoverage) {
+      fp.coverage_width = (W + 1) / 2;
+      fp.coverage_height = (H + 1) / 2;
+      fp.coverage.assign(static_cast<std::size_t>(fp.coverage_width) *
+                             static_cast<std::size_t>(fp.coverage_height),
+                         0);
+      forEachTile(fp.coverage_width, fp.coverage_height, options.threads, options.cancel,
+                  [&](int x0, int y0, int x1, int y1) {
+                    for (int y = y0; y < y1; ++y) {
+                      for (int x = x0; x < x1; ++x) {
+                        float last = kInf;
+                        float imp = 0.0f;
+                        std::uint64_t cover = 0;
+                        castFootprintRay(rays.at(2.0 * x + 0.5, 2.0 * y + 0.5),
+                                         firstSampleOffset(options, x, y), true, last, imp, cover);
+                        fp.coverage[static_cast<std::size_t>(x + fp.coverage_width * y)] = cover;
+                      }
+                    }
+                  });
+    }
+  }
+}
+
+}  // namespace idv::importance::detail

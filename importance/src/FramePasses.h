@@ -1,0 +1,138 @@
+// Private to importance/: the passes of one frame (RenderPlan's Pass), each a unit with its
+// inputs and outputs explicit. Renderer::render calls those its plan names, in order:
+// footprint -> cut-out -> importance -> main cast -> local VPImC -> visibility -> halo.
+// Pixels are the frame's (downsampled) pixels; depths are mm along the ray.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "DvrKernel.h"
+#include "IndexRay.h"
+#include "PreparedScene.h"
+#include "idv/core/Errors.h"
+#include "idv/core/Parallel.h"
+#include "idv/importance/CutoutBuffer.h"
+#include "idv/importance/Image.h"
+#include "idv/importance/RenderPlan.h"
+#include "idv/importance/Renderer.h"
+#include "idv/importance/Scene.h"
+
+namespace idv::importance::detail {
+
+/// What every pass of a frame reads: the scene, its plan and prepared data, the camera at the
+/// frame's size and its pixel rays, the options.
+struct FrameContext {
+  const Scene& scene;
+  const RenderPlan& plan;
+  const PreparedScene& P;
+  const Camera& camera;  ///< at the frame's size (downsampled for a preview)
+  const PixelRays& rays;
+  const RenderOptions& options;
+
+  [[nodiscard]] int width() const { return camera.width; }
+  [[nodiscard]] int height() const { return camera.height; }
+  [[nodiscard]] std::size_t pixels() const {
+    return static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height);
+  }
+};
+
+/// A fixed per-pixel offset in [0, 1) for the first sample (interleaved sampling): it turns
+/// the rings of a sampling lattice aligned across rays into fine, repeatable noise.
+inline float pixelJitter(int x, int y) {
+  std::uint32_t h =
+      static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u;
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return static_cast<float>(h & 0xffffu) / 65536.0f;
+}
+
+/// The first sample's offset for pixel (x, y): jittered, or the middle of the step.
+inline float firstSampleOffset(const RenderOptions& options, int x, int y) {
+  return options.jitter ? pixelJitter(x, y) : 0.5f;
+}
+
+inline constexpr int kTile = 16;
+
+/// fn(x0, y0, x1, y1) over 16 x 16 tiles of a w x h image in parallel; throws Cancelled when
+/// `cancel` is set.
+template <typename Fn>
+void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn fn) {
+  const int tx = (w + kTile - 1) / kTile;
+  const int ty = (h + kTile - 1) / kTile;
+  parallelFor(
+      0, tx * ty,
+      [&](int t) {
+        if (cancel != nullptr && cancel->load()) {
+          return;
+        }
+        const int x0 = (t % tx) * kTile;
+        const int y0 = (t / tx) * kTile;
+        fn(x0, y0, std::min(w, x0 + kTile), std::min(h, y0 + kTile));
+      },
+      std::max(1, threads));
+  if (cancel != nullptr && cancel->load()) {
+    throw Cancelled();
+  }
+}
+
+/// Footprint of the focus (depth of its last visible hit, its importance) and, for AImC, the
+/// set of objects each ray meets with non-zero opacity.
+struct Footprint {
+  FootprintDepth depth;
+  std::vector<std::uint64_t> coverage;  ///< at half resolution, one bit per object
+  int coverage_width = 0;
+  int coverage_height = 0;
+};
+
+/// Footprint pass: the focus bricks' projected boxes (fast cut-out, Sec. 4.4) or rays over the
+/// focus bricks; coverage rays at half resolution when AImC needs every object's footprint.
+/// `candidates` is scratch (pixels a focus brick projects to).
+void footprintPass(const FrameContext& f, Footprint& fp, std::vector<std::uint8_t>& candidates);
+
+/// Cut-out pass (Eq. 4.2): the cut depth, importance, wall direction and distance per pixel;
+/// a 5 x 5 smoothing of the blocky brick cut with the fast cut-out. `smooth` is scratch.
+void cutoutPass(const FrameContext& f, const Footprint& fp, CutoutBuffer& cut,
+                CutoutWorkspace& work, std::vector<float>& smooth);
+
+/// Scratch of the importance pass, kept between frames.
+struct SparsenessWork {
+  std::vector<float> weight;
+  std::vector<float> half;
+};
+
+/// Importance pass (Eq. 4.1): S_o per pixel and object (pixels x objects) from the coverage,
+/// dilated with a linear fall-off for image-space AImC.
+void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& work,
+                    std::vector<float>& sparse);
+
+/// What the main cast writes: the image and, when asked, per-pixel visibility and the
+/// occluding context local VPImC rescales.
+struct CastTargets {
+  RgbaImage image;
+  std::vector<float> pixel_visibility;     ///< pixels x objects (visibility pass)
+  std::vector<float> occluder_visibility;  ///< pixels x objects (local VPImC)
+  std::vector<Rgba> occluder;              ///< per pixel (local VPImC)
+};
+
+/// Main cast: every pixel's ray, through the DVR kernel when the scene allows it, else the
+/// general per-sample loop (styles, sparseness schemes, two-level segments, visibility, local
+/// VPImC's occluder). `cut` is read when the plan has a cut depth or a halo; `sparse` when
+/// it has the importance pass. Adds its counters to `st`.
+void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vector<float>& sparse,
+                  CastTargets& out, RenderStats& st);
+
+/// Local VPImC (Eq. 5.1): the occluding context over the footprint rescaled to S_o and
+/// composited over the image; visibility follows.
+void localVpimcPass(const FrameContext& f, const CutoutBuffer& cut, CastTargets& out,
+                    LocalVpimcStats& stats);
+
+/// Visibility pass (Sec. 5.1): per object the sum of its per-pixel visibility and its area.
+std::vector<ObjectVisibility> visibilityPass(const FrameContext& f, const CastTargets& out);
+
+/// Halo pass: a band of `halo_width_px` around the footprint blended towards the halo colour.
+void haloPass(const FrameContext& f, const CutoutBuffer& cut, int downsample, RgbaImage& image);
+
+}  // namespace idv::importance::detail

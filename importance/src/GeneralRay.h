@@ -1,0 +1,34 @@
+// Private to importance/: the main cast's general per-sample loop, for every pixel the DVR
+// kernel does not take -- other styles and two-level segments, sparseness schemes (style,
+// screen door, thinning, saturation), tone shading, visibility and local VPImC's occluder.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "FramePasses.h"
+
+namespace idv::importance::detail {
+
+/// What the main cast decided once per frame and both ray paths read.
+struct CastSetup {
+  Compositing mode = Compositing::None;  ///< None without focus and between global VPImC steps
+  bool cut_active = false;               ///< a cut depth is read per sample
+  const CutoutBuffer& cut;
+  const std::vector<float>& sparse;  ///< S_o, pixels x objects (importance pass) or empty
+  bool two_level = false;
+  bool visibility = false;
+  bool local_vpimc = false;
+  Vec3 right{}, up{}, view{};  ///< camera basis, LPS
+
+  /// The cut-out wall's normal at a pixel (LPS): the cone's slope along the direction to the
+  /// nearest footprint pixel; the kernel and the general loop both blend it in behind the cut.
+  [[nodiscard]] Vec3 wallNormal(std::size_t pix, double slope) const;
+};
+
+/// Casts pixel (x, y)'s ray `r` through the general loop into `acc`; visibility and the
+/// occluder go to `out` when the setup asks for them.
+void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y, const IndexRay& r,
+                    Rgba& acc, CastTargets& targets, Counters& c);
+
+}  // namespace idv::importance::detail
