@@ -17,6 +17,7 @@ GradientBricks<T>::GradientBricks(const VolumeView& vol, std::int64_t bx, std::i
     : vol_(vol), bx_(bx), by_(by), bz_(bz) {
   const auto bricks = static_cast<std::size_t>(bx * by * bz);
   state_ = std::make_unique<std::atomic<std::uint8_t>[]>(bricks);  // value-initialised: 0
+  slot_ = std::make_unique<std::uint32_t[]>(bricks);
   // An anonymous mapping costs nothing until a brick is built in it. Huge pages where the
   // kernel offers them: first touches are what a fresh table costs on a VM (measured: 4 KB
   // pages 1.17 s, 2 MB pages 0.91 s for 415 MB).
@@ -47,21 +48,23 @@ template <typename T>
 const T* GradientBricks<T>::block(std::int64_t ib, std::int64_t jb, std::int64_t kb) const {
   assert(ib >= 0 && ib < bx_ && jb >= 0 && jb < by_ && kb >= 0 && kb < bz_);
   const auto b = static_cast<std::size_t>(ib + bx_ * (jb + by_ * kb));
-  T* out = pool_.get() + b * kBlock;
   std::atomic<std::uint8_t>& s = state_[b];
   if (s.load(std::memory_order_acquire) != 2) {
     std::uint8_t expected = 0;
     if (s.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+      const std::uint32_t slot = next_slot_.fetch_add(1, std::memory_order_relaxed);
+      T* out = pool_.get() + static_cast<std::size_t>(slot) * kBlock;
       build(ib, jb, kb, out);
+      slot_[b] = slot;  // published by the release below
       s.store(2, std::memory_order_release);
       built_.fetch_add(1, std::memory_order_relaxed);
-    } else {
-      while (s.load(std::memory_order_acquire) != 2) {
-        std::this_thread::yield();  // another thread builds this brick (microseconds)
-      }
+      return out;
+    }
+    while (s.load(std::memory_order_acquire) != 2) {
+      std::this_thread::yield();  // another thread builds this brick (microseconds)
     }
   }
-  return out;
+  return pool_.get() + static_cast<std::size_t>(slot_[b]) * kBlock;
 }
 
 template <typename T>

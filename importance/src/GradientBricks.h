@@ -60,6 +60,12 @@ class GradientBricks {
   float scale_ = 0.5f;
   float quantise_ = 1.0f;  // difference -> stored lane (int16 volumes spanning > 32767 only)
   std::unique_ptr<std::atomic<std::uint8_t>[]> state_;  // 0 none, 1 building, 2 ready
+  // Where each built brick's block sits in the pool: blocks are laid out in the order they are
+  // built, so the pages a frame touches are the pages of the bricks it builds (laid out by
+  // brick index, one brick in a fresh 2 MB page cleared the whole page: 17% of an orbit's
+  // time on LIDC-IDRI-0001).
+  std::unique_ptr<std::uint32_t[]> slot_;
+  mutable std::atomic<std::uint32_t> next_slot_{0};
   struct Unmap {
     std::size_t bytes = 0;
     void operator()(T* p) const;
