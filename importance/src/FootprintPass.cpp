@@ -91,9 +91,9 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
     forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float dmax) {
       for (int y = ya; y <= yb; ++y) {
         for (int x = xa; x <= xb; ++x) {
-          float& f = fp.depth.last_hit[static_cast<std::size_t>(x + W * y)];
+          float& f = fp.depth.last_hit[pixelIndex(x, y, W)];
           f = std::isfinite(f) ? std::max(f, dmax) : dmax;
-          fp.depth.importance[static_cast<std::size_t>(x + W * y)] = focusImportance;
+          fp.depth.importance[pixelIndex(x, y, W)] = focusImportance;
         }
       }
     });
@@ -211,7 +211,7 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
       forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float) {
         for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
           for (int x = std::max(0, xa - 1); x <= std::min(W - 1, xb + 1); ++x) {
-            focusCandidate[static_cast<std::size_t>(x + W * y)] = 1;
+            focusCandidate[pixelIndex(x, y, W)] = 1;
           }
         }
       });
@@ -219,7 +219,7 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
     forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
       for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
-          const std::size_t i = static_cast<std::size_t>(x + W * y);
+          const std::size_t i = pixelIndex(x, y, W);
           if (!focusCandidate[i]) {
             continue;
           }
@@ -250,7 +250,7 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
                         std::uint64_t cover = 0;
                         castFootprintRay(rays.at(2.0 * x + 0.5, 2.0 * y + 0.5),
                                          firstSampleOffset(options, x, y), true, last, imp, cover);
-                        fp.coverage[static_cast<std::size_t>(x + fp.coverage_width * y)] = cover;
+                        fp.coverage[pixelIndex(x, y, fp.coverage_width)] = cover;
                       }
                     }
                   });

@@ -54,6 +54,12 @@ inline float firstSampleOffset(const RenderOptions& options, int x, int y) {
   return options.jitter ? pixelJitter(x, y) : 0.5f;
 }
 
+/// Index of pixel (x, y) in a row-major image `width` pixels wide.
+inline std::size_t pixelIndex(int x, int y, int width) {
+  return static_cast<std::size_t>(x) +
+         static_cast<std::size_t>(width) * static_cast<std::size_t>(y);
+}
+
 inline constexpr int kTile = 16;
 
 /// fn(x0, y0, x1, y1) over 16 x 16 tiles of a w x h image in parallel; throws Cancelled when

@@ -28,7 +28,7 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
   const Vec3& viewDir = setup.view;
   const float step = P.step;
   const std::size_t nObj = scene.objects.size();
-  const std::size_t pix = static_cast<std::size_t>(x + fc.width() * y);
+  const std::size_t pix = pixelIndex(x, y, fc.width());
   auto wallNormal = [&](std::size_t p) { return setup.wallNormal(p, scene.effects.cutout_slope); };
   // Brick skipping: advance t past the current brick when it is empty.
   auto brickExit = [](const IndexRay& ray, float t) { return t + distanceToBrickExit(ray, t); };

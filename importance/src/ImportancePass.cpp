@@ -43,8 +43,12 @@ void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& 
       if (sd < 0) {
         continue;
       }
-      const double dx = static_cast<double>(static_cast<int>(i) % cw - sd % cw);
-      const double dy = static_cast<double>(static_cast<int>(i) / cw - sd / cw);
+      const int column = static_cast<int>(i) % cw;
+      const int row = static_cast<int>(i) / cw;
+      const int seedColumn = sd % cw;
+      const int seedRow = sd / cw;
+      const auto dx = static_cast<double>(column - seedColumn);
+      const auto dy = static_cast<double>(row - seedRow);
       weight[i * nObj + o] =
           static_cast<float>(std::clamp(1.0 - std::sqrt(dx * dx + dy * dy) / r, 0.0, 1.0));
     }

@@ -70,7 +70,7 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vec
     Counters c;
     for (int y = y0; y < y1; ++y) {
       for (int x = x0; x < x1; ++x) {
-        const std::size_t pix = static_cast<std::size_t>(x + W * y);
+        const std::size_t pix = pixelIndex(x, y, W);
         const IndexRay r = rays.at(x, y);
         Rgba acc{};
         ++c.rays;

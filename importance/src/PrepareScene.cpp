@@ -47,10 +47,7 @@ VolumeView valueView(const VolumeRef& ref, const Size3& n) {
           float b = std::numeric_limits<float>::lowest();
           for (const T x : vol->slice(k)) {
             const auto f = static_cast<float>(x);
-            if constexpr (std::is_same_v<T, std::int16_t>) {
-              a = std::min(a, f);  // always finite
-              b = std::max(b, f);
-            } else if (std::isfinite(f)) {
+            if (std::is_same_v<T, std::int16_t> || std::isfinite(f)) {  // int16: always finite
               a = std::min(a, f);
               b = std::max(b, f);
             }
@@ -370,11 +367,9 @@ void gradientCaches(const Scene& scene, const RenderPlan& plan, PreparedScene& p
       }
     }
   }
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      p.gradientToLps[static_cast<std::size_t>(3 * r + c)] =
-          g.direction()[static_cast<std::size_t>(3 * r + c)] /
-          g.spacing()[static_cast<std::size_t>(c)];
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      p.gradientToLps[3 * r + c] = g.direction()[3 * r + c] / g.spacing()[c];
     }
   }
 }
