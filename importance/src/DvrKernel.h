@@ -11,6 +11,7 @@
 #include "GradientBricks.h"
 #include "IndexRay.h"
 #include "PreparedScene.h"
+#include "Sparseness.h"
 #include "VolumeView.h"
 #include "idv/importance/Compositing.h"
 #include "idv/importance/TransferFunction.h"
@@ -125,17 +126,20 @@ struct KernelPixel {
   const float* sparse = nullptr;  // S_o per object for this pixel
   // A shaded cut-out's wall (Sec. 4.2): just behind the cut, over wall_layer mm, a less
   // important object's normal blends from the wall's to its gradient's. The wall normal as a
-  // gradient-space light direction (see KernelLight) and its dot product with the view.
+  // gradient-space direction (see KernelLight) and its dot products with the light and the
+  // half vector.
   bool wall = false;
   float wall_layer = 1.0f;
   float wall_x = 0, wall_y = 0, wall_z = 0;
-  float wall_dot_view = 0;
+  float wall_dot_light = 0;
+  float wall_dot_half = 0;
 };
 
-/// Headlight Phong terms in index space, set up once per frame: N.L = -grad.L with the
-/// gradient mapped to LPS (D diag(1/s)) folded into the light vector and the norm weights.
+/// Phong terms in index space, set up once per frame: N.L and N.H with the gradient mapped to
+/// LPS (D diag(1/s)) folded into the light and half vectors and the norm weights.
 struct KernelLight {
-  float lx = 0, ly = 0, lz = 0;  // (D diag(1/s))^T view
+  float lx = 0, ly = 0, lz = 0;  // (D diag(1/s))^T light
+  float hx = 0, hy = 0, hz = 0;  // (D diag(1/s))^T half vector (= light for a headlight)
   float wx = 1, wy = 1, wz = 1;  // 1 / s^2 per axis: |grad_LPS|^2 = sum w_a g_a^2
 };
 
@@ -152,9 +156,12 @@ inline void gradientSpace(const Mat3& gradientToLps, const Vec3& d, float& x, fl
   }
 }
 
-inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& view) {
+/// `light` and `half` are unit LPS directions in the gradient's convention (a surface facing
+/// the light has its gradient along it): the view direction for a headlight.
+inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& light, const Vec3& half) {
   KernelLight l;
-  gradientSpace(gradientToLps, view, l.lx, l.ly, l.lz);
+  gradientSpace(gradientToLps, light, l.lx, l.ly, l.lz);
+  gradientSpace(gradientToLps, half, l.hx, l.hy, l.hz);
   float* wv[3] = {&l.wx, &l.wy, &l.wz};
   for (std::size_t c = 0; c < 3; ++c) {
     double nn = 0.0;
@@ -167,24 +174,26 @@ inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& view) {
 }
 
 /// The renderer's one Phong model (the kernel and the general loop both shade through it):
-/// ambient 0.3, diffuse 0.7, specular 0.2 (power 20, by squaring) for N.L = nl; the
-/// premultiplied colour stays <= alpha so composited pixels stay within [0, 1].
-inline void shadeWithNl(Rgba& s, float nl) {
+/// ambient 0.3, diffuse 0.7 for N.L = nl, specular 0.2 (power 20, by squaring) for N.H = nh;
+/// the premultiplied colour stays <= alpha so composited pixels stay within [0, 1].
+inline void shadeWithNl(Rgba& s, float nl, float nh) {
   const float shade = 0.3f + 0.7f * nl;
-  const float n2 = nl * nl;
+  const float n2 = nh * nh;
   const float n4 = n2 * n2;
   const float n8 = n4 * n4;
-  const float spec = 0.2f * (n8 * n8 * n4) * s.a;  // nl^20 by squaring, in float
+  const float spec = 0.2f * (n8 * n8 * n4) * s.a;  // nh^20 by squaring, in float
   s.r = std::min(s.r * shade + spec, s.a);
   s.g = std::min(s.g * shade + spec, s.a);
   s.b = std::min(s.b * shade + spec, s.a);
 }
 
-/// Shades a premultiplied sample by its index-space gradient under the headlight.
+/// Shades a premultiplied sample by its index-space gradient under the light.
 inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight& l) {
   const float gm2 = l.wx * gx * gx + l.wy * gy * gy + l.wz * gz * gz;
   const float gl = gx * l.lx + gy * l.ly + gz * l.lz;
-  shadeWithNl(s, gm2 > 1e-12f && gl > 0.0f ? gl / std::sqrt(gm2) : 0.0f);  // N = -grad f
+  const float gh = gx * l.hx + gy * l.hy + gz * l.hz;
+  shadeWithNl(s, gm2 > 1e-12f && gl > 0.0f ? gl / std::sqrt(gm2) : 0.0f,  // N = -grad f
+              gm2 > 1e-12f && gh > 0.0f ? gh / std::sqrt(gm2) : 0.0f);
 }
 
 /// Shades a sample w = (t - cut depth) / wall layer into a cut-out's wall: its normal is
@@ -192,19 +201,23 @@ inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight
 inline void shadeWallSample(Rgba& s, float gx, float gy, float gz, float w, const KernelLight& l,
                             const KernelPixel& kp) {
   const float gm2 = l.wx * gx * gx + l.wy * gy * gy + l.wz * gz * gz;
-  float nv = 0.0f;  // n . view
+  float nv = 0.0f;  // n . light
+  float nh = 0.0f;  // n . half vector
   float nw = 0.0f;  // n . wall
   float nn = 0.0f;  // |n|^2
   if (gm2 > 1e-12f) {
     const float inv = 1.0f / std::sqrt(gm2);
     nv = (gx * l.lx + gy * l.ly + gz * l.lz) * inv;
+    nh = (gx * l.hx + gy * l.hy + gz * l.hz) * inv;
     nw = (gx * kp.wall_x + gy * kp.wall_y + gz * kp.wall_z) * inv;
     nn = 1.0f;
   }
   const float a = 1.0f - w;
   const float len2 = a * a + w * w * nn + 2.0f * a * w * nw;
-  const float bv = a * kp.wall_dot_view + w * nv;
-  shadeWithNl(s, len2 > 1e-12f && bv > 0.0f ? bv / std::sqrt(len2) : 0.0f);
+  const float bv = a * kp.wall_dot_light + w * nv;
+  const float bh = a * kp.wall_dot_half + w * nh;
+  shadeWithNl(s, len2 > 1e-12f && bv > 0.0f ? bv / std::sqrt(len2) : 0.0f,
+              len2 > 1e-12f && bh > 0.0f ? bh / std::sqrt(len2) : 0.0f);
 }
 
 /// Single-level DVR along one ray: the same sample lattice, classification and compositing as
@@ -329,7 +342,9 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     }
     if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
       if (S < 1.0f) {
-        s = {s.r * S, s.g * S, s.b * S, s.a * S};
+        // S on the reference opacity (Sec. 4.1): the same image at any sampling distance.
+        const float sampleLen = std::abs(len - step) > 1e-3f * step ? len : step;
+        scaleReferenceOpacity(s, S, sampleLen / tab.referenceMm());
       }
     }
     compositeBehind(acc_, s);

@@ -2,8 +2,85 @@
 #include <cmath>
 
 #include "GeneralRay.h"
+#include "Sparseness.h"
 
 namespace idv::importance::detail {
+
+namespace {
+
+/// What one object's ray segment gathered in one style (two-level rendering, Sec. 3.3).
+struct StyleAccumulator {
+  Style style = Style::DVR;
+  Rgba dvr{};           // DVR, Contour: composited front to back
+  float max = -kInf;    // MIP, LocalMIP
+  float prev = -kInf;   // LocalMIP: the previous value
+  float local = -kInf;  // LocalMIP: the first local maximum above the threshold
+  bool done = false;
+  float integral = 0.0f;  // Summation: the normalised value times the length, mm
+  int n = 0;
+
+  void start(Style s) {
+    *this = StyleAccumulator{};
+    style = s;
+  }
+
+  /// One sample: `s` its colour in this style (DVR-like styles), `v` its value, `len` the mm
+  /// of ray it stands for.
+  void add(const Rgba& s, float v, float len, const SceneObject& so, const SummationMap& sum) {
+    ++n;
+    switch (style) {
+      case Style::DVR:
+      case Style::Contour:
+        if (s.a > 0.0f) {
+          compositeBehind(dvr, s);
+        }
+        break;
+      case Style::MIP:
+        max = std::max(max, v);
+        break;
+      case Style::Summation:
+        integral += std::clamp((v - sum.lo) * sum.inv_range, 0.0f, 1.0f) * len;
+        break;
+      case Style::LocalMIP:
+        max = std::max(max, v);
+        if (!done && prev > -kInf && v < prev &&
+            static_cast<double>(prev) >= so.local_mip_threshold) {
+          local = prev;
+          done = true;
+        }
+        prev = v;
+        break;
+    }
+  }
+
+  /// The segment's premultiplied colour. DVR-like styles: their composite. MIP and local MIP:
+  /// the transfer function at the value chosen, its opacity times S. Summation: the integral
+  /// over the normalising length, I in [0, 1], as grey (I, I, I) with opacity I, or the
+  /// transfer function's colour at the value I maps back to; times S.
+  [[nodiscard]] Rgba result(const SceneObject& so, const SummationMap& sum, float S) const {
+    if (style == Style::DVR || style == Style::Contour || n == 0) {
+      return dvr;
+    }
+    auto fromValue = [&](float value, float alpha) {
+      const TfPoint tp = so.tf.evaluate(static_cast<double>(value));
+      const float a = std::clamp(alpha, 0.0f, 1.0f) * S;
+      return Rgba{static_cast<float>(tp.r) * a, static_cast<float>(tp.g) * a,
+                  static_cast<float>(tp.b) * a, a};
+    };
+    if (style == Style::Summation) {
+      const float i = std::clamp(integral * sum.inv_length, 0.0f, 1.0f);
+      if (so.summation_grey) {
+        const float a = i * S;
+        return {a, a, a, a};
+      }
+      return fromValue(sum.lo + i / sum.inv_range, i);
+    }
+    const float value = style == Style::LocalMIP && local > -kInf ? local : max;
+    return fromValue(value, static_cast<float>(so.tf.evaluate(static_cast<double>(value)).opacity));
+  }
+};
+
+}  // namespace
 
 Vec3 CastSetup::wallNormal(std::size_t pix, double slope) const {
   const Vec3 u =
@@ -25,7 +102,6 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
   const bool localVp = setup.local_vpimc;
   const bool skip = options.skip_empty_space;
   const bool fastGradients = scene.effects.fast_gradients;
-  const Vec3& viewDir = setup.view;
   const float step = P.step;
   const std::size_t nObj = scene.objects.size();
   const std::size_t pix = pixelIndex(x, y, fc.width());
@@ -36,43 +112,42 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
   const bool mimp =
       cutActive && (mode == Compositing::MImPCylindrical || mode == Compositing::MImPConical);
   const float cutImportance = cutActive ? cut.importance[pix] : 0.0f;
-  // Segment state for two-level rendering.
+  // Segment state for two-level rendering: the object, its style and, for Style sparseness
+  // between the two styles, the sparse style's weight and its own accumulator.
   int segObj = -1;
   Style segStyle = Style::DVR;
-  Rgba seg{};
-  float segMax = -kInf, segSumTau = 0.0f, segSumV = 0.0f, segPrev = -kInf, segLocal = -kInf;
-  int segN = 0;
-  bool segDone = false;
   float segS = 1.0f;
+  float segBlend = 0.0f;
+  StyleAccumulator dense;
+  StyleAccumulator sparseAcc;
   auto closeSegment = [&]() {
     if (segObj < 0) {
       return;
     }
-    const SceneObject& so = scene.objects[static_cast<std::size_t>(segObj)];
-    Rgba out = seg;
-    auto fromValue = [&](float v, float alpha) {
-      const TfPoint tp = so.tf.evaluate(static_cast<double>(v));
-      const float a = std::clamp(alpha, 0.0f, 1.0f) * segS;
-      return Rgba{static_cast<float>(tp.r) * a, static_cast<float>(tp.g) * a,
-                  static_cast<float>(tp.b) * a, a};
-    };
-    if (segStyle == Style::MIP && segN > 0) {
-      out = fromValue(segMax,
-                      static_cast<float>(so.tf.evaluate(static_cast<double>(segMax)).opacity));
-    } else if (segStyle == Style::LocalMIP && segN > 0) {
-      const float v = segLocal > -kInf ? segLocal : segMax;
-      out = fromValue(v, static_cast<float>(so.tf.evaluate(static_cast<double>(v)).opacity));
-    } else if (segStyle == Style::Summation && segN > 0) {
-      out = fromValue(segSumV / static_cast<float>(segN), 1.0f - std::exp(-segSumTau));
+    const auto so = static_cast<std::size_t>(segObj);
+    Rgba out = dense.result(scene.objects[so], P.summation[so], segS);
+    if (segBlend > 0.0f) {
+      const Rgba other = sparseAcc.result(scene.objects[so], P.summation[so], segS);
+      const float w = segBlend;
+      out = {(1.0f - w) * out.r + w * other.r, (1.0f - w) * out.g + w * other.g,
+             (1.0f - w) * out.b + w * other.b, (1.0f - w) * out.a + w * other.a};
     }
     if (wantVisibility) {
-      targets.pixel_visibility[pix * nObj + static_cast<std::size_t>(segObj)] +=
-          (1.0f - acc.a) * out.a;
+      targets.pixel_visibility[pix * nObj + so] += (1.0f - acc.a) * out.a;
     }
     compositeBehind(acc, out);
     ++c.segments;
     segObj = -1;
   };
+  // A summation segment runs on over empty bricks (they add nothing to its integral, and
+  // splitting it would composite its parts instead of adding them).
+  auto closeAtEmptySpace = [&]() {
+    if (twoLevel && !(segObj >= 0 && segStyle == Style::Summation && segBlend == 0.0f)) {
+      closeSegment();
+    }
+  };
+  float doorS = -1.0f;  // the screen door's plane fraction for the last S seen on this ray
+  float doorQ = 1.0f;
   // Samples at t0 + (k + u) step; each stands for [t - step/2, t + step/2] clipped to the
   // volume, so the first and last carry their true lengths (opacity-corrected below).
   const float jitter = firstSampleOffset(options, x, y);
@@ -82,9 +157,7 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
     const float px = r.ox + t * r.dx, py = r.oy + t * r.dy, pz = r.oz + t * r.dz;
     const std::size_t brick = P.brickIndex(px, py, pz);
     if (skip && (P.brickFlags[brick] & kBrickEmpty)) {
-      if (twoLevel) {
-        closeSegment();
-      }
+      closeAtEmptySpace();
       const float te = brickExit(r, t);
       t += std::floor((te - t) / step) * step;
       covered = std::min(t + 0.5f * step, r.t1);  // empty space: nothing to composite
@@ -138,16 +211,23 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
       S = inFront ? sparse[pix * nObj + uo] : 1.0f;
     }
     const bool toOccluder = localVp && inFront;
+    // Style as a level of sparseness: the dense style, the sparse one, or both blended.
     Style style = so.style;
+    float blend = 0.0f;
     if (so.sparseness == Sparseness::Style && mode != Compositing::None) {
-      style = S < 0.5f ? so.sparse_style : so.style;
+      blend = sparseStyleWeight(S);
+      if (blend >= 1.0f) {
+        style = so.sparse_style;
+        blend = 0.0f;
+      }
       S = 1.0f;
     }
     if (so.sparseness == Sparseness::ScreenDoor && S < 1.0f) {
-      const int period = S <= 1e-3f ? 0 : std::max(1, static_cast<int>(std::lround(1.0f / S)));
-      const long i = std::lround(px), j = std::lround(py), k = std::lround(pz);
-      const int on = period == 0 ? 0 : (i % period == 0) + (j % period == 0) + (k % period == 0);
-      if (on < 2) {
+      if (S != doorS) {
+        doorS = S;
+        doorQ = screenDoorPlaneFraction(S);
+      }
+      if (!screenDoorKeeps(std::lround(px), std::lround(py), std::lround(pz), doorQ)) {
         continue;
       }
       S = 1.0f;
@@ -166,19 +246,23 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
     if (S <= 0.0f) {
       continue;
     }
+    const Style other = blend > 0.0f ? so.sparse_style : style;  // the blend's second style
+    const auto dvrLike = [](Style st) { return st == Style::DVR || st == Style::Contour; };
     const VolumeView& vol = P.views[static_cast<std::size_t>(so.volume)];
     float g3[3] = {0.0f, 0.0f, 0.0f};
-    const bool wantFastGradient = fastGradients && (so.shaded || style == Style::Contour);
+    const bool contour = style == Style::Contour || other == Style::Contour;
+    const bool wantFastGradient = fastGradients && (so.shaded || contour);
     const float v = vol.sample(px, py, pz, wantFastGradient ? g3 : nullptr);
-    Rgba s = P.tables[uo].at(v);
-    if (std::abs(len - step) > 1e-3f * step && s.a > 0.0f) {
+    const TfTable& table = P.tables[uo];
+    Rgba s = table.at(v);
+    const float sampleLen = std::abs(len - step) > 1e-3f * step ? len : step;
+    if (sampleLen != step && s.a > 0.0f) {
       const float a2 = 1.0f - std::pow(1.0f - std::min(s.a, 0.999999f), len / step);
       const float f = a2 / s.a;
       s = {s.r * f, s.g * f, s.b * f, a2};
     }
     const bool needsGradient =
-        (so.shaded && (style == Style::DVR || style == Style::Contour) && s.a > 0.0f) ||
-        (style == Style::Contour && s.a > 0.0f);
+        s.a > 0.0f && ((so.shaded && (dvrLike(style) || dvrLike(other))) || contour);
     Vec3 normal{0, 0, 0};
     float gradMag = 0.0f;
     if (needsGradient) {
@@ -205,100 +289,85 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
         normal = normalized((1.0 - w) * wall + w * normal);
       }
     }
-    if (style == Style::Contour) {
-      const float gn = std::min(1.0f, gradMag * P.gradientScale);
-      const float m =
-          static_cast<float>(so.contour_kgc + so.contour_kgs * std::pow(gn, so.contour_kge));
-      const float a2 = std::clamp(s.a * m, 0.0f, 1.0f);
-      const float f = s.a > 0.0f ? a2 / s.a : 0.0f;
-      s = {s.r * f, s.g * f, s.b * f, a2};
-    }
-    if (so.shaded && (style == Style::DVR || style == Style::Contour) && s.a > 0.0f) {
-      const double nl =
-          std::max(0.0, dot(normal, viewDir));  // one-sided: N = -grad f faces the eye
-      if (scene.effects.tone_shading) {
-        const float k = static_cast<float>(0.5 * (1.0 + nl));
-        const float br = s.r / s.a, bg = s.g / s.a, bb = s.b / s.a;
-        s.r = s.a * (k * (0.3f + 0.5f * br) + (1 - k) * (0.25f * br));
-        s.g = s.a * (k * (0.3f + 0.5f * bg) + (1 - k) * (0.25f * bg));
-        s.b = s.a * (k * (0.5f * bb) + (1 - k) * (0.55f + 0.25f * bb));
-      } else {
-        detail::shadeWithNl(s, static_cast<float>(nl));  // the kernel's Phong model
+    // The sample in one style: contours modulate its opacity (Eq. 3.4), DVR-like styles are
+    // shaded (Phong, or cool-to-warm over the whole N.L range [-1, 1]).
+    const auto styled = [&](Style st) {
+      Rgba q = s;
+      if (st == Style::Contour) {
+        const float gn = std::min(1.0f, gradMag * P.gradientScale);
+        const float m =
+            static_cast<float>(so.contour_kgc + so.contour_kgs * std::pow(gn, so.contour_kge));
+        const float a2 = std::clamp(q.a * m, 0.0f, 1.0f);
+        const float f = q.a > 0.0f ? a2 / q.a : 0.0f;
+        q = {q.r * f, q.g * f, q.b * f, a2};
       }
-    }
-    if (S < 1.0f) {
-      if (so.sparseness == Sparseness::OpacitySaturation && s.a > 0.0f) {
-        const float gray = 0.3f * s.r + 0.59f * s.g + 0.11f * s.b;
-        s.r = gray + S * (s.r - gray);
-        s.g = gray + S * (s.g - gray);
-        s.b = gray + S * (s.b - gray);
+      if (so.shaded && dvrLike(st) && q.a > 0.0f) {
+        const double nl = dot(normal, setup.light);  // N = -grad f faces the eye
+        if (scene.effects.tone_shading) {
+          const float k = static_cast<float>(0.5 * (1.0 + nl));
+          const float br = q.r / q.a, bg = q.g / q.a, bb = q.b / q.a;
+          q.r = q.a * (k * (0.3f + 0.5f * br) + (1 - k) * (0.25f * br));
+          q.g = q.a * (k * (0.3f + 0.5f * bg) + (1 - k) * (0.25f * bg));
+          q.b = q.a * (k * (0.5f * bb) + (1 - k) * (0.55f + 0.25f * bb));
+        } else {
+          // The kernel's Phong model; one-sided: faces turned away get the ambient term.
+          detail::shadeWithNl(q, static_cast<float>(std::max(0.0, nl)),
+                              static_cast<float>(std::max(0.0, dot(normal, setup.half))));
+        }
       }
-      s = {s.r * S, s.g * S, s.b * S, s.a * S};
+      return q;
+    };
+    Rgba sd = styled(style);
+    if (S < 1.0f && sd.a > 0.0f) {
+      if (so.sparseness == Sparseness::OpacitySaturation) {
+        const float gray = 0.3f * sd.r + 0.59f * sd.g + 0.11f * sd.b;
+        sd.r = gray + S * (sd.r - gray);
+        sd.g = gray + S * (sd.g - gray);
+        sd.b = gray + S * (sd.b - gray);
+      }
+      // S on the reference opacity (Sec. 4.1): the same image at any sampling distance.
+      scaleReferenceOpacity(sd, S, sampleLen / table.referenceMm());
     }
     if (toOccluder) {
       // Local VPImC: the occluding context, composited on its own (DVR) and rescaled
       // after the cast; it does not stop the ray.
-      if (s.a > 0.0f) {
+      if (sd.a > 0.0f) {
         Rgba& occ = targets.occluder[pix];
-        targets.occluder_visibility[pix * nObj + uo] += (1.0f - occ.a) * s.a;
-        compositeBehind(occ, s);
+        targets.occluder_visibility[pix * nObj + uo] += (1.0f - occ.a) * sd.a;
+        compositeBehind(occ, sd);
       }
       continue;
     }
     if (!twoLevel) {
-      if (s.a <= 0.0f) {
+      if (sd.a <= 0.0f) {
         continue;
       }
       if (wantVisibility) {
-        targets.pixel_visibility[pix * nObj + uo] += (1.0f - acc.a) * s.a;
+        targets.pixel_visibility[pix * nObj + uo] += (1.0f - acc.a) * sd.a;
       }
-      compositeBehind(acc, s);
+      compositeBehind(acc, sd);
       if (acc.a >= kEarlyTerminationOpacity) {
         ++c.early;
         break;
       }
       continue;
     }
-    // Two-level: a change of object or style closes the segment.
-    if (o != segObj || style != segStyle) {
+    // Two-level: a change of object, style or blend closes the segment.
+    if (o != segObj || style != segStyle || blend != segBlend) {
       closeSegment();
       segObj = o;
       segStyle = style;
-      seg = {};
-      segMax = -kInf;
-      segSumTau = segSumV = 0.0f;
-      segPrev = segLocal = -kInf;
-      segN = 0;
-      segDone = false;
+      segBlend = blend;
       segS = S;
+      dense.start(style);
+      sparseAcc.start(other);
     }
-    ++segN;
-    switch (style) {
-      case Style::DVR:
-      case Style::Contour:
-        if (s.a > 0.0f) {
-          compositeBehind(seg, s);
-        }
-        break;
-      case Style::MIP:
-        segMax = std::max(segMax, v);
-        break;
-      case Style::Summation:
-        segSumV += v;
-        segSumTau +=
-            -std::log(std::max(1e-6f, 1.0f - std::min(s.a / std::max(S, 1e-6f), 0.999999f)));
-        break;
-      case Style::LocalMIP:
-        segMax = std::max(segMax, v);
-        if (!segDone && segPrev > -kInf && v < segPrev &&
-            static_cast<double>(segPrev) >= so.local_mip_threshold) {
-          segLocal = segPrev;
-          segDone = true;
-        }
-        segPrev = v;
-        break;
+    dense.add(sd, v, len, so, P.summation[uo]);
+    if (blend > 0.0f) {
+      sparseAcc.add(styled(other), v, len, so, P.summation[uo]);
     }
-    if (acc.a + (1.0f - acc.a) * seg.a >= kEarlyTerminationOpacity) {
+    const float segAlpha = (1.0f - blend) * dense.dvr.a + blend * sparseAcc.dvr.a;
+    if (acc.a + (1.0f - acc.a) * segAlpha >= kEarlyTerminationOpacity) {
       closeSegment();
       ++c.early;
       break;

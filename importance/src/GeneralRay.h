@@ -20,6 +20,7 @@ struct CastSetup {
   bool visibility = false;
   bool local_vpimc = false;
   Vec3 right{}, up{}, view{};  ///< camera basis, LPS
+  Vec3 light{}, half{};        ///< light direction and Phong half vector (gradient convention)
 
   /// The cut-out wall's normal at a pixel (LPS): the cone's slope along the direction to the
   /// nearest footprint pixel; the kernel and the general loop both blend it in behind the cut.

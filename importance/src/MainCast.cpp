@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <numbers>
 #include <type_traits>
 
 #include "GeneralRay.h"
@@ -26,7 +27,18 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vec
   Vec3 up;
   camera.basis(right, up);
   const Vec3 viewDir = camera.viewDirection();
-  const KernelLight light = detail::kernelLight(P.gradientToLps, viewDir);
+  // The light: the view direction turned by the scene's azimuth and elevation (a headlight by
+  // default; positive azimuth places it to the right, positive elevation above); the specular
+  // term's half vector between it and the view.
+  const double az = scene.effects.light_azimuth_deg * std::numbers::pi / 180.0;
+  const double el = scene.effects.light_elevation_deg * std::numbers::pi / 180.0;
+  const bool headlight = az == 0.0 && el == 0.0;
+  const Vec3 lightDir =
+      headlight ? viewDir
+                : normalized(std::cos(el) * (std::cos(az) * viewDir - std::sin(az) * right) -
+                             std::sin(el) * up);
+  const Vec3 halfDir = headlight ? viewDir : normalized(lightDir + viewDir);
+  const KernelLight light = detail::kernelLight(P.gradientToLps, lightDir, halfDir);
   auto gradientBricksBuilt = [&P] {
     std::uint64_t n = 0;
     for (const detail::VolumeGradients& vg : P.gradients) {
@@ -50,8 +62,8 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vec
   out.pixel_visibility.assign(wantVisibility ? nPix * nObj : 0, 0.0f);
   out.occluder_visibility.assign(localVp ? nPix * nObj : 0, 0.0f);
   out.occluder.assign(localVp ? nPix : 0, Rgba{});
-  const CastSetup setup{mode,           cutActive, cut,   sparse, twoLevel,
-                        wantVisibility, localVp,   right, up,     viewDir};
+  const CastSetup setup{mode,    cutActive, cut, sparse,  twoLevel, wantVisibility,
+                        localVp, right,     up,  viewDir, lightDir, halfDir};
   // Plain DVR runs the dedicated kernel: one volume, one shading choice, no importance effect.
   const bool kernelShaded = scene.objects.front().shaded;
   // The kernel covers DVR-style objects with opacity sparseness (shaded cut-out walls
@@ -91,7 +103,8 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vec
               kp.wall = true;
               kp.wall_layer = static_cast<float>(scene.effects.wall_layer_mm);
               detail::gradientSpace(P.gradientToLps, wall, kp.wall_x, kp.wall_y, kp.wall_z);
-              kp.wall_dot_view = static_cast<float>(dot(wall, viewDir));
+              kp.wall_dot_light = static_cast<float>(dot(wall, lightDir));
+              kp.wall_dot_half = static_cast<float>(dot(wall, halfDir));
             }
           }
           if (!sparse.empty()) {

@@ -78,6 +78,19 @@ void objectTables(const Scene& scene, PreparedScene& p) {
     p.tables.emplace_back(scaledOpacity(obj.tf, obj.opacity_scale), v.lo, v.hi, p.step);
     p.importance.push_back(static_cast<float>(obj.importance));
     p.focus.push_back(std::find(focus.begin(), focus.end(), static_cast<int>(o)) != focus.end());
+    // Summation: the volume's value range and its largest extent unless the object says.
+    const Geometry& g = scene.geometry();
+    const double lo = std::isnan(obj.summation_lo) ? static_cast<double>(v.lo) : obj.summation_lo;
+    double hi = std::isnan(obj.summation_hi) ? static_cast<double>(v.hi) : obj.summation_hi;
+    hi = hi > lo ? hi : lo + 1.0;
+    double length = obj.summation_length_mm;
+    if (!(length > 0.0)) {
+      length = std::max({static_cast<double>(g.size().x) * g.spacing()[0],
+                         static_cast<double>(g.size().y) * g.spacing()[1],
+                         static_cast<double>(g.size().z) * g.spacing()[2]});
+    }
+    p.summation.push_back({static_cast<float>(lo), static_cast<float>(1.0 / (hi - lo)),
+                           static_cast<float>(1.0 / length)});
   }
 }
 

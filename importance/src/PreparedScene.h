@@ -27,11 +27,20 @@ enum BrickFlag : std::uint8_t {
   kBrickInterior = 4,  ///< every sample's trilinear cell lies inside the grid
 };
 
+/// An object's summation (Style::Summation): value -> [0, 1] and the length that normalises
+/// the integral.
+struct SummationMap {
+  float lo = 0.0f;
+  float inv_range = 1.0f;   ///< 1 / (hi - lo)
+  float inv_length = 1.0f;  ///< 1 / mm
+};
+
 struct PreparedScene {
   Volume<std::uint8_t> objects;  // 0 = none, else object index + 1
   std::vector<VolumeView> views;
   std::vector<TfTable> tables;
   std::vector<float> importance;
+  std::vector<SummationMap> summation;  // per object
   std::vector<bool> focus;
   std::int64_t bx = 0, by = 0, bz = 0;
   std::vector<std::uint8_t> brickFlags;  // BrickFlag bits

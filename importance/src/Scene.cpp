@@ -47,6 +47,12 @@ void Scene::validate() const {
         (labels == nullptr || !labels->geometry().sameGrid(g, 1e-3))) {
       throw InputError("scene: object '" + o.name + "' needs a label volume on the scene's grid");
     }
+    if (!(o.summation_length_mm >= 0.0) || !std::isfinite(o.summation_length_mm) ||
+        (!std::isnan(o.summation_lo) && !std::isnan(o.summation_hi) &&
+         !(o.summation_hi > o.summation_lo))) {
+      throw InputError("scene: object '" + o.name +
+                       "': summation needs hi > lo and a length >= 0 (0: the volume's extent)");
+    }
   }
   if (!(sample_distance_mm > 0.0) || !std::isfinite(sample_distance_mm)) {
     throw InputError("scene: sample distance must be positive");

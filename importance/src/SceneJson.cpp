@@ -291,6 +291,17 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
         obj.contour_kge = number(o["contour"], "kge", obj.contour_kge, w);
       }
       obj.local_mip_threshold = number(o, "local_mip_threshold", 0.0, w);
+      if (o.contains("summation")) {
+        const json& m = o["summation"];
+        obj.summation_lo = number(m, "lo", obj.summation_lo, w);
+        obj.summation_hi = number(m, "hi", obj.summation_hi, w);
+        obj.summation_length_mm = number(m, "length_mm", obj.summation_length_mm, w);
+        const std::string map = m.value("map", std::string("grey"));
+        if (map != "grey" && map != "tf") {
+          throw InputError(w + ": summation map '" + map + "' is neither 'grey' nor 'tf'");
+        }
+        obj.summation_grey = map == "grey";
+      }
       s.objects.push_back(std::move(obj));
     }
     s.compositing = enumFrom(j, "compositing", Compositing::None, kModes, where);
@@ -307,6 +318,10 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       }
       s.effects.wall_layer_mm = number(e, "wall_layer_mm", s.effects.wall_layer_mm, where);
       s.effects.tone_shading = e.value("tone_shading", false);
+      s.effects.light_azimuth_deg =
+          number(e, "light_azimuth_deg", s.effects.light_azimuth_deg, where);
+      s.effects.light_elevation_deg =
+          number(e, "light_elevation_deg", s.effects.light_elevation_deg, where);
       s.effects.fast_gradients = e.value("fast_gradients", false);
       s.effects.visibility = e.value("visibility", false);
       s.effects.vpimc_epsilon = number(e, "vpimc_epsilon", s.effects.vpimc_epsilon, where);

@@ -57,6 +57,7 @@ TfTable::TfTable(const TransferFunction& tf, double lo, double hi, float step_mm
     hi = lo + 1.0;
   }
   lo_ = static_cast<float>(lo);
+  reference_mm_ = static_cast<float>(tf.referenceMm());
   scale_ = static_cast<float>((size - 1) / (hi - lo));
   entries_.resize(static_cast<std::size_t>(size));
   last_ = static_cast<float>(size - 1);

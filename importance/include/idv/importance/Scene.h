@@ -4,6 +4,7 @@
 // by tests and the workstation. Positions in LPS mm, values in the volume's units (HU for CT).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <variant>
@@ -24,7 +25,7 @@ enum class Style {
   DVR,        ///< emission-absorption, Eq. 3.3
   Contour,    ///< DVR with opacity modulated by gradient magnitude, Eq. 3.4
   MIP,        ///< maximum intensity along the segment
-  Summation,  ///< X-ray-like average along the segment
+  Summation,  ///< X-ray-like: the normalised integral of the value along the segment
   LocalMIP,   ///< first local maximum above a threshold (closest vessel projection)
 };
 
@@ -43,8 +44,8 @@ enum class Compositing {
 enum class Sparseness {
   Opacity,            ///< alpha * S
   OpacitySaturation,  ///< alpha * S and colour desaturated towards grey by S
-  ScreenDoor,         ///< keep voxels on a 3D lattice whose density falls with S
-  Style,              ///< below S = 0.5 the object's sparse style replaces DVR
+  ScreenDoor,         ///< keep the voxels of a 3D wire lattice; the fraction kept is S
+  Style,              ///< the sparse style blends in as S falls from 0.7 to 0.3 (then alone)
   Thinning,           ///< keep the fraction S of voxels with the strongest gradient, then curvature
 };
 
@@ -73,24 +74,36 @@ struct SceneObject {
   double contour_kgc = 0.2, contour_kgs = 1.0,
          contour_kge = 1.0;  ///< Eq. 3.4 (gradient normalised)
   double local_mip_threshold = 0.0;
+  /// Summation (Sec. 3.2): the value mapped to [0, 1] over [summation_lo, summation_hi] (NaN:
+  /// the volume's value range), integrated along the segment in mm and divided by
+  /// summation_length_mm (0: the volume's largest extent); shown grey, or through the transfer
+  /// function's colours (the colour at the value the integral maps back to) when not grey.
+  double summation_lo = std::numeric_limits<double>::quiet_NaN();
+  double summation_hi = std::numeric_limits<double>::quiet_NaN();
+  double summation_length_mm = 0.0;
+  bool summation_grey = true;
 };
 
 struct Effects {
   double cutout_slope = 1.0;         ///< s_c of Eq. 4.2 (conical MImP, object-space AImC)
-  bool fast_cutout = false;          ///< cut-out from the focus bricks' boxes, smoothed
   double footprint_dilation_px = 8;  ///< image-space AImC transition zone
-  bool halo = false;
   double halo_width_px = 6.0;
   std::array<double, 3> halo_rgb{0.2, 1.0, 0.3};
-  double wall_layer_mm = 2.0;   ///< normals blended from wall to gradient over this depth
-  bool tone_shading = false;    ///< cool-to-warm instead of Phong
-  bool fast_gradients = false;  ///< gradient of the trilinear cell (no extra lookups, faceted)
-                                ///< instead of central differences one voxel apart
-  bool visibility = false;      ///< evaluate per-object visibility (Sec. 5.1) into the stats
+  double wall_layer_mm = 2.0;  ///< normals blended from wall to gradient over this depth
+  /// Where the light is: turned from the camera by the azimuth (positive: to the right) and
+  /// the elevation (positive: above), both about the point looked at (0, 0: a headlight).
+  double light_azimuth_deg = 0.0;
+  double light_elevation_deg = 0.0;
+  bool fast_cutout = false;  ///< cut-out from the focus bricks' boxes, smoothed
+  bool halo = false;
+  bool tone_shading = false;      ///< cool-to-warm instead of Phong, over the full N.L range
+  bool fast_gradients = false;    ///< gradient of the trilinear cell (no extra lookups, faceted)
+                                  ///< instead of central differences one voxel apart
+  bool visibility = false;        ///< evaluate per-object visibility (Sec. 5.1) into the stats
+  bool vpimc_normalised = false;  ///< global VPImC: balance visibility per projected pixel
   // Global VPImC (Eq. 5.2).
   double vpimc_epsilon = 0.01;    ///< permitted deviation of each visibility share
   int vpimc_max_iterations = 40;  ///< balancing iterations (then a scale-up phase)
-  bool vpimc_normalised = false;  ///< balance visibility per projected pixel
   int vpimc_downsample = 2;       ///< iterations render at this fraction of the image size
 };
 

@@ -55,6 +55,8 @@ class TfTable {
     return entries_[static_cast<std::size_t>(
         static_cast<int>(x + 0.5f))];  // NOLINT(bugprone-incorrect-roundings): x >= 0
   }
+  /// The transfer function's reference length (mm): its opacities are per this much ray.
+  [[nodiscard]] float referenceMm() const { return reference_mm_; }
   /// Largest corrected opacity for values in [a, b].
   [[nodiscard]] float maxOpacity(float a, float b) const;
 
@@ -62,6 +64,7 @@ class TfTable {
   float lo_ = 0.0f;
   float scale_ = 1.0f;
   float last_ = 0.0f;  // index of the last entry
+  float reference_mm_ = 1.0f;
   std::vector<Rgba> entries_;
   std::vector<std::vector<float>> sparse_;  // sparse table of opacity maxima
 };
