@@ -96,6 +96,7 @@ json balanceJson(const importance::BalanceReport& r, const importance::Scene& sc
           {"absolute_sum_balanced", r.absolute_sum_balanced},
           {"absolute_sum", r.absolute_sum},
           {"unreachable", r.unreachable},
+          {"warm_start", r.warm_start},
           {"ms", r.ms},
           {"objects", objects}};
 }
@@ -136,8 +137,11 @@ void runRender(const RenderArgs& a) {
               << bv.best.score << "\n";
   }
   importance::Renderer renderer(std::move(scene));
-  if (renderer.scene().compositing == importance::Compositing::VPImCGlobal) {
-    const importance::BalanceReport r = importance::balanceVisibility(renderer);
+  const bool global = renderer.scene().compositing == importance::Compositing::VPImCGlobal;
+  importance::BalanceReport balance;
+  if (global) {
+    balance = importance::balanceVisibility(renderer);
+    const importance::BalanceReport& r = balance;
     extra["vpimc"] = balanceJson(r, renderer.scene());
     std::cout << "global VPImC: " << r.stop_reason << " after " << r.iterations
               << " renders, residual " << r.residual << " (epsilon " << r.epsilon << ")";
@@ -154,6 +158,14 @@ void runRender(const RenderArgs& a) {
   for (int f = 0; f < frames; ++f) {
     const importance::Camera cam =
         renderer.scene().camera.orbited(2.0 * std::numbers::pi * f / frames);
+    if (global && f > 0) {
+      // Visibility depends on the view: each orbit frame is balanced again, warm-started.
+      balance = importance::balanceVisibility(renderer, &cam, 2, &balance);
+      extra["vpimc"] = balanceJson(balance, renderer.scene());
+      std::cout << "global VPImC, view " << f << ": " << balance.stop_reason << " after "
+                << balance.iterations << " renders" << (balance.warm_start ? " (warm)" : "")
+                << ", residual " << balance.residual << "\n";
+    }
     importance::RenderStats stats;
     importance::RenderBuffers buffers;
     const importance::RgbaImage image = renderer.render(&cam, &stats, {}, &buffers);

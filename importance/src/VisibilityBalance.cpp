@@ -51,16 +51,19 @@ double residualOf(const Measured& m, const std::vector<double>& target,
 
 }  // namespace
 
-BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera, int threads) {
+BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera, int threads,
+                                const BalanceReport* previous) {
   const auto t0 = std::chrono::steady_clock::now();
   const Scene& scene = renderer.scene();
   const Effects& e = scene.effects;
   const std::size_t n = scene.objects.size();
+  const bool warm = previous != nullptr && previous->scales.size() == n &&
+                    previous->targets.size() == n && !previous->stop_reason.empty();
   BalanceReport rep;
   rep.epsilon = e.vpimc_epsilon;
   rep.scales.assign(n, 1.0);
   for (std::size_t o = 0; o < n; ++o) {
-    rep.scales[o] = std::max(scene.objects[o].opacity_scale, 1e-3);
+    rep.scales[o] = std::max(warm ? previous->scales[o] : scene.objects[o].opacity_scale, 1e-3);
   }
   renderer.setOpacityScales(rep.scales);
   RenderOptions opt;
@@ -86,9 +89,13 @@ BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera, int th
 
   // Each object alone: its projected area without occluders. None means it cannot be seen at
   // all (off screen, no samples): unreachable, whatever the others do. An object hidden behind
-  // others does have an area here, and the balance thins its occluders.
+  // others does have an area here, and the balance thins its occluders. A warm start takes the
+  // reachable objects of the last balance (the areas only when visibility is normalised).
   std::vector<std::int64_t> alone(n, 0);
-  for (std::size_t o = 0; o < n; ++o) {
+  for (std::size_t o = 0; o < n && warm && !e.vpimc_normalised; ++o) {
+    alone[o] = previous->targets[o] > 0.0 ? 1 : 0;
+  }
+  for (std::size_t o = 0; o < n && !(warm && !e.vpimc_normalised); ++o) {
     std::vector<double> only(n, 0.0);
     only[o] = rep.scales[o];
     renderer.setOpacityScales(only);
@@ -163,6 +170,26 @@ BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera, int th
   };
   const int held = balance(rep.scales, m, rep.shares, rep.residual, e.vpimc_max_iterations - 1);
   rep.absolute_sum_balanced = rep.absolute_sum = sumOf(m);
+  if (warm) {
+    rep.warm_start = true;
+    if (held == 0) {
+      // The scale level of the last balance is kept: no scale-up.
+      rep.converged = true;
+      return finish("converged");
+    }
+    if (!previous->converged) {
+      // Out of reach before as well: a cold start would end the same way.
+      return finish(held == 1 ? "iteration cap"
+                              : "no progress: the target shares are out of reach of the "
+                                "opacity scales");
+    }
+    // The shares moved out of reach of the last scales: a cold start, its renders counted too.
+    BalanceReport cold = balanceVisibility(renderer, camera, threads, nullptr);
+    cold.iterations += rep.iterations;
+    cold.ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return cold;
+  }
   if (held == 1) {
     return finish("iteration cap");
   }

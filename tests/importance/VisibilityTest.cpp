@@ -310,6 +310,45 @@ TEST(GlobalVpimc, BodyAndOrganEqualImportanceNormalisedAndNot) {
   EXPECT_GT(organScale[0], 1.5 * organScale[1]);
 }
 
+TEST(GlobalVpimc, AMovedCameraIsRebalancedAndAWarmStartNeedsFewerRenders) {
+  // The wedge is thicker on one side: visibility shares change as the camera orbits.
+  Scene s = wedgeAndSphere(0.1);
+  s.compositing = Compositing::VPImCGlobal;
+  s.effects.vpimc_downsample = 1;
+  Renderer r(s);
+  const Camera a = orbit(-30.0, 96, 24.0);
+  const BalanceReport first = balanceVisibility(r, &a);
+  ASSERT_TRUE(first.converged) << first.stop_reason;
+  int warmRenders = 0;
+  int coldRenders = 0;
+  BalanceReport last = first;
+  for (const double deg : {-10.0, 10.0, 30.0}) {
+    const Camera c = orbit(deg, 96, 24.0);
+    // The last view's scales no longer hold here (visibility is view-dependent) ...
+    RenderStats st;
+    r.render(&c, &st, {.downsample = 1, .jitter = false});
+    const double sum = st.objects[0].visibility + st.objects[1].visibility;
+    const double target = 1.0 / 1.3;  // focus 1.0 against context 0.3
+    const double stale = std::abs(st.objects[1].visibility / sum - target);
+    // ... a warm start from them balances again in fewer renders than a cold one.
+    const BalanceReport warm = balanceVisibility(r, &c, 2, &last);
+    EXPECT_TRUE(warm.converged) << deg << ": " << warm.stop_reason;
+    EXPECT_TRUE(warm.warm_start);
+    EXPECT_LE(warm.residual, warm.epsilon);
+    EXPECT_NEAR(warm.shares[1], target, 0.011);
+    if (deg == -10.0) {
+      EXPECT_GT(stale, warm.epsilon);  // the first move of 20 degrees breaks the balance
+    }
+    Renderer fresh(s);
+    const BalanceReport cold = balanceVisibility(fresh, &c);
+    EXPECT_TRUE(cold.converged) << deg << ": " << cold.stop_reason;
+    warmRenders += warm.iterations;
+    coldRenders += cold.iterations;
+    last = warm;
+  }
+  EXPECT_LT(2 * warmRenders, coldRenders) << "warm " << warmRenders << ", cold " << coldRenders;
+}
+
 TEST(GlobalVpimc, UnreachableAndDegenerateTargetsEndCleanly) {
   // An object with no samples (a sphere outside the volume) is unreachable, the rest balances.
   {

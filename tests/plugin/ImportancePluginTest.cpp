@@ -399,6 +399,36 @@ TEST(ImportancePlugin, ExportReportWritesTheAcceptedNoduleOfADicomSeries) {
   EXPECT_FALSE(std::filesystem::exists(dir / "report-demo"));
 }
 
+TEST(ImportancePlugin, GlobalVpimcIsBalancedAgainWhenTheCameraSettlesOnANewView) {
+  Workstation ws;
+  ASSERT_GT(ws.openThoraxAndWait(), 0);
+  ImportanceWorkspace* w = ws.plugin->workspace();
+  auto* mode = ws.plugin->renderingPanel()->findChild<QComboBox*>("compositingMode");
+  auto* status = ws.plugin->renderingPanel()->findChild<QLabel*>("vpimcStatus");
+  ASSERT_NE(status, nullptr);
+  EXPECT_TRUE(status->isHidden());
+  mode->setCurrentIndex(mode->findText("VPImC global"));
+  ASSERT_TRUE(waitFor([&] { return !ws.window.busy() && w->view3d().showsFinalFrame(); }));
+  const importance::BalanceReport first = ws.plugin->lastBalance();
+  EXPECT_FALSE(first.warm_start);
+  EXPECT_FALSE(first.scales.empty());
+  EXPECT_TRUE(status->text().contains("cold")) << status->text().toStdString();
+  // A new view: once its full frame is shown, the balance runs again from the last scales.
+  w->view3d().setCamera(w->view3d().camera().orbited(0.7));
+  ASSERT_TRUE(waitFor([&] {
+    return !ws.window.busy() && w->view3d().showsFinalFrame() &&
+           ws.plugin->lastBalance().warm_start;
+  }));
+  const importance::BalanceReport& again = ws.plugin->lastBalance();
+  EXPECT_TRUE(status->text().contains("warm")) << status->text().toStdString();
+  EXPECT_TRUE(std::isfinite(again.residual));
+  EXPECT_LT(again.iterations, first.iterations);  // no per-object renders, no scale-up
+  EXPECT_NE(again.scales, first.scales);
+  // Back to DVR: no balance, the status hidden.
+  mode->setCurrentIndex(mode->findText("DVR"));
+  EXPECT_TRUE(status->isHidden());
+}
+
 TEST(ImportancePlugin, ModeChangesReachTheRendererAndPickingMovesTheCursor) {
   Workstation ws;
   ASSERT_GT(ws.openThoraxAndWait(), 0);

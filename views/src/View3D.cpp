@@ -66,6 +66,19 @@ void View3D::setScene(importance::Scene scene) {
   post(false);
 }
 
+void View3D::setOpacityScales(const std::vector<double>& scales) {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cancel_ = true;
+    hasPending_ = false;
+    wake_.wait(lock, [this] { return !rendering_; });
+    if (renderer_) {
+      renderer_->setOpacityScales(scales);
+    }
+  }
+  post(false);
+}
+
 void View3D::setCamera(const importance::Camera& camera) {
   {
     std::lock_guard<std::mutex> lock(mutex_);

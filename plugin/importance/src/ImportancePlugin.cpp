@@ -123,6 +123,8 @@ void ImportancePlugin::attach(PluginHost& host) {
           &ImportanceWorkspace::setOverlayOpacity);
   connect(rendering_, &RenderingPanel::slabChanged, workspace_, &ImportanceWorkspace::setSlab);
   connect(workspace_, &ImportanceWorkspace::sceneChanged, this, &ImportancePlugin::balanceIfGlobal);
+  connect(&workspace_->view3d(), &views::View3D::frameShown, this,
+          &ImportancePlugin::rebalanceIfMoved);
   connect(workspace_, &ImportanceWorkspace::sceneFailed, this,
           [this](const QString& m) { host_->showStatus(tr("3D view: %1").arg(m)); });
   connect(workspace_, &ImportanceWorkspace::cursorMovedHere, this, [this] {
@@ -354,34 +356,87 @@ void ImportancePlugin::goToFinding(int index) {
   turnToBestView(f.center_lps, [this, index] { emit bestViewApplied(index); });
 }
 
+namespace {
+
+bool sameView(const importance::Camera& a, const importance::Camera& b) {
+  return norm(a.position - b.position) < 1e-6 && norm(a.focal_point - b.focal_point) < 1e-6 &&
+         norm(a.view_up - b.view_up) < 1e-9 && a.parallel == b.parallel &&
+         a.parallel_scale_mm == b.parallel_scale_mm && a.view_angle_deg == b.view_angle_deg;
+}
+
+QString balanceText(const importance::BalanceReport& r) {
+  if (!r.converged) {
+    return QObject::tr(
+               "Visibility not balanced for this view: %1 (residual %2 after %3 "
+               "renders, %4 start)")
+        .arg(QString::fromStdString(r.stop_reason))
+        .arg(r.residual, 0, 'f', 3)
+        .arg(r.iterations)
+        .arg(r.warm_start ? QObject::tr("warm") : QObject::tr("cold"));
+  }
+  return QObject::tr(
+             "Visibility balanced for this view: residual %1 (epsilon %2) after %3 "
+             "renders, %4 start")
+      .arg(r.residual, 0, 'f', 3)
+      .arg(r.epsilon, 0, 'g', 2)
+      .arg(r.iterations)
+      .arg(r.warm_start ? QObject::tr("warm") : QObject::tr("cold"));
+}
+
+}  // namespace
+
 void ImportancePlugin::balanceIfGlobal() {
+  balance_ = {};
+  balancedCamera_.reset();
   const auto& scene = workspace_->scene();
   if (!scene || scene->compositing != importance::Compositing::VPImCGlobal) {
+    rendering_->setBalanceStatus({});
     return;
   }
-  const importance::Scene s = *scene;
+  rebalance(false);
+}
+
+void ImportancePlugin::rebalanceIfMoved() {
+  const auto& scene = workspace_->scene();
+  if (balancing_ || !balancedCamera_ || !scene ||
+      scene->compositing != importance::Compositing::VPImCGlobal ||
+      !workspace_->view3d().showsFinalFrame() ||
+      sameView(*balancedCamera_, workspace_->view3d().camera())) {
+    return;
+  }
+  rebalance(true);  // visibility depends on the view: balance again, from the last scales
+}
+
+void ImportancePlugin::rebalance(bool warm) {
+  importance::Scene s = *workspace_->scene();
   const importance::Camera camera = workspace_->view3d().camera();
-  auto scales = std::make_shared<std::vector<double>>();
+  auto previous = std::make_shared<importance::BalanceReport>(balance_);
+  auto report = std::make_shared<importance::BalanceReport>();
   const std::uint64_t gen = generation_;
+  const std::size_t objects = s.objects.size();
+  balancing_ = true;
+  rendering_->setBalanceStatus(tr("Balancing visibility for this view..."));
   host_->runJob(Job{"Balancing visibility (global VPImC)",
-                    [s, camera, scales](ProgressDelegate&) {
+                    [s = std::move(s), camera, previous, report, warm](ProgressDelegate&) {
                       importance::Renderer r(s);
-                      *scales = importance::balanceVisibility(r, &camera).scales;
+                      *report = importance::balanceVisibility(r, &camera, 2,
+                                                              warm ? previous.get() : nullptr);
                     },
-                    [this, gen, s, scales] {
+                    [this, gen, camera, report, objects] {
+                      balancing_ = false;
                       const auto& now = workspace_->scene();
                       if (gen != generation_ || !now ||
                           now->compositing != importance::Compositing::VPImCGlobal ||
-                          scales->size() != s.objects.size()) {
+                          now->objects.size() != objects || report->scales.size() != objects) {
                         return;  // the scene changed meanwhile
                       }
-                      importance::Scene balanced = *now;
-                      for (std::size_t o = 0; o < balanced.objects.size(); ++o) {
-                        balanced.objects[o].opacity_scale = (*scales)[o];
-                      }
-                      workspace_->showScene(std::move(balanced));
+                      balance_ = *report;
+                      balancedCamera_ = camera;
+                      rendering_->setBalanceStatus(balanceText(balance_));
+                      workspace_->view3d().setOpacityScales(balance_.scales);
+                      rebalanceIfMoved();  // the camera moved while this view was balanced
                     },
-                    {}});
+                    [this](const std::string&) { balancing_ = false; }});
 }
 
 void ImportancePlugin::updateCurve() {

@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QLabel>
 #include <QSlider>
 
 #include "idv/views/SliceImage.h"
@@ -55,6 +56,11 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   preset_->setObjectName("contextPreset");
   preset_->addItem(tr("(by modality)"));
   form->addRow(tr("Compositing"), mode_);
+  balanceStatus_ = new QLabel(this);
+  balanceStatus_->setObjectName("vpimcStatus");
+  balanceStatus_->setWordWrap(true);
+  balanceStatus_->hide();
+  form->addRow(balanceStatus_);
   form->addRow(tr("Cut-out slope"), slope_);
   form->addRow(tr("Sparseness"), sparseness_);
   form->addRow(tr("Context style"), style_);
@@ -174,6 +180,11 @@ void RenderingPanel::emitChange() {
   if (!quiet_) {
     emit settingsChanged(settings());
   }
+}
+
+void RenderingPanel::setBalanceStatus(const QString& text) {
+  balanceStatus_->setText(text);
+  balanceStatus_->setVisible(!text.isEmpty());
 }
 
 }  // namespace idv::plugin

@@ -29,12 +29,17 @@ struct BalanceReport {
   std::vector<double> targets;         ///< I_o / sum I over the reachable objects
   std::vector<double> shares;          ///< V_o / sum V at the end
   std::vector<std::string> unreachable;
+  bool warm_start = false;  ///< started from a previous balance's scales
   double ms = 0.0;
 };
 
 /// Balances `renderer`'s opacity scales (Renderer::setOpacityScales) for `camera` (the scene's
 /// when null), with the scene's vpimc_* effects. The renderer keeps the final scales.
-BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera = nullptr,
-                                int threads = 2);
+/// Visibility depends on the view, so a moved camera needs a new balance: `previous` (the
+/// report of the last balance of the same scene) warm-starts it from its scales and its
+/// reachable objects, without the per-object renders and the scale-up of a cold start; when
+/// a warm start from a converged balance does not converge, a cold start follows.
+BalanceReport balanceVisibility(Renderer& renderer, const Camera* camera = nullptr, int threads = 2,
+                                const BalanceReport* previous = nullptr);
 
 }  // namespace idv::importance

@@ -16,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "idv/importance/Renderer.h"
 
@@ -35,6 +36,9 @@ class View3D : public QWidget {
   /// A new camera: the running frame is cancelled, a coarse then a full frame follow.
   void setCamera(const importance::Camera& camera);
   [[nodiscard]] importance::Camera camera() const;
+  /// New opacity scales for the scene's objects (global VPImC): the renderer keeps its
+  /// prepared data, the running frame is cancelled and the view rendered again.
+  void setOpacityScales(const std::vector<double>& scales);
   /// The last frame shown and its downsampling (1: full quality).
   [[nodiscard]] const QImage& image() const { return image_; }
   [[nodiscard]] int imageDownsample() const { return imageDownsample_; }

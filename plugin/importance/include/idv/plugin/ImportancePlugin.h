@@ -15,9 +15,11 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "idv/breast/DceAnalysis.h"
+#include "idv/importance/VisibilityBalance.h"
 #include "idv/plugin/DcePanel.h"
 #include "idv/plugin/FindingsPanel.h"
 #include "idv/plugin/ImportanceWorkspace.h"
@@ -66,6 +68,8 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   [[nodiscard]] ImportanceWorkspace* workspace() const { return workspace_; }
   [[nodiscard]] FindingsPanel* findingsPanel() const { return findings_; }
   [[nodiscard]] RenderingPanel* renderingPanel() const { return rendering_; }
+  /// The last global VPImC balance of the 3D view (empty unless that mode is on).
+  [[nodiscard]] const importance::BalanceReport& lastBalance() const { return balance_; }
   [[nodiscard]] DcePanel* dcePanel() const { return dce_; }
   [[nodiscard]] LesionsPanel* lesionsPanel() const { return lesions_; }
   /// The open DCE study's analysis (null until its job has finished).
@@ -97,7 +101,11 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void updateCurve();
   /// Slice viewers: the phase or its subtraction, with or without the kinetic map (DCE dock).
   void updateSliceDisplay();
+  /// Global VPImC: balances the visibility for the current view when the scene changes, and
+  /// again (warm-started from the last scales) when the camera has settled on a new view.
   void balanceIfGlobal();
+  void rebalanceIfMoved();
+  void rebalance(bool warm);
   /// Turns the 3D view to its best view of `point` (LPS mm; a host job), then calls `applied`;
   /// dropped when the dataset changed meanwhile.
   void turnToBestView(const Vec3& point, std::function<void()> applied);
@@ -121,6 +129,9 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   int axesRow_ = -1;              ///< the finding whose axes the axial view shows
   std::uint64_t generation_ = 0;  ///< increments with every dataset
   bool autoDetect_ = true;
+  importance::BalanceReport balance_;                 ///< the last global VPImC balance
+  std::optional<importance::Camera> balancedCamera_;  ///< the view it was balanced for
+  bool balancing_ = false;
 };
 
 }  // namespace idv::plugin

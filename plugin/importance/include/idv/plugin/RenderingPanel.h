@@ -14,6 +14,7 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QLabel;
 class QSlider;
 
 namespace idv::plugin {
@@ -31,6 +32,8 @@ class RenderingPanel : public QWidget {
   void setPresets(const QStringList& presets);
   /// Offers the CT window presets (CT) or only the percentile window (MR).
   void setModality(const QString& modality);
+  /// The last global VPImC balance (residual, renders, warm or cold); empty hides it.
+  void setBalanceStatus(const QString& text);
 
  signals:
   void settingsChanged(const idv::plugin::RenderSettings& settings);
@@ -48,6 +51,7 @@ class RenderingPanel : public QWidget {
   QDoubleSpinBox* slabMm_ = nullptr;
   QComboBox* slabMode_ = nullptr;
   QComboBox* mode_ = nullptr;
+  QLabel* balanceStatus_ = nullptr;
   QDoubleSpinBox* slope_ = nullptr;
   QComboBox* sparseness_ = nullptr;
   QComboBox* style_ = nullptr;
