@@ -10,16 +10,19 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSlider>
 #include <QTableView>
 #include <QTest>
+#include <QToolButton>
 
 #include "QtWait.h"
 #include "TestSupport.h"
 #include "idv/dicom/MeasurementReport.h"
+#include "idv/importance/FindingImportance.h"
 #include "idv/phantoms/PhantomWriter.h"
 #include "idv/phantoms/ThoraxPhantom.h"
 #include "idv/plugin/DatasetSources.h"
@@ -427,6 +430,74 @@ TEST(ImportancePlugin, GlobalVpimcIsBalancedAgainWhenTheCameraSettlesOnANewView)
   // Back to DVR: no balance, the status hidden.
   mode->setCurrentIndex(mode->findText("DVR"));
   EXPECT_TRUE(status->isHidden());
+}
+
+TEST(ImportancePlugin, ImportanceHaloQualityAndStyleControlsReachTheScene) {
+  Workstation ws;
+  ASSERT_GT(ws.openThoraxAndWait(), 0);
+  ImportanceWorkspace* w = ws.plugin->workspace();
+  RenderingPanel* panel = ws.plugin->renderingPanel();
+  auto* box = panel->findChild<QWidget*>("detailBox");
+  auto* toggle = panel->findChild<QToolButton*>("detailToggle");
+  ASSERT_NE(box, nullptr);
+  ASSERT_NE(toggle, nullptr);
+  EXPECT_TRUE(box->isHidden());  // folded away: the panel's first layout stays as it was
+  toggle->click();
+  EXPECT_FALSE(box->isHidden());
+  const auto focusImportances = [&] {
+    std::vector<double> v;
+    for (const auto& o : w->scene()->objects) {
+      if (o.focus) {
+        v.push_back(o.importance);
+      }
+    }
+    return v;
+  };
+  const auto find = [&](const char* name) {
+    auto* b = panel->findChild<QDoubleSpinBox*>(name);
+    EXPECT_NE(b, nullptr) << name;
+    return b;
+  };
+  const std::vector<double> before = focusImportances();
+  ASSERT_FALSE(before.empty());
+  find("focusImportance")->setValue(2.0);
+  const std::vector<double> after = focusImportances();
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    EXPECT_NEAR(after[i], 2.0 * before[i], 1e-9);
+  }
+  find("bandNearImportance")->setValue(0.8);
+  bool nearBand = false;
+  for (const auto& o : w->scene()->objects) {
+    if (o.source.kind == importance::ObjectSource::Kind::Label &&
+        o.source.label == importance::kBandLabel0) {
+      EXPECT_DOUBLE_EQ(o.importance, 0.8);
+      nearBand = true;
+    }
+  }
+  EXPECT_TRUE(nearBand);
+  find("haloWidth")->setValue(9.0);
+  EXPECT_DOUBLE_EQ(w->scene()->effects.halo_width_px, 9.0);
+  auto* colour = panel->findChild<QComboBox*>("haloColour");
+  colour->setCurrentIndex(colour->findText("yellow"));
+  EXPECT_DOUBLE_EQ(w->scene()->effects.halo_rgb[2], 0.2);
+  find("contourKge")->setValue(2.5);
+  find("localMipThreshold")->setValue(-300.0);
+  for (const auto& o : w->scene()->objects) {
+    if (!o.focus) {
+      EXPECT_DOUBLE_EQ(o.contour_kge, 2.5);
+      EXPECT_DOUBLE_EQ(o.local_mip_threshold, -300.0);
+    }
+  }
+  // Quality: a finer sample distance reaches the renderer; the indicator says what is shown.
+  ASSERT_TRUE(waitFor([&] { return !ws.window.busy() && w->view3d().showsFinalFrame(); }));
+  const QImage coarse = w->view3d().image();
+  find("sampleDistance")->setValue(0.5);
+  EXPECT_DOUBLE_EQ(w->scene()->sample_distance_mm, 0.5);
+  ASSERT_TRUE(waitFor([&] { return !ws.window.busy() && w->view3d().showsFinalFrame(); }));
+  auto* quality = panel->findChild<QLabel*>("frameQuality");
+  EXPECT_EQ(quality->text().toStdString(), "full quality");
+  EXPECT_NE(w->view3d().image(), coarse);  // the image follows
 }
 
 TEST(ImportancePlugin, ModeChangesReachTheRendererAndPickingMovesTheCursor) {

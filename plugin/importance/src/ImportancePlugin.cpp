@@ -123,8 +123,10 @@ void ImportancePlugin::attach(PluginHost& host) {
           &ImportanceWorkspace::setOverlayOpacity);
   connect(rendering_, &RenderingPanel::slabChanged, workspace_, &ImportanceWorkspace::setSlab);
   connect(workspace_, &ImportanceWorkspace::sceneChanged, this, &ImportancePlugin::balanceIfGlobal);
-  connect(&workspace_->view3d(), &views::View3D::frameShown, this,
-          &ImportancePlugin::rebalanceIfMoved);
+  connect(&workspace_->view3d(), &views::View3D::frameShown, this, [this] {
+    rendering_->setFrameQuality(workspace_->view3d().imageDownsample());
+    rebalanceIfMoved();
+  });
   connect(workspace_, &ImportanceWorkspace::sceneFailed, this,
           [this](const QString& m) { host_->showStatus(tr("3D view: %1").arg(m)); });
   connect(workspace_, &ImportanceWorkspace::cursorMovedHere, this, [this] {

@@ -6,6 +6,7 @@
 #include <QFormLayout>
 #include <QLabel>
 #include <QSlider>
+#include <QToolButton>
 
 #include "idv/views/SliceImage.h"
 
@@ -27,6 +28,28 @@ void fill(QComboBox* box, const std::vector<std::pair<std::string, T>>& choices)
   for (const auto& c : choices) {
     box->addItem(QString::fromStdString(c.first));
   }
+}
+
+/// Halo colours offered (RGB in [0, 1]).
+const std::vector<std::pair<std::string, std::array<double, 3>>>& haloColours() {
+  static const std::vector<std::pair<std::string, std::array<double, 3>>> colours = {
+      {"green", {0.2, 1.0, 0.3}},
+      {"yellow", {1.0, 0.9, 0.2}},
+      {"cyan", {0.2, 0.9, 1.0}},
+      {"white", {1.0, 1.0, 1.0}},
+      {"magenta", {1.0, 0.3, 0.9}}};
+  return colours;
+}
+
+QDoubleSpinBox* spin(QWidget* parent, const char* name, double lo, double hi, double step,
+                     int decimals, const QString& suffix = {}) {
+  auto* b = new QDoubleSpinBox(parent);
+  b->setObjectName(name);
+  b->setRange(lo, hi);
+  b->setSingleStep(step);
+  b->setDecimals(decimals);
+  b->setSuffix(suffix);
+  return b;
 }
 
 }  // namespace
@@ -66,7 +89,58 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Context style"), style_);
   form->addRow(tr("Context colours"), preset_);
   form->addRow(halo_);
-  form->addRow(shaded_);
+  // Folded away by default: importances, halo, quality and the context style's parameters.
+  auto* toggle = new QToolButton(this);
+  toggle->setObjectName("detailToggle");
+  toggle->setText(tr("Importance and detail"));
+  toggle->setCheckable(true);
+  toggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  toggle->setArrowType(Qt::RightArrow);
+  toggle->setAutoRaise(true);
+  toggle->setMaximumHeight(shaded_->sizeHint().height());
+  form->addRow(shaded_, toggle);  // one row: the panel's first layout keeps its height
+  detail_ = new QWidget(this);
+  detail_->setObjectName("detailBox");
+  auto* more = new QFormLayout(detail_);
+  more->setContentsMargins(0, 0, 0, 0);
+  focusImportance_ = spin(detail_, "focusImportance", 0.1, 10.0, 0.25, 2, tr(" x"));
+  more->addRow(tr("Focus importance"), focusImportance_);
+  const char* bandNames[3] = {"bandNearImportance", "bandMiddleImportance", "bandRestImportance"};
+  const QString bandLabels[3] = {tr("Context within 10 mm"), tr("Context within 30 mm"),
+                                 tr("Rest of the chest")};
+  for (int b = 0; b < 3; ++b) {
+    bandImportance_[b] = spin(detail_, bandNames[b], 0.0, 10.0, 0.05, 2);
+    more->addRow(bandLabels[b], bandImportance_[b]);
+  }
+  contextImportance_ = spin(detail_, "contextImportance", 0.0, 10.0, 0.05, 2);
+  more->addRow(tr("Context (no findings)"), contextImportance_);
+  haloWidth_ = spin(detail_, "haloWidth", 1.0, 30.0, 1.0, 0, tr(" px"));
+  more->addRow(tr("Halo width"), haloWidth_);
+  haloColour_ = new QComboBox(detail_);
+  haloColour_->setObjectName("haloColour");
+  for (const auto& c : haloColours()) {
+    haloColour_->addItem(QString::fromStdString(c.first));
+  }
+  more->addRow(tr("Halo colour"), haloColour_);
+  sampleDistance_ = spin(detail_, "sampleDistance", 0.25, 3.0, 0.25, 2, tr(" mm"));
+  more->addRow(tr("Sample distance"), sampleDistance_);
+  frameQuality_ = new QLabel(detail_);
+  frameQuality_->setObjectName("frameQuality");
+  more->addRow(tr("Frame shown"), frameQuality_);
+  const char* contourNames[3] = {"contourKgc", "contourKgs", "contourKge"};
+  const QString contourLabels[3] = {tr("Contour k_gc"), tr("Contour k_gs"), tr("Contour k_ge")};
+  for (int k = 0; k < 3; ++k) {
+    contour_[k] = spin(detail_, contourNames[k], 0.0, 10.0, 0.1, 2);
+    more->addRow(contourLabels[k], contour_[k]);
+  }
+  localMipThreshold_ = spin(detail_, "localMipThreshold", -2000.0, 4000.0, 50.0, 0);
+  more->addRow(tr("Local MIP threshold"), localMipThreshold_);
+  detail_->hide();
+  form->addRow(detail_);
+  connect(toggle, &QToolButton::toggled, this, [this, toggle](bool on) {
+    detail_->setVisible(on);
+    toggle->setArrowType(on ? Qt::DownArrow : Qt::RightArrow);
+  });
   window_ = new QComboBox(this);
   window_->setObjectName("sliceWindow");
   setModality("CT");
@@ -123,6 +197,12 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   connect(preset_, &QComboBox::currentIndexChanged, this, &RenderingPanel::emitChange);
   connect(halo_, &QCheckBox::toggled, this, &RenderingPanel::emitChange);
   connect(shaded_, &QCheckBox::toggled, this, &RenderingPanel::emitChange);
+  for (QDoubleSpinBox* b : {focusImportance_, bandImportance_[0], bandImportance_[1],
+                            bandImportance_[2], contextImportance_, haloWidth_, sampleDistance_,
+                            contour_[0], contour_[1], contour_[2], localMipThreshold_}) {
+    connect(b, &QDoubleSpinBox::valueChanged, this, &RenderingPanel::emitChange);
+  }
+  connect(haloColour_, &QComboBox::currentIndexChanged, this, &RenderingPanel::emitChange);
 }
 
 RenderSettings RenderingPanel::settings() const {
@@ -135,6 +215,19 @@ RenderSettings RenderingPanel::settings() const {
   s.shaded = shaded_->isChecked();
   s.context_preset =
       preset_->currentIndex() <= 0 ? std::string() : preset_->currentText().toStdString();
+  s.focus_importance_scale = focusImportance_->value();
+  for (std::size_t b = 0; b < 3; ++b) {
+    s.band_importance[b] = bandImportance_[b]->value();
+  }
+  s.context_importance = contextImportance_->value();
+  s.halo_width_px = haloWidth_->value();
+  s.halo_rgb =
+      haloColours()[static_cast<std::size_t>(std::max(0, haloColour_->currentIndex()))].second;
+  s.sample_distance_mm = sampleDistance_->value();
+  s.contour_kgc = contour_[0]->value();
+  s.contour_kgs = contour_[1]->value();
+  s.contour_kge = contour_[2]->value();
+  s.local_mip_threshold = localMipThreshold_->value();
   return s;
 }
 
@@ -148,6 +241,22 @@ void RenderingPanel::setSettings(const RenderSettings& s) {
   shaded_->setChecked(s.shaded);
   const int p = preset_->findText(QString::fromStdString(s.context_preset));
   preset_->setCurrentIndex(std::max(p, 0));
+  focusImportance_->setValue(s.focus_importance_scale);
+  for (std::size_t b = 0; b < 3; ++b) {
+    bandImportance_[b]->setValue(s.band_importance[b]);
+  }
+  contextImportance_->setValue(s.context_importance);
+  haloWidth_->setValue(s.halo_width_px);
+  int colour = 0;
+  for (std::size_t c = 0; c < haloColours().size(); ++c) {
+    colour = haloColours()[c].second == s.halo_rgb ? static_cast<int>(c) : colour;
+  }
+  haloColour_->setCurrentIndex(colour);
+  sampleDistance_->setValue(s.sample_distance_mm);
+  contour_[0]->setValue(s.contour_kgc);
+  contour_[1]->setValue(s.contour_kgs);
+  contour_[2]->setValue(s.contour_kge);
+  localMipThreshold_->setValue(s.local_mip_threshold);
   quiet_ = false;
 }
 
@@ -185,6 +294,11 @@ void RenderingPanel::emitChange() {
 void RenderingPanel::setBalanceStatus(const QString& text) {
   balanceStatus_->setText(text);
   balanceStatus_->setVisible(!text.isEmpty());
+}
+
+void RenderingPanel::setFrameQuality(int downsample) {
+  frameQuality_->setText(downsample <= 1 ? tr("full quality")
+                                         : tr("preview (1/%1 size)").arg(downsample));
 }
 
 }  // namespace idv::plugin

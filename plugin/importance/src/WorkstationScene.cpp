@@ -18,6 +18,10 @@ importance::TransferFunction preset(const std::filesystem::path& resources, cons
 void styleContext(importance::SceneObject& o, const RenderSettings& s) {
   o.style = s.context_style;
   o.sparseness = s.sparseness;
+  o.contour_kgc = s.contour_kgc;
+  o.contour_kgs = s.contour_kgs;
+  o.contour_kge = s.contour_kge;
+  o.local_mip_threshold = s.local_mip_threshold;
   o.shaded = s.shaded;
 }
 
@@ -43,7 +47,8 @@ importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phas
   scene.sample_distance_mm = settings.sample_distance_mm;
   scene.effects.cutout_slope = settings.cutout_slope;
   scene.effects.halo = settings.halo;
-  scene.effects.halo_width_px = 5;
+  scene.effects.halo_width_px = settings.halo_width_px;
+  scene.effects.halo_rgb = settings.halo_rgb;
   bool hasFocus = false;
   if (!focus.findings.empty()) {
     importance::FindingImportanceParams params;
@@ -51,6 +56,9 @@ importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phas
     params.context_tf = preset(resources, contextPreset);
     params.shaded = settings.shaded;
     params.min_probability = 0.0;  // chosen by the user: every selected finding is focus
+    params.focus_min *= settings.focus_importance_scale;
+    params.focus_max *= settings.focus_importance_scale;
+    params.band_importance.assign(settings.band_importance.begin(), settings.band_importance.end());
     importance::FindingObjects objects = importance::importanceFromFindings(
         focus.findings, dataset.geometry(), params, focus.regions);
     scene.labels = objects.labels;
@@ -66,7 +74,7 @@ importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phas
   } else {
     importance::SceneObject context;
     context.name = ct ? "chest" : "breast";
-    context.importance = 0.2;
+    context.importance = settings.context_importance;
     context.tf = preset(resources, contextPreset);
     styleContext(context, settings);
     scene.objects.push_back(context);
@@ -76,7 +84,7 @@ importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phas
       tumour.name = dataset.mask_name.empty() ? "mask" : dataset.mask_name;
       tumour.source.kind = importance::ObjectSource::Kind::Label;
       tumour.source.label = 0;  // any label of the mask
-      tumour.importance = 1.0;
+      tumour.importance = settings.focus_importance_scale;
       tumour.focus = true;
       tumour.tf = preset(resources, ct ? "nodule-red" : "mr-tumour");
       tumour.shaded = settings.shaded;

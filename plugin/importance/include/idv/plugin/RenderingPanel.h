@@ -1,8 +1,10 @@
 // The rendering panel: compositing mode (DVR, MImP cylindrical / conical with its slope, AImC
 // image / object space, VPImC local / global), levels-of-sparseness scheme, style of the
-// context, halo, shading and the context's transfer-function preset. Every change is emitted at
-// once as the whole RenderSettings. Below, the slice viewers' window (CT presets, or the MR
-// percentile window) and the opacity of the mask and probability overlays.
+// context, halo, shading and the context's transfer-function preset; folded away below them,
+// the importances (focus, each context band), halo width and colour, the 3D view's quality
+// (sample distance, and whether the frame shown is a preview) and the context style's
+// parameters. Every change is emitted at once as the whole RenderSettings. Below, the slice
+// viewers' window (CT presets, or the MR percentile window) and the overlays' opacity.
 #pragma once
 
 #include "idv/views/SliceImage.h"
@@ -34,6 +36,8 @@ class RenderingPanel : public QWidget {
   void setModality(const QString& modality);
   /// The last global VPImC balance (residual, renders, warm or cold); empty hides it.
   void setBalanceStatus(const QString& text);
+  /// The 3D view's frame shown: 1 full quality, > 1 a preview at that fraction of the size.
+  void setFrameQuality(int downsample);
 
  signals:
   void settingsChanged(const idv::plugin::RenderSettings& settings);
@@ -52,6 +56,16 @@ class RenderingPanel : public QWidget {
   QComboBox* slabMode_ = nullptr;
   QComboBox* mode_ = nullptr;
   QLabel* balanceStatus_ = nullptr;
+  QWidget* detail_ = nullptr;
+  QDoubleSpinBox* focusImportance_ = nullptr;
+  QDoubleSpinBox* bandImportance_[3] = {nullptr, nullptr, nullptr};
+  QDoubleSpinBox* contextImportance_ = nullptr;
+  QDoubleSpinBox* haloWidth_ = nullptr;
+  QComboBox* haloColour_ = nullptr;
+  QDoubleSpinBox* sampleDistance_ = nullptr;
+  QLabel* frameQuality_ = nullptr;
+  QDoubleSpinBox* contour_[3] = {nullptr, nullptr, nullptr};
+  QDoubleSpinBox* localMipThreshold_ = nullptr;
   QDoubleSpinBox* slope_ = nullptr;
   QComboBox* sparseness_ = nullptr;
   QComboBox* style_ = nullptr;

@@ -5,6 +5,7 @@
 // the context, halo, transfer-function preset). No focus: plain DVR of the context.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,7 +24,17 @@ struct RenderSettings {
   bool halo = true;
   std::string context_preset;  ///< empty: ct-lung for CT, mr-breast for MR
   bool shaded = true;
-  double sample_distance_mm = 1.0;
+  double sample_distance_mm = 1.0;  ///< the 3D view's quality: smaller is finer and slower
+  // Importance (thesis Sec. 4.1): what the compositing ranks.
+  double focus_importance_scale = 1.0;  ///< times the focus's importance (findings 1-4 by
+                                        ///< probability, the MR mask 1)
+  std::array<double, 3> band_importance{0.5, 0.25, 0.1};  ///< CT context within 10 mm and
+                                                          ///< 30 mm of a finding, the rest
+  double context_importance = 0.2;  ///< the one context object without findings (MR, no focus)
+  double halo_width_px = 5.0;
+  std::array<double, 3> halo_rgb{0.2, 1.0, 0.3};
+  double contour_kgc = 0.2, contour_kgs = 1.0, contour_kge = 1.0;  ///< context contours, Eq. 3.4
+  double local_mip_threshold = 0.0;  ///< context local MIP (HU for CT)
 };
 
 struct FocusChoice {
