@@ -16,6 +16,7 @@
 #include <QPushButton>
 #include <QSlider>
 #include <QTableView>
+#include <QTableWidget>
 #include <QTest>
 #include <QToolButton>
 
@@ -498,6 +499,22 @@ TEST(ImportancePlugin, ImportanceHaloQualityAndStyleControlsReachTheScene) {
   auto* quality = panel->findChild<QLabel*>("frameQuality");
   EXPECT_EQ(quality->text().toStdString(), "full quality");
   EXPECT_NE(w->view3d().image(), coarse);  // the image follows
+
+  // Visibility of each object in this view against its importance, one row per object.
+  auto* table = panel->findChild<QTableWidget*>("visibilityTable");
+  ASSERT_NE(table, nullptr);
+  panel->findChild<QPushButton*>("measureVisibility")->click();
+  ASSERT_TRUE(waitFor([&] { return table->rowCount() > 0 && !ws.window.busy(); }));
+  ASSERT_EQ(table->rowCount(), static_cast<int>(w->scene()->objects.size()));
+  double visibility = 0.0;
+  double importanceShare = 0.0;
+  for (int r = 0; r < table->rowCount(); ++r) {
+    EXPECT_EQ(table->item(r, 0)->text().toStdString(), w->scene()->objects[r].name);
+    importanceShare += table->item(r, 1)->text().chopped(1).toDouble();
+    visibility += table->item(r, 2)->text().chopped(1).toDouble();
+  }
+  EXPECT_NEAR(importanceShare, 100.0, 0.1 * table->rowCount());
+  EXPECT_NEAR(visibility, 100.0, 0.1 * table->rowCount());
 }
 
 TEST(ImportancePlugin, ModeChangesReachTheRendererAndPickingMovesTheCursor) {

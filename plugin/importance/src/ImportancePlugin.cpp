@@ -123,6 +123,8 @@ void ImportancePlugin::attach(PluginHost& host) {
           &ImportanceWorkspace::setOverlayOpacity);
   connect(rendering_, &RenderingPanel::slabChanged, workspace_, &ImportanceWorkspace::setSlab);
   connect(workspace_, &ImportanceWorkspace::sceneChanged, this, &ImportancePlugin::balanceIfGlobal);
+  connect(rendering_, &RenderingPanel::visibilityRequested, this,
+          &ImportancePlugin::measureVisibility);
   connect(&workspace_->view3d(), &views::View3D::frameShown, this, [this] {
     rendering_->setFrameQuality(workspace_->view3d().imageDownsample());
     rebalanceIfMoved();
@@ -439,6 +441,35 @@ void ImportancePlugin::rebalance(bool warm) {
                       rebalanceIfMoved();  // the camera moved while this view was balanced
                     },
                     [this](const std::string&) { balancing_ = false; }});
+}
+
+void ImportancePlugin::measureVisibility() {
+  const auto& current = workspace_->scene();
+  if (!current) {
+    return;
+  }
+  importance::Scene s = *current;
+  s.effects.visibility = true;
+  const importance::Camera camera = workspace_->view3d().camera();
+  const std::vector<double> scales = balance_.scales;  // global VPImC: the balanced opacities
+  auto objects = std::make_shared<std::vector<importance::ObjectVisibility>>();
+  const std::uint64_t gen = generation_;
+  host_->runJob(Job{"Measuring visibility",
+                    [s = std::move(s), camera, scales, objects](ProgressDelegate&) {
+                      importance::Renderer r(s);
+                      if (scales.size() == s.objects.size()) {
+                        r.setOpacityScales(scales);
+                      }
+                      importance::RenderStats st;
+                      r.render(&camera, &st, {.downsample = 2});
+                      *objects = st.objects;
+                    },
+                    [this, gen, objects] {
+                      if (gen == generation_) {
+                        rendering_->setVisibility(*objects);
+                      }
+                    },
+                    {}});
 }
 
 void ImportancePlugin::updateCurve() {

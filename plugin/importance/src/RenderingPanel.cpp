@@ -4,8 +4,11 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QHeaderView>
 #include <QLabel>
+#include <QPushButton>
 #include <QSlider>
+#include <QTableWidget>
 #include <QToolButton>
 
 #include "idv/views/SliceImage.h"
@@ -135,6 +138,17 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   }
   localMipThreshold_ = spin(detail_, "localMipThreshold", -2000.0, 4000.0, 50.0, 0);
   more->addRow(tr("Local MIP threshold"), localMipThreshold_);
+  auto* measure = new QPushButton(tr("Measure visibility in this view"), detail_);
+  measure->setObjectName("measureVisibility");
+  more->addRow(measure);
+  visibility_ = new QTableWidget(0, 3, detail_);
+  visibility_->setObjectName("visibilityTable");
+  visibility_->setHorizontalHeaderLabels({tr("Object"), tr("Importance"), tr("Visibility")});
+  visibility_->horizontalHeader()->setStretchLastSection(true);
+  visibility_->verticalHeader()->hide();
+  visibility_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  more->addRow(visibility_);
+  connect(measure, &QPushButton::clicked, this, &RenderingPanel::visibilityRequested);
   detail_->hide();
   form->addRow(detail_);
   connect(toggle, &QToolButton::toggled, this, [this, toggle](bool on) {
@@ -299,6 +313,28 @@ void RenderingPanel::setBalanceStatus(const QString& text) {
 void RenderingPanel::setFrameQuality(int downsample) {
   frameQuality_->setText(downsample <= 1 ? tr("full quality")
                                          : tr("preview (1/%1 size)").arg(downsample));
+}
+
+void RenderingPanel::setVisibility(const std::vector<importance::ObjectVisibility>& objects) {
+  double importanceSum = 0.0;
+  double visibilitySum = 0.0;
+  for (const importance::ObjectVisibility& o : objects) {
+    importanceSum += o.importance;
+    visibilitySum += o.visibility;
+  }
+  const auto percent = [](double part, double sum) {
+    return sum > 0.0 ? QStringLiteral("%1%").arg(100.0 * part / sum, 0, 'f', 1)
+                     : QStringLiteral("-");
+  };
+  visibility_->setRowCount(static_cast<int>(objects.size()));
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const auto row = static_cast<int>(i);
+    visibility_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(objects[i].name)));
+    visibility_->setItem(row, 1,
+                         new QTableWidgetItem(percent(objects[i].importance, importanceSum)));
+    visibility_->setItem(row, 2,
+                         new QTableWidgetItem(percent(objects[i].visibility, visibilitySum)));
+  }
 }
 
 }  // namespace idv::plugin

@@ -106,6 +106,8 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void balanceIfGlobal();
   void rebalanceIfMoved();
   void rebalance(bool warm);
+  /// Renders the current view with the visibility pass (a host job) into the Rendering panel.
+  void measureVisibility();
   /// Turns the 3D view to its best view of `point` (LPS mm; a host job), then calls `applied`;
   /// dropped when the dataset changed meanwhile.
   void turnToBestView(const Vec3& point, std::function<void()> applied);

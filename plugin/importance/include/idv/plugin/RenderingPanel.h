@@ -10,13 +10,16 @@
 #include "idv/views/SliceImage.h"
 
 #include <QWidget>
+#include <vector>
 
+#include "idv/importance/RenderPlan.h"
 #include "idv/plugin/WorkstationScene.h"
 
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QTableWidget;
 class QSlider;
 
 namespace idv::plugin {
@@ -38,6 +41,9 @@ class RenderingPanel : public QWidget {
   void setBalanceStatus(const QString& text);
   /// The 3D view's frame shown: 1 full quality, > 1 a preview at that fraction of the size.
   void setFrameQuality(int downsample);
+  /// Each object's share of the visibility in the current view against its share of the
+  /// importance (thesis Sec. 5.1), one table row per object.
+  void setVisibility(const std::vector<importance::ObjectVisibility>& objects);
 
  signals:
   void settingsChanged(const idv::plugin::RenderSettings& settings);
@@ -47,6 +53,8 @@ class RenderingPanel : public QWidget {
   void overlayChanged(double mask, double probability);
   /// The slice viewers' slab: on or off, thickness (mm) and mode (key S in a viewer toggles it).
   void slabChanged(bool on, const idv::views::Slab& slab);
+  /// The reader asks for the visibility of each object in the current view.
+  void visibilityRequested();
 
  private:
   void emitChange();
@@ -66,6 +74,7 @@ class RenderingPanel : public QWidget {
   QLabel* frameQuality_ = nullptr;
   QDoubleSpinBox* contour_[3] = {nullptr, nullptr, nullptr};
   QDoubleSpinBox* localMipThreshold_ = nullptr;
+  QTableWidget* visibility_ = nullptr;
   QDoubleSpinBox* slope_ = nullptr;
   QComboBox* sparseness_ = nullptr;
   QComboBox* style_ = nullptr;
