@@ -103,9 +103,14 @@ TEST(WorkstationScreenshot, MatchesTheGoldenImageUnderXvfb) {
     }
   }
   const double n = static_cast<double>(img.width()) * img.height();
-  EXPECT_LE(sum / n, 2.0);
-  EXPECT_LE(static_cast<double>(far) / n, 0.02);
-  if (sum / n > 2.0 || static_cast<double>(far) / n > 0.02) {
+  // Measured against its own golden on this machine: mean 0.079 grey levels, 0.05% of the
+  // pixels more than 40 apart (the same in repeated runs). The bounds leave 6x and 10x of that;
+  // a blank 3D view or a missing overlay moves several percent of the window.
+  constexpr double kMeanGrey = 0.5;
+  constexpr double kFarFraction = 0.005;
+  EXPECT_LE(sum / n, kMeanGrey);
+  EXPECT_LE(static_cast<double>(far) / n, kFarFraction);
+  if (sum / n > kMeanGrey || static_cast<double>(far) / n > kFarFraction) {
     img.save(QString::fromStdString(
         (std::filesystem::current_path() / "workstation-actual.png").string()));
   }
