@@ -55,7 +55,12 @@ json statsJson(const importance::RenderStats& s) {
   for (const auto& p : s.plan) {
     plan.push_back({{"pass", importance::passName(p.pass)}, {"ms", p.ms}});
   }
+  json tiers = json::array();
+  for (const importance::CutTier& t : s.cut_tiers) {
+    tiers.push_back({{"importance", t.importance}, {"footprint_pixels", t.footprint_pixels}});
+  }
   return {{"plan", plan},
+          {"cut_tiers", tiers},
           {"samples", s.samples},
           {"rays", s.rays},
           {"rays_terminated_early", s.rays_terminated_early},

@@ -121,8 +121,13 @@ class BrickWalk {
 enum class KernelMode { Plain, Cut, Sparse, SparseInFront };
 
 struct KernelPixel {
-  float cut_depth = -kInf;        // e_i of the cut-out buffer
-  float cut_importance = 0.0f;    // objects less important than this are cut / thinned in front
+  float cut_depth = -kInf;      // e_i of the cut-out buffer
+  float cut_importance = 0.0f;  // objects less important than this are cut / thinned in front
+  // MImP's importance tiers (tiers > 0): tier k cuts objects less important than
+  // tier_importance[k] in front of tier_depth[k] (tier 0 is the focus's cut above).
+  int tiers = 0;
+  float tier_depth[4] = {-kInf, -kInf, -kInf, -kInf};
+  float tier_importance[4] = {0, 0, 0, 0};
   const float* sparse = nullptr;  // S_o per object for this pixel
   // A shaded cut-out's wall (Sec. 4.2): just behind the cut, over wall_layer mm, a less
   // important object's normal blends from the wall's to its gradient's. The wall normal as a
@@ -133,6 +138,21 @@ struct KernelPixel {
   float wall_x = 0, wall_y = 0, wall_z = 0;
   float wall_dot_light = 0;
   float wall_dot_half = 0;
+
+  /// The depth before which samples of an object of this importance are cut (-inf: nowhere):
+  /// the deepest cut of the tiers more important than it.
+  [[nodiscard]] float cutFor(float importance) const {
+    if (tiers == 0) {
+      return importance < cut_importance ? cut_depth : -kInf;
+    }
+    float d = -kInf;
+    for (int k = 0; k < tiers; ++k) {
+      if (importance < tier_importance[k]) {
+        d = std::max(d, tier_depth[k]);
+      }
+    }
+    return d;
+  }
 };
 
 /// Phong terms in index space, set up once per frame: N.L and N.H with the gradient mapped to
@@ -269,7 +289,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     }
     float S = 1.0f;
     if constexpr (M == KernelMode::Cut) {
-      if (t < kp.cut_depth && P.importance[static_cast<std::size_t>(o)] < kp.cut_importance) {
+      if (t < kp.cutFor(P.importance[static_cast<std::size_t>(o)])) {
         ++c_.cut;
         return false;
       }
@@ -378,10 +398,12 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     // its samples are cut whatever the objects mix (context bands, several organs).
     bool cutBelow = false;
     bool cutWhole = false;
+    float brickCut = -kInf;  // every object visible in the brick is cut before this depth
     if constexpr (M == KernelMode::Cut) {
-      cutBelow = P.brickTopImportance[b] < kp.cut_importance;
+      brickCut = kp.cutFor(P.brickTopImportance[b]);
+      cutBelow = brickCut > -kInf;
       // Wholly in front of the cut: the ray leaps the brick; its lattice samples count as cut.
-      cutWhole = cutBelow && brickEnd < kp.cut_depth;
+      cutWhole = brickEnd < brickCut;
     }
     if (skip && ((flags & kBrickEmpty) || cutWhole)) {
       if (cutWhole && !(flags & kBrickEmpty)) {
@@ -411,7 +433,7 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     if constexpr (M == KernelMode::Cut) {
       // Its samples in front of the cut are cut: pass them at once.
       if (cutBelow) {
-        const float tCut = std::min(kp.cut_depth, brickEnd);
+        const float tCut = std::min(brickCut, brickEnd);
         if (t < tCut) {
           c_.cut += advanceTo(tCut);
         }

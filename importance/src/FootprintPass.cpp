@@ -7,10 +7,11 @@ namespace idv::importance::detail {
 
 namespace {
 
-/// Calls fn(x0, x1, y0, y1, farthest) for the pixel rectangle each brick holding a visible
-/// focus object projects to (clipped to the image) and the distance of its farthest corner.
-template <typename Fn>
-void forEachFocusBrickRect(const PreparedScene& P, const Geometry& g, const Camera& camera, Fn fn) {
+/// Calls fn(x0, x1, y0, y1, farthest) for the pixel rectangle each brick with keep(brick)
+/// projects to (clipped to the image) and the distance of its farthest corner.
+template <typename Keep, typename Fn>
+void forEachBrickRect(const PreparedScene& P, const Geometry& g, const Camera& camera, Keep keep,
+                      Fn fn) {
   Vec3 right;
   Vec3 up;
   camera.basis(right, up);
@@ -24,7 +25,7 @@ void forEachFocusBrickRect(const PreparedScene& P, const Geometry& g, const Came
   for (std::int64_t kb = 0; kb < P.bz; ++kb) {
     for (std::int64_t jb = 0; jb < P.by; ++jb) {
       for (std::int64_t ib = 0; ib < P.bx; ++ib) {
-        if (!(P.brickFlags[static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb))] & kBrickFocus)) {
+        if (!keep(static_cast<std::size_t>(ib + P.bx * (jb + P.by * kb)))) {
           continue;
         }
         double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30, dmax = -1e30;
@@ -53,6 +54,119 @@ void forEachFocusBrickRect(const PreparedScene& P, const Geometry& g, const Came
       }
     }
   }
+}
+
+/// ... for each brick holding a visible focus object.
+template <typename Fn>
+void forEachFocusBrickRect(const PreparedScene& P, const Geometry& g, const Camera& camera, Fn fn) {
+  forEachBrickRect(
+      P, g, camera, [&P](std::size_t b) { return (P.brickFlags[b] & kBrickFocus) != 0; }, fn);
+}
+
+/// MImP's lower importance tiers (plan.cut_tiers[1..]): per pixel the last hit of the objects
+/// at each tier's level and above, from their bricks' projected boxes (the fast cut-out of
+/// Sec. 4.4, smoothed by the cut-out pass) unless `exact`: then rays over those bricks. On the
+/// detected chest the context bands are tiers that fill the lungs, and exact rays were a
+/// second cast (conical MImP 1.37 -> 1.96x plain DVR on LIDC-IDRI-0001).
+void tierFootprints(const FrameContext& fc, Footprint& fp, std::vector<std::uint8_t>& candidate) {
+  const PreparedScene& P = fc.P;
+  const Scene& scene = fc.scene;
+  const std::vector<float>& tiers = fc.plan.cut_tiers;
+  const int W = fc.width();
+  const int H = fc.height();
+  const std::size_t n = fc.pixels();
+  const float step = P.step;
+  const std::size_t m = tiers.size() - 1;  // lower tiers
+  const float lowest = tiers.back();
+  fp.tiers.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    fp.tiers[k].width = W;
+    fp.tiers[k].height = H;
+    fp.tiers[k].last_hit.assign(n, kInf);
+    fp.tiers[k].importance.assign(n, 0.0f);
+  }
+  const Geometry& g = scene.geometry();
+  if (!scene.effects.exact_tier_footprints) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const float level = tiers[k + 1];
+      FootprintDepth& d = fp.tiers[k];
+      forEachBrickRect(
+          P, g, fc.camera,
+          [&](std::size_t b) {
+            return !(P.brickFlags[b] & kBrickEmpty) && P.brickTopImportance[b] >= level;
+          },
+          [&](int xa, int xb, int ya, int yb, float dmax) {
+            for (int y = ya; y <= yb; ++y) {
+              for (int x = xa; x <= xb; ++x) {
+                float& f = d.last_hit[pixelIndex(x, y, W)];
+                f = std::isfinite(f) ? std::max(f, dmax) : dmax;
+                d.importance[pixelIndex(x, y, W)] = level;
+              }
+            }
+          });
+    }
+    return;
+  }
+  const auto tiered = [&](std::size_t b) {
+    return !(P.brickFlags[b] & kBrickEmpty) && P.brickTopImportance[b] >= lowest;
+  };
+  candidate.assign(n, 0);
+  forEachBrickRect(P, g, fc.camera, tiered, [&](int xa, int xb, int ya, int yb, float) {
+    for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
+      for (int x = std::max(0, xa - 1); x <= std::min(W - 1, xb + 1); ++x) {
+        candidate[pixelIndex(x, y, W)] = 1;
+      }
+    }
+  });
+  forEachTile(W, H, fc.options.threads, fc.options.cancel, [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::size_t pix = pixelIndex(x, y, W);
+        const IndexRay r = fc.rays.at(x, y);
+        if (!candidate[pix] || !r.hit) {
+          continue;
+        }
+        const float jitter = firstSampleOffset(fc.options, x, y);
+        float last[RenderPlan::kMaxCutTiers] = {kInf, kInf, kInf, kInf};
+        BrickWalk walk(r, P.bx, P.by, P.bz);
+        float t = r.t0;
+        while (t < r.t1) {
+          const std::size_t bi = walk.index();
+          const float tNext = std::min(walk.exit(), r.t1);
+          if (tiered(bi)) {
+            const float k0 = std::ceil((t - r.t0) / step - jitter);
+            // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter): t in mm on the ray
+            for (float ts = r.t0 + (std::max(k0, 0.0f) + jitter) * step; ts < tNext; ts += step) {
+              const float px = r.ox + ts * r.dx, py = r.oy + ts * r.dy, pz = r.oz + ts * r.dz;
+              const int o = P.objectAt(px, py, pz);
+              if (o < 0 || P.importance[static_cast<std::size_t>(o)] < lowest) {
+                continue;
+              }
+              const auto uo = static_cast<std::size_t>(o);
+              const float v =
+                  P.views[static_cast<std::size_t>(scene.objects[uo].volume)].sample(px, py, pz);
+              if (P.tables[uo].at(v).a <= 0.0f) {
+                continue;
+              }
+              for (std::size_t k = 0; k < m; ++k) {
+                if (P.importance[uo] >= tiers[k + 1]) {
+                  last[k] = ts;
+                }
+              }
+            }
+          }
+          t = tNext;
+          if (!walk.next()) {
+            break;
+          }
+        }
+        for (std::size_t k = 0; k < m; ++k) {
+          fp.tiers[k].last_hit[pix] = last[k];
+          fp.tiers[k].importance[pix] = std::isfinite(last[k]) ? tiers[k + 1] : 0.0f;
+        }
+      }
+    }
+  });
 }
 
 }  // namespace
@@ -255,6 +369,11 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
                     }
                   });
     }
+  }
+  if (plan.cut_tiers.size() > 1) {
+    tierFootprints(fc, fp, focusCandidate);
+  } else {
+    fp.tiers.clear();
   }
 }
 

@@ -88,6 +88,9 @@ void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn 
 /// set of objects each ray meets with non-zero opacity.
 struct Footprint {
   FootprintDepth depth;
+  /// MImP's lower importance tiers (plan.cut_tiers[1..]): the last visible hit of the objects
+  /// at each tier's level and above (tier 0 is `depth`, the focus's).
+  std::vector<FootprintDepth> tiers;
   std::vector<std::uint64_t> coverage;  ///< at half resolution, one bit per object
   int coverage_width = 0;
   int coverage_height = 0;
@@ -101,7 +104,8 @@ void footprintPass(const FrameContext& f, Footprint& fp, std::vector<std::uint8_
 /// Cut-out pass (Eq. 4.2): the cut depth, importance, wall direction and distance per pixel;
 /// a 5 x 5 smoothing of the blocky brick cut with the fast cut-out. `smooth` is scratch.
 void cutoutPass(const FrameContext& f, const Footprint& fp, CutoutBuffer& cut,
-                CutoutWorkspace& work, std::vector<float>& smooth);
+                std::vector<CutoutBuffer>& tierCuts, CutoutWorkspace& work,
+                std::vector<float>& smooth);
 
 /// Scratch of the importance pass, kept between frames.
 struct SparsenessWork {
@@ -127,7 +131,8 @@ struct CastTargets {
 /// general per-sample loop (styles, sparseness schemes, two-level segments, visibility, local
 /// VPImC's occluder). `cut` is read when the plan has a cut depth or a halo; `sparse` when
 /// it has the importance pass. Adds its counters to `st`.
-void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vector<float>& sparse,
+void mainCastPass(const FrameContext& f, const CutoutBuffer& cut,
+                  const std::vector<CutoutBuffer>& tierCuts, const std::vector<float>& sparse,
                   CastTargets& out, RenderStats& st);
 
 /// Local VPImC (Eq. 5.1): the occluding context over the footprint rescaled to S_o and

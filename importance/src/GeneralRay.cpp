@@ -82,6 +82,24 @@ struct StyleAccumulator {
 
 }  // namespace
 
+void setPixelCut(KernelPixel& kp, const CutoutBuffer& cut, const std::vector<CutoutBuffer>& tiers,
+                 std::size_t pix) {
+  kp.cut_depth = cut.depth[pix];
+  kp.cut_importance = cut.importance[pix];
+  if (tiers.empty()) {
+    kp.tiers = 0;
+    return;
+  }
+  kp.tiers = static_cast<int>(std::min<std::size_t>(tiers.size() + 1, 4));
+  kp.tier_depth[0] = kp.cut_depth;
+  kp.tier_importance[0] = kp.cut_importance;
+  for (int k = 1; k < kp.tiers; ++k) {
+    const CutoutBuffer& c = tiers[static_cast<std::size_t>(k - 1)];
+    kp.tier_depth[k] = c.depth[pix];
+    kp.tier_importance[k] = c.importance[pix];
+  }
+}
+
 Vec3 CastSetup::wallNormal(std::size_t pix, double slope) const {
   const Vec3 u =
       static_cast<double>(cut.dir_x[pix]) * right + static_cast<double>(-cut.dir_y[pix]) * up;
@@ -112,6 +130,10 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
   const bool mimp =
       cutActive && (mode == Compositing::MImPCylindrical || mode == Compositing::MImPConical);
   const float cutImportance = cutActive ? cut.importance[pix] : 0.0f;
+  KernelPixel tiers;  // MImP: the cut per importance (one tier, or nested tiers)
+  if (mimp) {
+    setPixelCut(tiers, cut, setup.tier_cuts, pix);
+  }
   // Segment state for two-level rendering: the object, its style and, for Style sparseness
   // between the two styles, the sparse style's weight and its own accumulator.
   int segObj = -1;
@@ -164,14 +186,15 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
       ++c.skipped;
       continue;
     }
-    if (skip && mimp && t < cutDepth && P.brickTopImportance[brick] < cutImportance) {
+    const float brickCut = mimp ? tiers.cutFor(P.brickTopImportance[brick]) : -kInf;
+    if (skip && mimp && t < brickCut) {
       // Leap the cut: every object visible in this brick is less important than the
       // cut, so its samples up to the brick's exit or the cut, whichever is first, are
       // cut. They are counted, not visited.
       if (twoLevel) {
         closeSegment();
       }
-      const float target = std::min(brickExit(r, t), cutDepth);
+      const float target = std::min(brickExit(r, t), brickCut);
       const float n = std::max(1.0f, std::ceil((target - t) / step));
       c.cut += static_cast<std::uint64_t>(n);
       t += (n - 1.0f) * step;  // the loop's step lands on the first sample past target
@@ -196,7 +219,8 @@ void castGeneralRay(const FrameContext& fc, const CastSetup& setup, int x, int y
     const SceneObject& so = scene.objects[uo];
     // Level of sparseness of this sample.
     float S = 1.0f;
-    const bool inFront = t < cutDepth && P.importance[uo] < cutImportance;
+    const bool inFront = mimp ? t < tiers.cutFor(P.importance[uo])
+                              : t < cutDepth && P.importance[uo] < cutImportance;
     if (mode == Compositing::MImPCylindrical || mode == Compositing::MImPConical) {
       if (inFront) {
         ++c.cut;

@@ -15,7 +15,8 @@ struct CastSetup {
   Compositing mode = Compositing::None;  ///< None without focus and between global VPImC steps
   bool cut_active = false;               ///< a cut depth is read per sample
   const CutoutBuffer& cut;
-  const std::vector<float>& sparse;  ///< S_o, pixels x objects (importance pass) or empty
+  const std::vector<CutoutBuffer>& tier_cuts;  ///< MImP's lower importance tiers (or none)
+  const std::vector<float>& sparse;            ///< S_o, pixels x objects (importance pass) or empty
   bool two_level = false;
   bool visibility = false;
   bool local_vpimc = false;
@@ -26,6 +27,11 @@ struct CastSetup {
   /// nearest footprint pixel; the kernel and the general loop both blend it in behind the cut.
   [[nodiscard]] Vec3 wallNormal(std::size_t pix, double slope) const;
 };
+
+/// The cut-out of pixel `pix` for the DVR kernel and the general loop: the focus's cut and,
+/// with MImP's importance tiers, each tier's.
+void setPixelCut(KernelPixel& kp, const CutoutBuffer& cut, const std::vector<CutoutBuffer>& tiers,
+                 std::size_t pix);
 
 /// Casts pixel (x, y)'s ray `r` through the general loop into `acc`; visibility and the
 /// occluder go to `out` when the setup asks for them.

@@ -8,7 +8,8 @@
 
 namespace idv::importance::detail {
 
-void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vector<float>& sparse,
+void mainCastPass(const FrameContext& f, const CutoutBuffer& cut,
+                  const std::vector<CutoutBuffer>& tierCuts, const std::vector<float>& sparse,
                   CastTargets& out, RenderStats& st) {
   const PreparedScene& P = f.P;
   const Scene& scene = f.scene;
@@ -62,8 +63,22 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vec
   out.pixel_visibility.assign(wantVisibility ? nPix * nObj : 0, 0.0f);
   out.occluder_visibility.assign(localVp ? nPix * nObj : 0, 0.0f);
   out.occluder.assign(localVp ? nPix : 0, Rgba{});
-  const CastSetup setup{mode,    cutActive, cut, sparse,  twoLevel, wantVisibility,
-                        localVp, right,     up,  viewDir, lightDir, halfDir};
+  // MImP's importance tiers (nested cut-aways); the other modes cut at the focus alone.
+  const bool mimpTiers = mode == Compositing::MImPCylindrical || mode == Compositing::MImPConical;
+  const std::vector<CutoutBuffer> noTiers;
+  const CastSetup setup{mode,
+                        cutActive,
+                        cut,
+                        mimpTiers ? tierCuts : noTiers,
+                        sparse,
+                        twoLevel,
+                        wantVisibility,
+                        localVp,
+                        right,
+                        up,
+                        viewDir,
+                        lightDir,
+                        halfDir};
   // Plain DVR runs the dedicated kernel: one volume, one shading choice, no importance effect.
   const bool kernelShaded = scene.objects.front().shaded;
   // The kernel covers DVR-style objects with opacity sparseness (shaded cut-out walls
@@ -94,8 +109,7 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut, const std::vec
           const float jit = firstSampleOffset(options, x, y);
           KernelPixel kp;
           if (cutActive) {
-            kp.cut_depth = cut.depth[pix];
-            kp.cut_importance = cut.importance[pix];
+            setPixelCut(kp, cut, mimpTiers ? tierCuts : noTiers, pix);
             // Shaded: the wall just behind the cut takes the wall's normal (general loop: the
             // same blend in double precision).
             if (kernelShaded && cut.distance_px[pix] > 0.0f && std::isfinite(kp.cut_depth)) {

@@ -1,6 +1,7 @@
 #include "idv/importance/RenderPlan.h"
 
 #include <algorithm>
+#include <functional>
 
 namespace idv::importance {
 
@@ -58,6 +59,22 @@ RenderPlan RenderPlan::build(const Scene& scene) {
                                       scene.compositing == Compositing::AImCObject || localVp);
   plan.visibility =
       scene.effects.visibility || localVp || scene.compositing == Compositing::VPImCGlobal;
+  if (importanceMode && (scene.compositing == Compositing::MImPCylindrical ||
+                         scene.compositing == Compositing::MImPConical)) {
+    std::vector<float> levels;
+    for (const SceneObject& o : scene.objects) {
+      levels.push_back(static_cast<float>(o.importance));
+    }
+    std::sort(levels.begin(), levels.end(), std::greater<>());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    levels.pop_back();  // the lowest level cuts nothing
+    const auto most = static_cast<std::size_t>(
+        std::clamp(scene.effects.max_cut_tiers, 1, static_cast<int>(RenderPlan::kMaxCutTiers)));
+    levels.resize(std::min(levels.size(), most));
+    if (levels.size() > 1) {
+      plan.cut_tiers = levels;
+    }
+  }
   const bool halo = scene.effects.halo && !plan.focus.empty();
   plan.passes.push_back(Pass::Prepare);
   if (importanceMode || halo) {

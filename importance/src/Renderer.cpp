@@ -1,5 +1,6 @@
 #include "idv/importance/Renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -37,6 +38,7 @@ struct Renderer::Frame {
   detail::Footprint fp;
   std::vector<std::uint8_t> focusCandidate;
   CutoutBuffer cut;
+  std::vector<CutoutBuffer> tierCuts;  // MImP's lower importance tiers
   CutoutWorkspace cutWork;
   std::vector<float> smooth;
   detail::SparsenessWork sparseWork;
@@ -154,7 +156,15 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
     timed(st, Pass::Footprint, [&] { detail::footprintPass(f, fr.fp, fr.focusCandidate); });
   }
   if (plan_.has(Pass::Cutout)) {
-    timed(st, Pass::Cutout, [&] { detail::cutoutPass(f, fr.fp, fr.cut, fr.cutWork, fr.smooth); });
+    timed(st, Pass::Cutout,
+          [&] { detail::cutoutPass(f, fr.fp, fr.cut, fr.tierCuts, fr.cutWork, fr.smooth); });
+    // MImP's importance tiers: each tier's importance and footprint.
+    for (std::size_t k = 0; k < plan_.cut_tiers.size(); ++k) {
+      const FootprintDepth& d = k == 0 ? fr.fp.depth : fr.fp.tiers[k - 1];
+      const auto pixels = std::count_if(d.last_hit.begin(), d.last_hit.end(),
+                                        [](float h) { return std::isfinite(h); });
+      st.cut_tiers.push_back({plan_.cut_tiers[k], static_cast<std::int64_t>(pixels)});
+    }
     if (buffers != nullptr) {
       buffers->cut_depth = fr.cut.depth;
     }
@@ -168,7 +178,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       buffers->objects = static_cast<int>(scene_.objects.size());
     }
   }
-  timed(st, Pass::MainCast, [&] { detail::mainCastPass(f, fr.cut, fr.sparse, fr.cast, st); });
+  timed(st, Pass::MainCast,
+        [&] { detail::mainCastPass(f, fr.cut, fr.tierCuts, fr.sparse, fr.cast, st); });
   if (plan_.has(Pass::VpimcLocal)) {
     timed(st, Pass::VpimcLocal,
           [&] { detail::localVpimcPass(f, fr.cut, fr.cast, st.local_vpimc); });

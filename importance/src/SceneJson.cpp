@@ -309,6 +309,11 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       const json& e = j["effects"];
       s.effects.cutout_slope = number(e, "cutout_slope", s.effects.cutout_slope, where);
       s.effects.fast_cutout = e.value("fast_cutout", false);
+      s.effects.exact_tier_footprints = e.value("exact_tier_footprints", false);
+      s.effects.max_cut_tiers = e.value("max_cut_tiers", s.effects.max_cut_tiers);
+      if (s.effects.max_cut_tiers < 1 || s.effects.max_cut_tiers > 4) {
+        throw InputError(where + ": max_cut_tiers must be 1..4");
+      }
       s.effects.footprint_dilation_px =
           number(e, "footprint_dilation_px", s.effects.footprint_dilation_px, where);
       s.effects.halo = e.value("halo", false);

@@ -6,11 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "../../importance/src/Sparseness.h"
 #include "RenderTestScenes.h"
 #include "idv/importance/Renderer.h"
+#include "idv/phantoms/AnalyticScenes.h"
 
 namespace idv::importance {
 namespace {
@@ -247,6 +249,94 @@ TEST(Light, APlacedLightShadesTheSideItFacesAndTheHeadlightIsSymmetric) {
   EXPECT_GT(halfBrightness(right, true), 1.3 * halfBrightness(right, false));
   const RgbaImage left = litBall(-60.0);
   EXPECT_GT(halfBrightness(left, false), 1.3 * halfBrightness(left, true));
+}
+
+/// The thesis's example (Fig. 4.14): a cube (importance 1) inside an inner sphere inside an
+/// outer sphere, MImP cylindrical; `inner` is the inner sphere's importance.
+Scene nestedSpheres(double inner) {
+  static const auto shared = [] {
+    phantoms::AnalyticScene a = phantoms::makeNestedSpheres(64);
+    return std::make_pair(std::make_shared<const CtVolume>(std::move(a.values)),
+                          std::make_shared<const LabelVolume>(std::move(a.labels)));
+  }();
+  Scene s;
+  s.volumes.emplace_back(shared.first);
+  s.labels = shared.second;
+  ObjectSource l;
+  l.kind = ObjectSource::Kind::Label;
+  const double importance[] = {0.1, inner, 1.0};
+  const double opacity[] = {0.3, 0.15, 0.6};
+  for (std::uint16_t id : {1, 2, 3}) {
+    l.label = id;
+    s.objects.push_back(object(
+        "o" + std::to_string(id), l, importance[id - 1],
+        id == 3 ? step(50, 1, 0, 0, opacity[id - 1]) : step(50, 0.6, 0.6, 1, opacity[id - 1])));
+  }
+  s.objects[2].focus = true;
+  s.compositing = Compositing::MImPCylindrical;
+  s.effects.visibility = true;
+  s.sample_distance_mm = 0.5;
+  s.camera = Camera::framing(shared.first->geometry(), {1, -1, 0.6}, {0, 0, 1}, 96, 96);
+  return s;
+}
+
+TEST(MImP, EachImportanceTierCutsTheLessImportantInFrontOfIt) {
+  // Three levels: the cube (1.0) and the inner sphere (0.3) each make a cut-out buffer; the
+  // outer sphere (0.1) is cut in front of the inner sphere, both in front of the cube. Exact
+  // tier footprints (rays), so that the cut follows the inner sphere's silhouette.
+  Scene exact = nestedSpheres(0.3);
+  exact.effects.exact_tier_footprints = true;
+  Renderer tiered(exact);
+  ASSERT_EQ(tiered.plan().cut_tiers, (std::vector<float>{1.0f, 0.3f}));
+  RenderStats st;
+  RenderBuffers buf;
+  const RgbaImage a = tiered.render(nullptr, &st, {.jitter = false}, &buf);
+  ASSERT_EQ(st.cut_tiers.size(), 2u);
+  EXPECT_DOUBLE_EQ(st.cut_tiers[0].importance, 1.0);
+  EXPECT_NEAR(st.cut_tiers[1].importance, 0.3, 1e-6);
+  EXPECT_GT(st.cut_tiers[0].footprint_pixels, 0);
+  EXPECT_GT(st.cut_tiers[1].footprint_pixels, 2 * st.cut_tiers[0].footprint_pixels);
+  // The inner sphere as unimportant as the outer one: one tier, the cube's cut alone.
+  Renderer flat(nestedSpheres(0.1));
+  EXPECT_TRUE(flat.plan().cut_tiers.empty());
+  RenderStats fs;
+  RenderBuffers fb;
+  const RgbaImage b = flat.render(nullptr, &fs, {.jitter = false}, &fb);
+  EXPECT_TRUE(fs.cut_tiers.empty());
+  // Where the inner sphere projects, the outer sphere lost what lay in front of it; the inner
+  // sphere gained; the cube, cut free in both, is as visible.
+  EXPECT_LT(st.objects[0].visibility, 0.8 * fs.objects[0].visibility);
+  EXPECT_GT(st.objects[1].visibility, 1.2 * fs.objects[1].visibility);
+  EXPECT_NEAR(st.objects[2].visibility, fs.objects[2].visibility, 0.01 * fs.objects[2].visibility);
+  EXPECT_GT(st.samples_cut, fs.samples_cut);
+  // Per pixel: the outer sphere's visibility falls only where the inner sphere projects.
+  const std::size_t nObj = 3;
+  int fell = 0;
+  int outside = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const bool innerHere = fb.visibility[i * nObj + 1] > 0.0f;
+    const float outerT = buf.visibility[i * nObj + 0];
+    const float outerF = fb.visibility[i * nObj + 0];
+    if (!innerHere && outerF > 0.0f) {
+      ++outside;
+      EXPECT_NEAR(outerT, outerF, 1e-6f) << "pixel " << i;
+    } else if (innerHere && outerT < outerF - 0.02f) {
+      ++fell;
+    }
+  }
+  EXPECT_GT(outside, 100);
+  EXPECT_GT(fell, st.cut_tiers[1].footprint_pixels / 4);
+
+  // The default: the lower tier's footprint from its bricks' boxes -- larger, the same order.
+  Renderer boxes(nestedSpheres(0.3));
+  RenderStats bs;
+  (void)boxes.render(nullptr, &bs, {.jitter = false});
+  ASSERT_EQ(bs.cut_tiers.size(), 2u);
+  EXPECT_EQ(bs.cut_tiers[0].footprint_pixels, st.cut_tiers[0].footprint_pixels);
+  EXPECT_GE(bs.cut_tiers[1].footprint_pixels, st.cut_tiers[1].footprint_pixels);
+  EXPECT_LT(bs.objects[0].visibility, 0.8 * fs.objects[0].visibility);
+  EXPECT_GT(bs.objects[1].visibility, 1.2 * fs.objects[1].visibility);
+  EXPECT_NEAR(bs.objects[2].visibility, fs.objects[2].visibility, 0.01 * fs.objects[2].visibility);
 }
 
 }  // namespace

@@ -35,6 +35,13 @@ struct RenderPlan {
   bool footprint_all_objects = false;  ///< image-space AImC needs every object's footprint
   bool cut_depth = false;              ///< a cut-out depth buffer is needed
   bool visibility = false;             ///< per-object visibility is accumulated (Sec. 5.1)
+  /// MImP's importance tiers (Sec. 4.2, nested cut-aways), most important first: each
+  /// distinct importance above the lowest (at most effects.max_cut_tiers <= kMaxCutTiers, the
+  /// most important) cuts the
+  /// less important objects in front of the objects at its level and above. Empty when the
+  /// scene has one level above its lowest: the focus's cut alone.
+  std::vector<float> cut_tiers;
+  static constexpr std::size_t kMaxCutTiers = 4;
 
   [[nodiscard]] bool has(Pass pass) const;
   static RenderPlan build(const Scene& scene);
@@ -64,6 +71,12 @@ struct LocalVpimcStats {
   std::int64_t footprint_pixels = 0;
 };
 
+/// One MImP importance tier of a frame: its importance and the pixels of its footprint.
+struct CutTier {
+  double importance = 0.0;
+  std::int64_t footprint_pixels = 0;
+};
+
 struct RenderStats {
   std::vector<PassTime> plan;
   std::uint64_t samples = 0;  ///< samples classified in the main cast
@@ -77,6 +90,7 @@ struct RenderStats {
   std::uint64_t segments = 0;               ///< two-level segments composited
   std::vector<ObjectVisibility> objects;    ///< when the plan has the visibility pass
   LocalVpimcStats local_vpimc;              ///< when the plan has the vpimc_local pass
+  std::vector<CutTier> cut_tiers;           ///< MImP with importance tiers, most important first
 };
 
 }  // namespace idv::importance

@@ -95,6 +95,10 @@ struct Effects {
   double light_azimuth_deg = 0.0;
   double light_elevation_deg = 0.0;
   bool fast_cutout = false;  ///< cut-out from the focus bricks' boxes, smoothed
+  /// MImP's lower importance tiers from rays (exact) instead of their bricks' boxes (smoothed).
+  bool exact_tier_footprints = false;
+  /// MImP's importance tiers, the most important ones (1: the focus's cut alone; at most 4).
+  int max_cut_tiers = 2;
   bool halo = false;
   bool tone_shading = false;      ///< cool-to-warm instead of Phong, over the full N.L range
   bool fast_gradients = false;    ///< gradient of the trilinear cell (no extra lookups, faceted)
