@@ -163,7 +163,8 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       const FootprintDepth& d = k == 0 ? fr.fp.depth : fr.fp.tiers[k - 1];
       const auto pixels = std::count_if(d.last_hit.begin(), d.last_hit.end(),
                                         [](float h) { return std::isfinite(h); });
-      st.cut_tiers.push_back({plan_.cut_tiers[k], static_cast<std::int64_t>(pixels)});
+      st.cut_tiers.push_back(
+          {static_cast<double>(plan_.cut_tiers[k]), static_cast<std::int64_t>(pixels)});
     }
     if (buffers != nullptr) {
       buffers->cut_depth = fr.cut.depth;
