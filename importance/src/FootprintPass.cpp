@@ -63,9 +63,27 @@ void forEachFocusBrickRect(const PreparedScene& P, const Geometry& g, const Came
       P, g, camera, [&P](std::size_t b) { return (P.brickFlags[b] & kBrickFocus) != 0; }, fn);
 }
 
+/// Fast footprint (Sec. 4.4) into `d`: the boxes of the bricks with keep(brick), projected;
+/// their farthest corner gives the last hit, `level` the importance.
+template <typename Keep>
+void boxFootprint(const PreparedScene& P, const Geometry& g, const Camera& camera, Keep keep,
+                  float level, FootprintDepth& d) {
+  const int W = camera.width;
+  forEachBrickRect(P, g, camera, keep, [&](int xa, int xb, int ya, int yb, float dmax) {
+    for (int y = ya; y <= yb; ++y) {
+      for (int x = xa; x <= xb; ++x) {
+        float& f = d.last_hit[pixelIndex(x, y, W)];
+        f = std::isfinite(f) ? std::max(f, dmax) : dmax;
+        d.importance[pixelIndex(x, y, W)] = level;
+      }
+    }
+  });
+}
+
 /// MImP's lower importance tiers (plan.cut_tiers[1..]): per pixel the last hit of the objects
 /// at each tier's level and above, from their bricks' projected boxes (the fast cut-out of
-/// Sec. 4.4, smoothed by the cut-out pass) unless `exact`: then rays over those bricks. On the
+/// Sec. 4.4, smoothed by the cut-out pass) unless effects.exact_tier_footprints: then rays
+/// over those bricks. On the
 /// detected chest the context bands are tiers that fill the lungs, and exact rays were a
 /// second cast (conical MImP 1.37 -> 1.96x plain DVR on LIDC-IDRI-0001).
 void tierFootprints(const FrameContext& fc, Footprint& fp, std::vector<std::uint8_t>& candidate) {
@@ -89,21 +107,12 @@ void tierFootprints(const FrameContext& fc, Footprint& fp, std::vector<std::uint
   if (!scene.effects.exact_tier_footprints) {
     for (std::size_t k = 0; k < m; ++k) {
       const float level = tiers[k + 1];
-      FootprintDepth& d = fp.tiers[k];
-      forEachBrickRect(
+      boxFootprint(
           P, g, fc.camera,
           [&](std::size_t b) {
             return !(P.brickFlags[b] & kBrickEmpty) && P.brickTopImportance[b] >= level;
           },
-          [&](int xa, int xb, int ya, int yb, float dmax) {
-            for (int y = ya; y <= yb; ++y) {
-              for (int x = xa; x <= xb; ++x) {
-                float& f = d.last_hit[pixelIndex(x, y, W)];
-                f = std::isfinite(f) ? std::max(f, dmax) : dmax;
-                d.importance[pixelIndex(x, y, W)] = level;
-              }
-            }
-          });
+          level, fp.tiers[k]);
     }
     return;
   }
@@ -202,15 +211,9 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
         focusImportance = std::max(focusImportance, P.importance[o]);
       }
     }
-    forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float dmax) {
-      for (int y = ya; y <= yb; ++y) {
-        for (int x = xa; x <= xb; ++x) {
-          float& f = fp.depth.last_hit[pixelIndex(x, y, W)];
-          f = std::isfinite(f) ? std::max(f, dmax) : dmax;
-          fp.depth.importance[pixelIndex(x, y, W)] = focusImportance;
-        }
-      }
-    });
+    boxFootprint(
+        P, g, camera, [&P](std::size_t b) { return (P.brickFlags[b] & kBrickFocus) != 0; },
+        focusImportance, fp.depth);
   } else {
     const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
     fp.depth.width = W;
