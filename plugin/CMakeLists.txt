@@ -23,7 +23,8 @@ add_library(idv_importance_plugin_ui STATIC
   importance/src/FindingsModel.cpp
   importance/src/FindingsPanel.cpp importance/src/RenderingPanel.cpp
   importance/src/DcePanel.cpp importance/src/LesionsPanel.cpp importance/src/ImportanceWorkspace.cpp
-  importance/src/ImportancePlugin.cpp importance/src/ImportancePluginReading.cpp
+  importance/src/ImportancePlugin.cpp importance/src/ImportancePluginDce.cpp
+  importance/src/ImportancePluginReading.cpp
   importance/include/idv/plugin/FindingsModel.h importance/include/idv/plugin/FindingsPanel.h
   importance/include/idv/plugin/RenderingPanel.h importance/include/idv/plugin/DcePanel.h
   importance/include/idv/plugin/LesionsPanel.h

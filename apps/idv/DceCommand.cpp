@@ -1,6 +1,6 @@
-// `idv dce PATH [--mask FILE] [--no-motion-correction] --out DIR`: the breast DCE-MRI reading
-// a surgeon plans from (breast/DceAnalysis.h), written into a folder that appears whole or not
-// at all.
+// `idv dce PATH [--mask FILE] [--no-motion-correction] [--nipple X,Y,Z ...] --out DIR`: the breast
+// DCE-MRI reading a surgeon plans from (breast/DceAnalysis.h), written into a folder that appears
+// whole or not at all.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Commands.h"
+#include "NumberList.h"
 #include "TerminalProgress.h"
 #include "idv/breast/DceAnalysis.h"
 #include "idv/breast/KineticMap.h"
@@ -36,6 +37,7 @@ struct DceArgs {
   std::string mask;
   std::string out;
   bool no_motion_correction = false;
+  std::vector<std::string> nipples;  ///< "x,y,z" in LPS mm: the reader's nipple marks
 };
 
 /// The study at `path`: its DCE phases stored as separate series when there are such, else the
@@ -133,9 +135,20 @@ void runDce(const DceArgs& a) {
     }
   }
 
+  std::vector<Vec3> marks;
+  for (const std::string& n : a.nipples) {
+    const std::vector<double> x = parseNumberList(n, "--nipple", 3);
+    marks.push_back({x[0], x[1], x[2]});
+  }
   breast::DceOptions o;
   o.motion_correction = !a.no_motion_correction;
-  const breast::DceAnalysis r = breast::analyseDce(dce, mask ? &*mask : nullptr, o, &progress);
+  breast::DceAnalysis r = breast::analyseDce(dce, mask ? &*mask : nullptr, o, &progress);
+  for (const Vec3& m : marks) {
+    const BodySide side = breast::markNipple(r, m);
+    const Vec3& n = side == BodySide::Left ? *r.anatomy.nipple_left : *r.anatomy.nipple_right;
+    std::printf("nipple of the %s breast marked at (%.1f, %.1f, %.1f) mm LPS\n",
+                side == BodySide::Left ? "left" : "right", n[0], n[1], n[2]);
+  }
   for (const auto& w : r.warnings) {
     std::cerr << "warning: " << w << "\n";
   }
@@ -223,6 +236,10 @@ void addDceCommand(CLI::App& app) {
                   "default: the SEG or RTSTRUCT in PATH that references the study");
   cmd->add_flag("--no-motion-correction", args->no_motion_correction,
                 "Analyse the phases as acquired (no rigid registration to the pre-contrast phase)");
+  cmd->add_option("--nipple", args->nipples,
+                  "A nipple marked by the reader, X,Y,Z in LPS mm (snapped to the nearest skin "
+                  "point of that breast, within 10 mm); once per breast. Default: each breast's "
+                  "most anterior skin point");
   cmd->add_option("--out", args->out, "Output folder (must not exist or be empty)")->required();
   cmd->callback([args] { runDce(*args); });
 }

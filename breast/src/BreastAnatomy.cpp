@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -282,6 +283,33 @@ BreastAnatomy findBreastAnatomy(const CtVolume& anatomy) {
   }
   findChestWall(anatomy, a);
   return a;
+}
+
+BodySide markNipple(BreastAnatomy& a, const Vec3& point, double max_snap_mm) {
+  const bool left = point[0] >= a.midline_x;
+  const Vec3* nearest = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : a.skin) {
+    if ((p[0] >= a.midline_x) == left && norm(p - point) < best) {
+      best = norm(p - point);
+      nearest = &p;
+    }
+  }
+  const std::string side = left ? "left" : "right";
+  if (nearest == nullptr) {
+    throw InputError("nipple mark: no skin of the " + side + " breast in the field of view");
+  }
+  if (best > max_snap_mm) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "nipple mark: the point is %.1f mm from the skin of the %s breast (at most %.1f "
+                  "mm allowed); mark the nipple on the skin",
+                  best, side.c_str(), max_snap_mm);
+    throw InputError(buf);
+  }
+  (left ? a.nipple_left : a.nipple_right) = *nearest;
+  (left ? a.nipple_left_marked : a.nipple_right_marked) = true;
+  return left ? BodySide::Left : BodySide::Right;
 }
 
 }  // namespace idv::breast

@@ -64,7 +64,8 @@ DceAnalysis analyseDce(const DceSeries& dce, const LabelVolume* mask, const DceO
                          " voxels along an axis; phases analysed as acquired");
   }
   if (o.motion_correction && registrable && dce.phases.size() > 1) {
-    MotionCorrected m = correctMotion(dce, o.motion, nullptr);
+    ProgressRange share(progress, 0.0, 0.6);
+    MotionCorrected m = correctMotion(dce, o.motion, &share);
     a.dce = std::move(m.dce);
     a.motion = std::move(m.alignments);
   } else {
@@ -96,6 +97,27 @@ DceAnalysis analyseDce(const DceSeries& dce, const LabelVolume* mask, const DceO
                            static_cast<double>(set.lesions.size()));
   }
   return a;
+}
+
+BodySide markNipple(DceAnalysis& a, const Vec3& point) {
+  const BodySide side = markNipple(a.anatomy, point);
+  std::vector<std::vector<std::int64_t>> voxels(a.lesions.size());
+  const std::uint16_t* l = a.lesion_labels.voxels().data();
+  for (std::size_t v = 0; v < a.lesion_labels.voxels().voxelCount(); ++v) {
+    if (l[v] == 0) {
+      continue;
+    }
+    for (std::size_t n = 0; n < a.lesions.size(); ++n) {
+      if (a.lesions[n].lesion.id == l[v]) {
+        voxels[n].push_back(static_cast<std::int64_t>(v));
+        break;
+      }
+    }
+  }
+  for (std::size_t n = 0; n < a.lesions.size(); ++n) {
+    a.lesions[n].measures = measureLesion(a.anatomy, voxels[n]);
+  }
+  return side;
 }
 
 nlohmann::json lesionsJson(const DceAnalysis& a) {
@@ -142,15 +164,22 @@ nlohmann::json lesionsJson(const DceAnalysis& a) {
                       {"iterations", al.iterations}});
   }
   nlohmann::json nipples = nlohmann::json::object();
+  nlohmann::json sources = nlohmann::json::object();
+  const auto source = [](bool marked) {
+    return marked ? "marked by the reader" : "most anterior skin point";
+  };
   if (a.anatomy.nipple_right) {
     nipples["right"] = vec(*a.anatomy.nipple_right);
+    sources["right"] = source(a.anatomy.nipple_right_marked);
   }
   if (a.anatomy.nipple_left) {
     nipples["left"] = vec(*a.anatomy.nipple_left);
+    sources["left"] = source(a.anatomy.nipple_left_marked);
   }
   return {{"lesions", lesions},
           {"motion_correction", {{"applied", !a.motion.empty()}, {"phases", motion}}},
           {"nipples_lps", nipples},
+          {"nipples_source", sources},
           {"warnings", a.warnings}};
 }
 

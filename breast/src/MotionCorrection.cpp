@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include <itkCommand.h>
 #include <itkImageRegistrationMethodv4.h>
 #include <itkLinearInterpolateImageFunction.h>
 #include <itkMattesMutualInformationImageToImageMetricv4.h>
@@ -79,6 +80,32 @@ Vec3 toVec(const itk::Vector<double, 3>& v) {
   return {v[0], v[1], v[2]};
 }
 
+/// The optimiser's iteration observer: reports the phase's share of the bar (two levels, each up
+/// to `iterations` steps) and stops the optimiser when the delegate asks to cancel.
+struct IterationWatch {
+  ProgressDelegate* progress;
+  Optimizer* optimizer;
+  Registration* registration;
+  bool* cancelled;
+  double phase;   ///< phases done before this one
+  double phases;  ///< phases to register
+  double iterations;
+
+  static void call(itk::Object*, const itk::EventObject&, void* data) {
+    auto* w = static_cast<IterationWatch*>(data);
+    if (w->progress == nullptr) {
+      return;
+    }
+    const double level = static_cast<double>(w->registration->GetCurrentLevel());
+    const double step =
+        std::min(1.0, static_cast<double>(w->optimizer->GetCurrentIteration()) / w->iterations);
+    if (*w->cancelled || !w->progress->update((w->phase + 0.5 * (level + step)) / w->phases)) {
+      *w->cancelled = true;
+      w->optimizer->StopOptimization();
+    }
+  }
+};
+
 }  // namespace
 
 MotionCorrected correctMotion(const DceSeries& dce, const MotionOptions& o,
@@ -152,11 +179,28 @@ MotionCorrected correctMotion(const DceSeries& dce, const MotionOptions& o,
     registration->SetMetricSamplingPercentage(
         std::min(1.0, static_cast<double>(o.samples) / static_cast<double>(g.voxelCount())));
     registration->MetricSamplingReinitializeSeed(20261217);
+    // Progress and cancel between the optimiser's iterations: a cancel stops this level and
+    // every later one at its first iteration, then throws Cancelled below.
+    bool cancelled = false;
+    auto observer = itk::CStyleCommand::New();
+    IterationWatch watch{progress,
+                         optimizer.GetPointer(),
+                         registration.GetPointer(),
+                         &cancelled,
+                         static_cast<double>(p - 1),
+                         static_cast<double>(dce.phases.size() - 1),
+                         static_cast<double>(o.iterations)};
+    observer->SetClientData(&watch);
+    observer->SetCallback(&IterationWatch::call);
+    optimizer->AddObserver(itk::IterationEvent(), observer);
     try {
       registration->Update();
     } catch (const itk::ExceptionObject& e) {
       throw InputError("motion correction of phase " + std::to_string(p) +
                        " failed: " + e.GetDescription());
+    }
+    if (cancelled) {
+      throw Cancelled();
     }
     al.iterations = static_cast<int>(optimizer->GetCurrentIteration());
     al.metric_after = mutualInformation(fixed, moving, transform, probe, o.histogram_bins);

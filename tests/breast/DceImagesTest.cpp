@@ -2,13 +2,17 @@
 // correction of a known translation: each with the number it must give.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
+#include <vector>
 
 #include "idv/breast/DceAnalysis.h"
 #include "idv/breast/KineticMap.h"
 #include "idv/breast/MotionCorrection.h"
 #include "idv/breast/Subtraction.h"
 #include "idv/core/Errors.h"
+#include "idv/core/Progress.h"
 
 namespace idv::breast {
 namespace {
@@ -138,6 +142,44 @@ TEST(MotionCorrection, RecoversAKnownSubvoxelTranslationDespiteEnhancement) {
   const CtVolume& c = *m.dce.phases[1];
   EXPECT_GT(c.at(24, 24, 12), 850);
   EXPECT_EQ(m.dce.phases[0].get(), d.phases[0].get());  // phase 0 shared, not copied
+}
+
+/// Records every fraction reported; asks to cancel from the `cancel_at`-th update on (0: never).
+class Recorder final : public ProgressDelegate {
+ public:
+  explicit Recorder(std::size_t cancel_at = 0) : cancel_at_(cancel_at) {}
+  void start(std::string_view) override {}
+  bool update(double f) override {
+    seen.push_back(f);
+    return cancel_at_ == 0 || seen.size() < cancel_at_;
+  }
+  void complete() override {}
+  std::vector<double> seen;
+
+ private:
+  std::size_t cancel_at_;
+};
+
+// The analysis reports the registration's iterations (not only whole phases), in order, and a
+// cancel during the first phase's registration ends it there: Cancelled, no further update.
+TEST(MotionCorrection, ProgressFollowsTheIterationsAndACancelStopsMidPhase) {
+  const Geometry g({48, 48, 24}, {1.5, 1.5, 3.0}, {-36.0, -36.0, -36.0});
+  DceSeries d;
+  d.phases = {blob(g, {0, 0, 0}, 1.0), blob(g, {1.7, -2.2, 2.0}, 1.8),
+              blob(g, {-1.0, 1.5, -2.0}, 1.5)};
+  d.times_s = {0.0, 90.0, 300.0};
+  Recorder all;
+  (void)analyseDce(d, nullptr, {}, &all);
+  const auto registering =
+      std::count_if(all.seen.begin(), all.seen.end(), [](double f) { return f < 0.6; });
+  EXPECT_GT(registering, 10);  // iterations of two phases, not just the phase ends
+  EXPECT_TRUE(std::is_sorted(all.seen.begin(), all.seen.end()));
+  EXPECT_LE(all.seen.back(), 1.0);
+
+  Recorder stop(3);
+  EXPECT_THROW((void)analyseDce(d, nullptr, {}, &stop), Cancelled);
+  EXPECT_EQ(stop.seen.size(), 3U);
+  EXPECT_LT(stop.seen.back(), 0.3);  // inside phase 1's half of the registration's 0..0.6
 }
 
 TEST(MotionCorrection, AFewSliceStudyIsRefusedAndTheAnalysisGoesOnWithoutIt) {

@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "ProneBreast.h"
 #include "idv/breast/BreastAnatomy.h"
+#include "idv/breast/DceAnalysis.h"
 #include "idv/breast/LesionMeasures.h"
 #include "idv/breast/Lesions.h"
 #include "idv/core/Errors.h"
@@ -146,6 +148,53 @@ TEST(LesionMeasures, AFieldOfViewWithoutAirOrBreastsLeavesDistancesOutWithNotes)
   EXPECT_EQ(m.voxels, 1U);
   EXPECT_NEAR(m.largest_diameter_mm, 1.0, 1e-9);  // one voxel: its own width
   EXPECT_GE(m.notes.size(), 2U);
+}
+
+// A reader's nipple mark: the skin point nearest the click becomes that breast's nipple, the
+// distances follow it, the other breast keeps its own, and a click off the skin is refused.
+TEST(LesionMeasures, AMarkedNippleReplacesTheSkinTipAndTheDistancesFollowIt) {
+  const test::ProneBreast l = test::proneBreast();
+  DceSeries dce;
+  dce.phases = {l.image, l.image, l.image};
+  dce.times_s = {0.0, 90.0, 300.0};
+  DceOptions o;
+  o.motion_correction = false;
+  DceAnalysis a = analyseDce(dce, l.mask.get(), o);
+  ASSERT_EQ(a.lesions.size(), 1U);
+  ASSERT_TRUE(a.lesions[0].measures.distance_to_nipple_mm.has_value());
+  EXPECT_NEAR(*a.lesions[0].measures.distance_to_nipple_mm, 5.0, 1.0);
+  const Vec3 right = *a.anatomy.nipple_right;
+
+  // 40 degrees lateral on the left breast's skin (radius 25 mm about (30, 10, 0)), clicked 2 mm
+  // inside it: the tumour (radius 5 mm about (30, -5, 0)) lies |(16.07, -4.15)| - 5 = 11.6 mm
+  // from that skin point.
+  const double t = 40.0 * std::numbers::pi / 180.0;
+  const Vec3 skin{30.0 + 25.0 * std::sin(t), 10.0 - 25.0 * std::cos(t), 0.0};
+  const Vec3 click = skin + (2.0 / 25.0) * (Vec3{30.0, 10.0, 0.0} - skin);
+  EXPECT_EQ(markNipple(a, click), BodySide::Left);
+  EXPECT_TRUE(a.anatomy.nipple_left_marked);
+  EXPECT_FALSE(a.anatomy.nipple_right_marked);
+  EXPECT_LT(norm(*a.anatomy.nipple_left - skin), 1.5);
+  EXPECT_EQ(norm(*a.anatomy.nipple_right - right), 0.0);
+  ASSERT_TRUE(a.lesions[0].measures.distance_to_nipple_mm.has_value());
+  EXPECT_NEAR(*a.lesions[0].measures.distance_to_nipple_mm, 11.6, 1.0);
+  EXPECT_NEAR(*a.lesions[0].measures.distance_to_skin_mm, 5.0, 1.0);  // the skin did not move
+  const nlohmann::json j = lesionsJson(a);
+  EXPECT_EQ(j.at("nipples_source").at("left"), "marked by the reader");
+  EXPECT_EQ(j.at("nipples_source").at("right"), "most anterior skin point");
+  EXPECT_NEAR(j.at("lesions")[0].at("distance_to_nipple_mm").get<double>(), 11.6, 1.0);
+
+  // 30 mm deep in the torso: not on the skin; the analysis is left as it was.
+  const Vec3 before = *a.anatomy.nipple_left;
+  try {
+    (void)markNipple(a, Vec3{30.0, 45.0, 0.0});
+    ADD_FAILURE() << "a click off the skin was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mm from the skin of the left breast"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(norm(*a.anatomy.nipple_left - before), 0.0);
+  EXPECT_NEAR(*a.lesions[0].measures.distance_to_nipple_mm, 11.6, 1.0);
 }
 
 }  // namespace

@@ -74,6 +74,62 @@ TEST(DceCli, PhantomStudyGivesEachTumourItsLesionWithMeasuresKineticsAndFiles) {
   EXPECT_FALSE(j["motion_correction"]["applied"].get<bool>());
 }
 
+// The reader marks both nipples where the phantom put them: both are taken as marked, the
+// distances stay the truth's; a mark with two numbers or one 40 mm off the skin is refused and
+// leaves no folder.
+TEST(DceCli, NippleMarksAreTakenSnappedToTheSkinAndBadMarksRefused) {
+  test::TempDir dir("cli-dce-nipple");
+  std::string out;
+  ASSERT_EQ(
+      test::run(cli() + " phantom breast-dce --seed 302 --out " + (dir / "study").string(), &out),
+      0)
+      << out;
+  const auto truth = nlohmann::json::parse(std::ifstream(dir / "study" / "truth.json"));
+  ASSERT_EQ(truth["nipples_lps"].size(), 2U);
+  std::string marks;
+  for (const auto& n : truth["nipples_lps"]) {
+    marks += " --nipple " + std::to_string(n[0].get<double>()) + "," +
+             std::to_string(n[1].get<double>()) + "," + std::to_string(n[2].get<double>());
+  }
+  ASSERT_EQ(test::run(cli() + " dce " + (dir / "study").string() + " --no-motion-correction" +
+                          marks + " --out " + (dir / "dce").string(),
+                      &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("nipple of the left breast marked"), std::string::npos) << out;
+  EXPECT_NE(out.find("nipple of the right breast marked"), std::string::npos) << out;
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "dce" / "lesions.json"));
+  EXPECT_EQ(j["nipples_source"]["left"], "marked by the reader");
+  EXPECT_EQ(j["nipples_source"]["right"], "marked by the reader");
+  ASSERT_EQ(j["lesions"].size(), truth["tumours"].size());
+  for (const auto& t : truth["tumours"]) {
+    const std::vector<double> c = t["center_lps"].get<std::vector<double>>();
+    for (const auto& l : j["lesions"]) {
+      const auto p = l["center_lps"].get<std::vector<double>>();
+      if (std::hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]) < 3.0) {
+        EXPECT_NEAR(l["distance_to_nipple_mm"].get<double>(),
+                    t["distance_to_nipple_mm"].get<double>(), 2.0)
+            << t["id"];
+      }
+    }
+  }
+  const std::string target = (dir / "bad").string();
+  EXPECT_NE(
+      test::run(cli() + " dce " + (dir / "study").string() + " --nipple 1,2 --out " + target, &out),
+      0);
+  EXPECT_NE(out.find("--nipple: expected 3 comma-separated numbers"), std::string::npos) << out;
+  const auto& n0 = truth["nipples_lps"][0];
+  const std::string far = std::to_string(n0[0].get<double>()) + "," +
+                          std::to_string(n0[1].get<double>() - 40.0) + "," +
+                          std::to_string(n0[2].get<double>());
+  EXPECT_NE(test::run(cli() + " dce " + (dir / "study").string() +
+                          " --no-motion-correction --nipple " + far + " --out " + target,
+                      &out),
+            0);
+  EXPECT_NE(out.find("mm from the skin"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(target));
+}
+
 TEST(DceCli, CtOrTooFewPhasesAreRefusedAndLeaveNothing) {
   test::TempDir dir("cli-dce-bad");
   std::string out;

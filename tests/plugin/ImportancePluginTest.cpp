@@ -3,16 +3,21 @@
 // to its best view); selecting findings changes the focus; "next finding" walks the table; a
 // mode change in the rendering panel reaches the renderer; a click in the 3D view on a finding
 // moves the cursor onto it; a double-click maximises a view. Breast DCE demo: the phase slider
-// switches the phase, curves have their kinetic type, measurements and the STL export work.
+// switches the phase, curves have their kinetic type, measurements and the STL export work; the
+// 3D context (subtraction, kinetic colours), the nipple mark, Cancel during the analysis.
 // The reader: decisions, a nodule added by Shift+click, axes redrawn by dragging in the axial
 // view, all restored on reopening; File > Export report on a DICOM series.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
 
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSlider>
 #include <QTableView>
@@ -637,11 +642,16 @@ TEST(ImportancePlugin, BreastDcePhasesCurvesMeasuresAndStl) {
   const auto& phases = analysis->dce.phases;
   EXPECT_EQ(axial.volume()->data()[at], phases[4]->data()[at] - phases[0]->data()[at]);
   EXPECT_GT(axial.volume()->data()[at], 100);
-  ASSERT_NE(axial.labels(), nullptr);
+  // The kinetic map is computed in a job (not on the UI thread); the overlay follows it.
+  ASSERT_TRUE(waitFor(
+      [&] { return axial.labels() != nullptr && axial.labels() != ws.window.dataset()->mask; }));
   EXPECT_EQ(axial.labels()->label(axial.labels()->voxels().data()[at])->name, "washout");
   display->setCurrentIndex(0);
   overlay->setChecked(false);
-  EXPECT_EQ(axial.volume().get(), ws.window.dataset()->phases[4].get());
+  // The motion-corrected phase once analysed (the demo moves between phases).
+  ASSERT_FALSE(analysis->motion.empty());
+  EXPECT_EQ(axial.volume().get(), analysis->dce.phases[4].get());
+  EXPECT_EQ(w->dataset()->phases[4].get(), analysis->dce.phases[4].get());
   EXPECT_EQ(axial.labels().get(), ws.window.dataset()->mask.get());
   // Curve at the cursor on each tumour: its own kinetic type.
   auto* source = dce->findChild<QComboBox*>("curveSource");
@@ -663,6 +673,132 @@ TEST(ImportancePlugin, BreastDcePhasesCurvesMeasuresAndStl) {
   ASSERT_TRUE(waitFor([&] { return !written.isEmpty(); }));
   EXPECT_GT(std::filesystem::file_size(dir / "tumour.stl"), 84u + 50u * 100u);
   EXPECT_NE(ws.window.statusText().indexOf("triangles"), -1);
+}
+
+// The DCE dock's 3D context: the early subtraction (a second volume the breast samples) or the
+// subtraction in kinetic colours (an object per kinetic class around the tumour); the reader's
+// nipple mark measures the lesions again, and a mark off the skin is refused with the reason.
+TEST(ImportancePlugin, BreastDceContextIn3dAndTheReadersNippleMark) {
+  Workstation ws;
+  bool measured = false;
+  QObject::connect(ws.plugin, &ImportancePlugin::measuresShown, [&] { measured = true; });
+  ws.window.setDataset(breastDemo());
+  ASSERT_TRUE(waitFor([&] { return measured && !ws.window.busy(); }));
+  ImportanceWorkspace* w = ws.plugin->workspace();
+  DcePanel* dce = ws.plugin->dcePanel();
+  ASSERT_EQ(w->scene()->volumes.size(), 1U);  // the phase, until asked
+  const auto objectNamed = [&](const std::string& n) -> const importance::SceneObject* {
+    for (const auto& o : w->scene()->objects) {
+      if (o.name == n) {
+        return &o;
+      }
+    }
+    return nullptr;
+  };
+
+  dce->setContext3d(DceContextKind::Subtraction);
+  ASSERT_TRUE(waitFor([&] { return w->scene()->volumes.size() == 2U && !ws.window.busy(); }));
+  const auto* breast = objectNamed("breast (early subtraction)");
+  ASSERT_NE(breast, nullptr);
+  EXPECT_EQ(breast->volume, 1);
+  EXPECT_EQ(objectNamed("washout enhancement"), nullptr);
+  // The subtraction is phase 1 - phase 0 of the motion-corrected study.
+  const auto analysis = ws.plugin->dceAnalysis();
+  const auto& sub = *std::get<std::shared_ptr<const FloatVolume>>(w->scene()->volumes[1]);
+  const auto& mask = *ws.window.dataset()->mask;
+  const auto washout = mask.centroidLps(1);
+  Index3 v;
+  const Geometry& g = ws.window.dataset()->geometry();
+  ASSERT_TRUE(g.nearestVoxel(g.lpsToIndex(*washout), v));
+  const std::size_t at = g.size().x * (g.size().y * v.k + v.j) + v.i;
+  EXPECT_EQ(sub.data()[at], static_cast<float>(analysis->dce.phases[1]->data()[at] -
+                                               analysis->dce.phases[0]->data()[at]));
+
+  dce->setContext3d(DceContextKind::KineticMap);
+  ASSERT_TRUE(waitFor([&] { return objectNamed("washout enhancement") != nullptr; }));
+  const importance::Scene& scene = *w->scene();
+  const auto* washoutContext = objectNamed("washout enhancement");
+  EXPECT_EQ(washoutContext->importance, objectNamed("breast")->importance);
+  EXPECT_EQ(washoutContext->volume, 1);
+  EXPECT_TRUE(scene.objects.back().focus);
+  EXPECT_EQ(scene.objects.back().source.label, 1);
+  // Tumour voxels are the tumour (label 1); enhancing voxels outside it carry 1 + their class.
+  const auto& labels = scene.labels->voxels();
+  EXPECT_EQ(labels.data()[at], 1);
+  std::size_t outside = 0;
+  std::size_t agree = 0;
+  ASSERT_TRUE(waitFor([&] { return !ws.window.busy(); }));
+  for (std::size_t n = 0; n < labels.voxelCount(); ++n) {
+    if (mask.voxels().data()[n] == 0 && labels.data()[n] > 1) {
+      ++outside;
+      agree += labels.data()[n] >= 2 && labels.data()[n] <= 4 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(outside, 0U);  // the demo's enhancing glandular tissue and vessels
+  EXPECT_EQ(agree, outside);
+  dce->setContext3d(DceContextKind::Phase);
+  EXPECT_EQ(w->scene()->volumes.size(), 1U);
+
+  // The nipple: a skin point 20-30 mm from the found nipple of lesion 0's breast.
+  const breast::LesionReport& l0 = analysis->lesions[0];
+  const bool left = l0.measures.side == BodySide::Left;
+  const Vec3 found = left ? *analysis->anatomy.nipple_left : *analysis->anatomy.nipple_right;
+  const double before = *l0.measures.distance_to_nipple_mm;
+  std::optional<Vec3> skin;
+  for (const Vec3& p : analysis->anatomy.skin) {
+    if ((p[0] >= analysis->anatomy.midline_x) == left && norm(p - found) > 20.0 &&
+        norm(p - found) < 30.0) {
+      skin = p;
+      break;
+    }
+  }
+  ASSERT_TRUE(skin.has_value());
+  EXPECT_TRUE(ws.plugin->markNippleAt(*skin));
+  const auto marked = ws.plugin->dceAnalysis();
+  EXPECT_TRUE(left ? marked->anatomy.nipple_left_marked : marked->anatomy.nipple_right_marked);
+  EXPECT_GT(std::abs(*marked->lesions[0].measures.distance_to_nipple_mm - before), 1.0);
+  LesionsPanel* lesions = ws.plugin->lesionsPanel();
+  EXPECT_NE(lesions->status().indexOf("nipple marked"), -1) << lesions->status().toStdString();
+  EXPECT_NE(
+      dce->findChild<QLabel*>("tumourMeasures")
+          ->text()
+          .indexOf(QString::number(*marked->lesions[0].measures.distance_to_nipple_mm, 'f', 1)),
+      -1);
+  EXPECT_FALSE(ws.plugin->markNippleAt(found + Vec3{0.0, -40.0, 0.0}));  // 40 mm in the air
+  EXPECT_NE(lesions->status().indexOf("mm from the skin"), -1) << lesions->status().toStdString();
+}
+
+// Cancel in the status bar stops the DCE analysis while it registers the phases (its progress
+// moves with the registration's iterations), and the Lesions dock says so.
+TEST(ImportancePlugin, TheDceAnalysisCanBeCancelledWhileItRegisters) {
+  Workstation ws;
+  QString ended;
+  QObject::connect(&ws.window, &HostWindow::jobFinished,
+                   [&](const QString& title, bool ok, const QString& message) {
+                     if (title == "Analysing the DCE study") {
+                       ended = ok ? QStringLiteral("done") : message;
+                     }
+                   });
+  ws.window.setDataset(breastDemo());
+  auto* bar = ws.window.findChild<QProgressBar*>("jobProgress");
+  auto* cancel = ws.window.findChild<QPushButton*>("cancelJob");
+  ASSERT_NE(bar, nullptr);
+  ASSERT_NE(cancel, nullptr);
+  // Wait until the analysis reports from inside the registration (0 < progress < 60%).
+  ASSERT_TRUE(waitFor([&] {
+    return ws.window.statusText().indexOf("Analysing the DCE study") != -1 && bar->value() > 0 &&
+           bar->value() < 60;
+  }));
+  const int at = bar->value();
+  const auto clicked = std::chrono::steady_clock::now();
+  cancel->click();
+  ASSERT_TRUE(waitFor([&] { return !ended.isEmpty(); }));
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - clicked).count();
+  std::printf("DCE analysis cancelled at %d%%, ended %.0f ms after the click\n", at, ms);
+  EXPECT_EQ(ended.toStdString(), "cancelled");
+  EXPECT_EQ(ws.plugin->dceAnalysis(), nullptr);
+  EXPECT_NE(ws.plugin->lesionsPanel()->status().indexOf("cancelled"), -1);
 }
 
 TEST(ImportancePlugin, AJobForAnOlderDatasetIsDropped) {

@@ -1,9 +1,16 @@
 // The importance-driven plugin's scene from the user's choices: focus from the selected
-// findings or the mask, the panel's settings reaching the scene, no focus -> plain DVR.
+// findings or the mask, the panel's settings reaching the scene, no focus -> plain DVR; a breast
+// DCE phantom's context from its early subtraction and in kinetic colours, rendered.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
+#include "idv/breast/DceSeries.h"
 #include "idv/core/Errors.h"
 #include "idv/importance/FindingImportance.h"
+#include "idv/importance/Image.h"
+#include "idv/importance/Renderer.h"
+#include "idv/phantoms/BreastPhantom.h"
 #include "idv/plugin/WorkstationScene.h"
 
 namespace {
@@ -114,6 +121,99 @@ TEST(WorkstationScene, MaskFocusForMrAndPhaseChecks) {
   bad.context_preset = "no-such-preset";
   EXPECT_THROW((void)buildWorkstationScene(d, 0, bad, focus, resources(), defaultCamera(d, 64, 64)),
                InputError);
+}
+
+Dataset breastDataset() {
+  phantoms::BreastDceSpec spec;
+  spec.seed = 1;
+  spec.effects = phantoms::EffectSpec::parse("noise");
+  phantoms::BreastPhantom p = phantoms::makeBreastDce(spec);
+  Dataset d;
+  d.modality = "MR";
+  breast::DceSeries series = breast::DceSeries::fromMr(p.dce);
+  d.phases = std::move(series.phases);
+  d.phase_times_s = std::move(series.times_s);
+  d.mask = std::make_shared<const LabelVolume>(std::move(p.tumours));
+  d.mask_name = "tumour";
+  return d;
+}
+
+/// Pixels in the washout colour (red; the tumour's orange has as much green as red).
+int redPixels(const importance::RgbaImage& img) {
+  int n = 0;
+  for (const importance::Rgba& p : img.pixels) {
+    n += p.r > 0.1F && p.r > 2.0F * p.g && p.r > 2.0F * p.b ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(WorkstationScene, DceContextFromTheEarlySubtractionAndInKineticColours) {
+  const Dataset d = breastDataset();
+  const breast::DceSeries series{d.phases, d.phase_times_s};
+  const auto images = std::make_shared<const DceImages>(dceImages(series));
+  ASSERT_NE(images->kinetic_map, nullptr);
+  EXPECT_GT(images->enhancement_lo, 0.0);
+  EXPECT_GT(images->enhancement_hi, images->enhancement_lo);
+  const std::size_t v = d.phases[0]->offset(128, 128, 32);
+  EXPECT_EQ(images->subtraction->data()[v],
+            static_cast<float>(d.phases[1]->data()[v] - d.phases[0]->data()[v]));
+  FocusChoice focus;
+  focus.mask = true;
+  const importance::Camera camera = defaultCamera(d, 192, 192);
+  const auto scene = [&](DceContextKind kind, std::shared_ptr<const DceImages> im) {
+    const DceContext c{kind, std::move(im)};
+    return buildWorkstationScene(d, 1, RenderSettings{}, focus, resources(), camera, &c);
+  };
+
+  const importance::Scene phase = scene(DceContextKind::Phase, nullptr);
+  EXPECT_EQ(phase.volumes.size(), 1U);
+  const importance::Scene sub = scene(DceContextKind::Subtraction, images);
+  ASSERT_EQ(sub.volumes.size(), 2U);
+  ASSERT_EQ(sub.objects.size(), 2U);
+  EXPECT_EQ(sub.objects[0].volume, 1);                      // the breast samples the subtraction
+  EXPECT_EQ(sub.objects[1].volume, 0);                      // the tumour its phase
+  EXPECT_EQ(sub.objects[0].tf.evaluate(0.0).opacity, 0.0);  // unenhanced tissue is clear
+  EXPECT_GT(sub.objects[0].tf.evaluate(images->enhancement_hi).opacity, 0.2);
+  const importance::Scene kin = scene(DceContextKind::KineticMap, images);
+  ASSERT_EQ(kin.objects.size(), 5U);  // breast, persistent, plateau, washout, tumour
+  EXPECT_EQ(kin.objects[1].name, "persistent enhancement");
+  EXPECT_EQ(kin.objects[3].name, "washout enhancement");
+  EXPECT_EQ(kin.objects[1].importance, kin.objects[0].importance);  // context, coloured
+  EXPECT_EQ(kin.objects[0].volume, 0);  // the breast's anatomy from the phase
+  EXPECT_EQ(kin.objects[1].volume, 1);  // the classes' opacity from the subtraction
+  EXPECT_TRUE(kin.objects[4].focus);
+  EXPECT_EQ(kin.objects[4].source.label, 1);
+  std::size_t tumour = 0;
+  for (std::size_t n = 0; n < kin.labels->voxels().voxelCount(); ++n) {
+    const std::uint16_t m = d.mask->voxels().data()[n];
+    const std::uint16_t k = images->kinetic_map->voxels().data()[n];
+    const std::uint16_t l = kin.labels->voxels().data()[n];
+    ASSERT_EQ(l, m != 0 ? 1 : k != 0 ? 1 + k : 0) << "voxel " << n;
+    tumour += l == 1 ? 1 : 0;
+  }
+  EXPECT_EQ(static_cast<std::int64_t>(tumour), d.mask->countVoxels(1) + d.mask->countVoxels(2));
+  EXPECT_THROW((void)scene(DceContextKind::Subtraction, nullptr), InputError);
+  auto noKinetics = std::make_shared<DceImages>(*images);
+  noKinetics->kinetic_map.reset();
+  EXPECT_THROW((void)scene(DceContextKind::KineticMap, noKinetics), InputError);
+
+  // Rendered from below (the prone default): the phantom's heart enhances early and washes out,
+  // so the kinetic colours show it red; the phase and the plain subtraction have no red.
+  const int plain = redPixels(importance::Renderer(phase).render());
+  const importance::RgbaImage coloured = importance::Renderer(kin).render();
+  const int washout = redPixels(coloured);
+  const int grey = redPixels(importance::Renderer(sub).render());
+  std::printf("washout-red pixels: phase %d, subtraction %d, kinetic colours %d of %zu\n", plain,
+              grey, washout, coloured.pixels.size());
+  EXPECT_GT(washout, 500);
+  EXPECT_LT(plain + grey, washout / 20);
+  if (const char* dir = std::getenv("IDV_FIGURE_DIR")) {  // the README's figures
+    const importance::Camera big = defaultCamera(d, 400, 400);
+    importance::writePng(importance::Renderer(kin).render(&big),
+                         std::filesystem::path(dir) / "breast-kinetic-context-3d.png");
+    importance::writePng(importance::Renderer(phase).render(&big),
+                         std::filesystem::path(dir) / "breast-phase-context-3d.png");
+  }
 }
 
 TEST(WorkstationScene, ChoicesCoverEveryMode) {

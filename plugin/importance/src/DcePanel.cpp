@@ -57,6 +57,9 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
          "<span style='color:#ffdc00'>&#9632;</span> plateau "
          "<span style='color:#eb1e1e'>&#9632;</span> washout "
          "(initial enhancement &ge; 50%)"));
+  context3d_ = new QComboBox(this);
+  context3d_->setObjectName("context3d");
+  context3d_->setToolTip(tr("What the 3D view shows around the tumour"));
   export_ = new QPushButton(tr("Export tumour surface (STL)..."), this);
   export_->setObjectName("exportStl");
   auto* layout = new QVBoxLayout(this);
@@ -71,7 +74,10 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   slices->addWidget(kinetics_);
   layout->addLayout(slices);
   layout->addWidget(legend);
-  layout->addWidget(export_);
+  auto* bottom = new QHBoxLayout;  // one row: a taller dock would make the window taller
+  bottom->addWidget(context3d_);
+  bottom->addWidget(export_);
+  layout->addLayout(bottom);
   connect(phase_, &QSlider::valueChanged, this, [this](int p) {
     const double t = p >= 0 && static_cast<std::size_t>(p) < times_.size()
                          ? times_[static_cast<std::size_t>(p)]
@@ -83,6 +89,7 @@ DcePanel::DcePanel(QWidget* parent) : QWidget(parent) {
   connect(export_, &QPushButton::clicked, this, [this] { emit exportStlRequested(); });
   connect(display_, &QComboBox::currentIndexChanged, this, [this] { emit sliceDisplayChanged(); });
   connect(kinetics_, &QCheckBox::toggled, this, [this] { emit sliceDisplayChanged(); });
+  connect(context3d_, &QComboBox::currentIndexChanged, this, [this] { emit context3dChanged(); });
 }
 
 void DcePanel::setDataset(const std::shared_ptr<const Dataset>& dataset, std::size_t phase) {
@@ -96,11 +103,24 @@ void DcePanel::setDataset(const std::shared_ptr<const Dataset>& dataset, std::si
   {
     const QSignalBlocker b1(display_);
     const QSignalBlocker b2(kinetics_);
+    const QSignalBlocker b3(context3d_);
     display_->setCurrentIndex(0);
     kinetics_->setChecked(false);
     const bool dce = dataset && dataset->isDce();
+    const bool kinetic = dce && dataset->phases.size() >= 3;
     display_->setEnabled(dce);
-    kinetics_->setEnabled(dce && dataset->phases.size() >= 3);
+    kinetics_->setEnabled(kinetic);
+    context3d_->clear();
+    context3d_->addItem(tr("3D context: the phase"), static_cast<int>(DceContextKind::Phase));
+    if (dce) {
+      context3d_->addItem(tr("3D context: the early subtraction"),
+                          static_cast<int>(DceContextKind::Subtraction));
+    }
+    if (kinetic) {
+      context3d_->addItem(tr("3D context: the subtraction in kinetic colours"),
+                          static_cast<int>(DceContextKind::KineticMap));
+    }
+    context3d_->setEnabled(dce);
   }
   source_->setCurrentIndex(mask ? 0 : 1);
   export_->setEnabled(mask);
@@ -113,6 +133,17 @@ bool DcePanel::showSubtraction() const {
 
 bool DcePanel::showKineticMap() const {
   return kinetics_->isChecked();
+}
+
+DceContextKind DcePanel::context3d() const {
+  return static_cast<DceContextKind>(context3d_->currentData().toInt());
+}
+
+void DcePanel::setContext3d(DceContextKind kind) {
+  const int i = context3d_->findData(static_cast<int>(kind));
+  if (i >= 0) {
+    context3d_->setCurrentIndex(i);
+  }
 }
 
 bool DcePanel::curveOverMask() const {

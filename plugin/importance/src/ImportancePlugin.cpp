@@ -8,8 +8,6 @@
 
 #include <tuple>
 
-#include "idv/breast/KineticMap.h"
-#include "idv/breast/Subtraction.h"
 #include "idv/breast/SurfaceExport.h"
 #include "idv/core/Errors.h"
 #include "idv/detection/NoduleDetector.h"
@@ -142,6 +140,12 @@ void ImportancePlugin::attach(PluginHost& host) {
     updateSliceDisplay();
   });
   connect(dce_, &DcePanel::sliceDisplayChanged, this, &ImportancePlugin::updateSliceDisplay);
+  connect(dce_, &DcePanel::context3dChanged, this, &ImportancePlugin::updateDceContext);
+  connect(lesions_, &LesionsPanel::markNippleRequested, this, [this] {
+    if (host_->cursor()) {
+      markNippleAt(host_->cursor()->position());
+    }
+  });
   connect(dce_, &DcePanel::curveSourceChanged, this, &ImportancePlugin::updateCurve);
   connect(dce_, &DcePanel::exportStlRequested, this, [this] {
     const QString file = QFileDialog::getSaveFileName(workspace_, tr("Export tumour surface"),
@@ -168,7 +172,8 @@ void ImportancePlugin::datasetChanged() {
   dceDock_->setVisible(mr);
   lesionsDock_->setVisible(mr);
   analysis_.reset();
-  kineticMap_.reset();
+  dceImages_.reset();
+  dceImagesPending_ = false;
   lesions_->clear(mr && d && d->mask ? tr("analysing the study...") : tr("no tumour mask"));
   findingsDock_->setVisible(!mr);
   if (!d) {
@@ -181,90 +186,8 @@ void ImportancePlugin::datasetChanged() {
     updateCurve();
   }
   if (mr && d->isDce() && d->mask) {
-    // Lesions, their measurements and kinetics on motion-corrected phases; the first lesion is
-    // focused when they arrive.
-    const std::uint64_t gen = generation_;
-    auto analysis = std::make_shared<breast::DceAnalysis>();
-    host_->runJob(Job{"Analysing the DCE study",
-                      [d, analysis](ProgressDelegate& progress) {
-                        breast::DceSeries series{d->phases, d->phase_times_s};
-                        *analysis = breast::analyseDce(series, d->mask.get(), {}, &progress);
-                      },
-                      [this, gen, analysis] {
-                        if (gen != generation_) {
-                          return;
-                        }
-                        analysis_ = analysis;
-                        kineticMap_.reset();  // from the corrected phases from now on
-                        updateSliceDisplay();
-                        QString status =
-                            tr("%n lesion(s)", "", static_cast<int>(analysis->lesions.size()));
-                        if (!analysis->motion.empty()) {
-                          double moved = 0.0;
-                          for (const breast::PhaseAlignment& a : analysis->motion) {
-                            moved = std::max(moved, a.max_displacement_mm);
-                          }
-                          status +=
-                              tr(", phases motion-corrected (up to %1 mm)").arg(moved, 0, 'f', 1);
-                        }
-                        lesions_->setLesions(analysis->lesions, status);
-                        if (!analysis->lesions.empty()) {
-                          goToLesion(0);
-                        }
-                        emit measuresShown();
-                      },
-                      [this, gen](const std::string& why) {
-                        if (gen == generation_) {
-                          lesions_->clear(tr("analysis: %1").arg(QString::fromStdString(why)));
-                        }
-                      }});
+    analyseDceStudy();
   }
-}
-
-void ImportancePlugin::updateSliceDisplay() {
-  const std::shared_ptr<const Dataset> d = host_->dataset();
-  if (!d || !d->isDce()) {
-    return;
-  }
-  // The motion-corrected phases once the analysis has them, the acquired ones before.
-  breast::DceSeries series{d->phases, d->phase_times_s};
-  if (analysis_) {
-    series = analysis_->dce;
-  }
-  const std::size_t phase = workspace_->phase();
-  std::shared_ptr<const CtVolume> image;
-  if (dce_->showSubtraction() && phase > 0) {
-    const FloatVolume sub = breast::subtraction(series, phase);
-    auto v = std::make_shared<CtVolume>(sub.geometry());
-    std::transform(sub.voxels().begin(), sub.voxels().end(), v->voxels().begin(), [](float x) {
-      return static_cast<std::int16_t>(std::clamp(x, -32768.0F, 32767.0F));
-    });
-    image = std::move(v);
-  }
-  workspace_->setSliceImage(image);
-  std::shared_ptr<const LabelVolume> labels;
-  if (dce_->showKineticMap() && series.phases.size() >= 3) {
-    if (!kineticMap_) {
-      kineticMap_ = std::make_shared<const LabelVolume>(breast::kineticMap(series));
-    }
-    labels = kineticMap_;
-  }
-  workspace_->setSliceLabels(labels);
-}
-
-void ImportancePlugin::goToLesion(int index) {
-  if (!analysis_ || index < 0 || static_cast<std::size_t>(index) >= analysis_->lesions.size()) {
-    return;
-  }
-  const breast::LesionReport& l = analysis_->lesions[static_cast<std::size_t>(index)];
-  lesions_->selectLesion(index);
-  dce_->showLesion(l, analysis_->dce.times_s);
-  workspace_->moveCursorTo(l.measures.center_lps);
-  host_->cursorMoved(this);
-  if (!dce_->curveOverMask()) {
-    updateCurve();
-  }
-  turnToBestView(l.measures.center_lps, [this, index] { emit lesionViewApplied(index); });
 }
 
 void ImportancePlugin::turnToBestView(const Vec3& point, std::function<void()> applied) {
@@ -484,7 +407,9 @@ void ImportancePlugin::updateCurve() {
                        analysis_->dce.times_s);
     }
   } else {
-    dce_->showCurve(curveAtVoxel(*d, host_->cursor()->voxel()), tr("At the cursor"));
+    // The workspace's phases: motion-corrected once the analysis has them.
+    dce_->showCurve(curveAtVoxel(*workspace_->dataset(), host_->cursor()->voxel()),
+                    tr("At the cursor"));
   }
 }
 

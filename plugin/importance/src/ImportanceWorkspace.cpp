@@ -90,6 +90,7 @@ void ImportanceWorkspace::setDataset(std::shared_ptr<const Dataset> dataset,
   phase_ = dataset_ && dataset_->isDce() ? 1 : 0;  // DCE: the first post-contrast phase
   sliceImage_.reset();
   sliceLabels_.reset();
+  dceContext_ = DceContext{};
   maskFocus_ = dataset_ && dataset_->mask != nullptr;
   scene_.reset();
   if (!dataset_) {
@@ -151,6 +152,29 @@ void ImportanceWorkspace::setMaskFocus(bool on) {
 
 void ImportanceWorkspace::setSettings(const RenderSettings& settings) {
   settings_ = settings;
+  rebuild();
+}
+
+void ImportanceWorkspace::setPhases(std::vector<std::shared_ptr<const CtVolume>> phases) {
+  if (!dataset_ || phases.size() != dataset_->phases.size() ||
+      !std::all_of(phases.begin(), phases.end(), [&](const auto& p) {
+        return p && p->geometry().sameGrid(dataset_->geometry());
+      })) {
+    return;
+  }
+  auto d = std::make_shared<Dataset>(*dataset_);
+  d->phases = std::move(phases);
+  dataset_ = std::move(d);
+  if (!sliceImage_) {
+    for (views::SliceViewer* v : slices_) {
+      v->setVolume(dataset_->phases[phase_], cursor_);
+    }
+  }
+  rebuild();
+}
+
+void ImportanceWorkspace::setDceContext(DceContext context) {
+  dceContext_ = std::move(context);
   rebuild();
 }
 
@@ -250,7 +274,8 @@ void ImportanceWorkspace::rebuild() {
   focus.mask = maskFocus_ && focus.findings.empty();
   const importance::Camera camera = scene_ ? view3d_->camera() : defaultCamera(*dataset_, 512, 512);
   try {
-    showScene(buildWorkstationScene(*dataset_, phase_, settings_, focus, resources_, camera));
+    showScene(buildWorkstationScene(*dataset_, phase_, settings_, focus, resources_, camera,
+                                    &dceContext_));
     emit sceneChanged();
   } catch (const std::exception& e) {
     emit sceneFailed(QString::fromUtf8(e.what()));

@@ -1,5 +1,6 @@
 #include "idv/plugin/LesionsPanel.h"
 
+#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
@@ -49,10 +50,20 @@ LesionsPanel::LesionsPanel(QWidget* parent) : QWidget(parent) {
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   auto* go = new QPushButton(tr("Go to lesion"), this);
   go->setObjectName("goToLesion");
+  nipple_ = new QPushButton(tr("Nipple at the cursor"), this);
+  nipple_->setObjectName("markNipple");
+  nipple_->setToolTip(
+      tr("Take the cursor as the nipple of its breast (snapped to the skin within 10 mm) and "
+         "measure the lesions again"));
+  nipple_->setEnabled(false);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(go);
+  buttons->addWidget(nipple_);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(status_);
   layout->addWidget(table_);
-  layout->addWidget(go);
+  layout->addLayout(buttons);
+  connect(nipple_, &QPushButton::clicked, this, [this] { emit markNippleRequested(); });
   connect(go, &QPushButton::clicked, this, [this] {
     if (selectedLesion() >= 0) {
       emit goToRequested(selectedLesion());
@@ -67,6 +78,15 @@ LesionsPanel::LesionsPanel(QWidget* parent) : QWidget(parent) {
 
 void LesionsPanel::clear(const QString& status) {
   table_->setRowCount(0);
+  nipple_->setEnabled(false);
+  status_->setText(status);
+}
+
+QString LesionsPanel::status() const {
+  return status_->text();
+}
+
+void LesionsPanel::setStatus(const QString& status) {
   status_->setText(status);
 }
 
@@ -99,6 +119,7 @@ void LesionsPanel::setLesions(const std::vector<breast::LesionReport>& lesions,
     }
   }
   table_->setSortingEnabled(true);
+  nipple_->setEnabled(!lesions.empty());
   status_->setText(status);
 }
 

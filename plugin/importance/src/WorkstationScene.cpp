@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "idv/breast/KineticMap.h"
+#include "idv/breast/Subtraction.h"
 #include "idv/core/Errors.h"
 #include "idv/importance/FindingImportance.h"
 #include "idv/importance/SceneJson.h"
@@ -25,12 +27,57 @@ void styleContext(importance::SceneObject& o, const RenderSettings& s) {
   o.shaded = s.shaded;
 }
 
+/// The early subtraction's context: clear below the enhancement range, rising to 0.25 opacity
+/// per mm at its top, in `rgb` (grey-white for the plain subtraction).
+importance::TransferFunction subtractionTf(const DceImages& im, const std::array<double, 3>& rgb) {
+  const double lo = im.enhancement_lo;
+  const double hi = std::max(im.enhancement_hi, lo + 1.0);
+  return importance::TransferFunction({{lo, rgb[0], rgb[1], rgb[2], 0.0},
+                                       {lo + 0.3 * (hi - lo), rgb[0], rgb[1], rgb[2], 0.04},
+                                       {hi, rgb[0], rgb[1], rgb[2], 0.25}},
+                                      1.0);
+}
+
+/// The value at fraction q (0..1) of the sorted positive values; 0 when there are none.
+double positivePercentile(std::vector<float> positive, double q) {
+  if (positive.empty()) {
+    return 0.0;
+  }
+  const auto n = static_cast<std::size_t>(q * static_cast<double>(positive.size() - 1));
+  std::nth_element(positive.begin(), positive.begin() + static_cast<std::ptrdiff_t>(n),
+                   positive.end());
+  return static_cast<double>(positive[n]);
+}
+
 }  // namespace
+
+DceImages dceImages(const breast::DceSeries& dce) {
+  if (dce.phases.size() < 2) {
+    throw InputError("workstation: a subtraction needs a pre-contrast and a later phase");
+  }
+  DceImages im;
+  auto sub = std::make_shared<FloatVolume>(breast::subtraction(dce, 1));
+  std::vector<float> positive;
+  for (const float v : sub->voxels()) {
+    if (v > 0.0F) {
+      positive.push_back(v);
+    }
+  }
+  // Unenhanced tissue is noise about 0: its positive half has the median 0.674 sigma (half-normal;
+  // enhancing voxels are a few percent and move it little). Clear below 3 sigma.
+  im.enhancement_lo = 3.0 * positivePercentile(positive, 0.5) / 0.674;
+  im.enhancement_hi = positivePercentile(std::move(positive), 0.999);
+  im.subtraction = std::move(sub);
+  if (dce.phases.size() >= 3) {
+    im.kinetic_map = std::make_shared<const LabelVolume>(breast::kineticMap(dce));
+  }
+  return im;
+}
 
 importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phase,
                                         const RenderSettings& settings, const FocusChoice& focus,
                                         const std::filesystem::path& resources,
-                                        const importance::Camera& camera) {
+                                        const importance::Camera& camera, const DceContext* dce) {
   if (dataset.phases.empty()) {
     throw InputError("workstation: no dataset is open");
   }
@@ -72,23 +119,66 @@ importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phas
     }
     hasFocus = true;
   } else {
+    const bool dceContext = !ct && dce != nullptr && dce->kind != DceContextKind::Phase;
+    const bool kinetic = dceContext && dce->kind == DceContextKind::KineticMap;
+    if (dceContext && !dce->images) {
+      throw InputError("workstation: the DCE context needs the study's early subtraction");
+    }
+    if (kinetic && !dce->images->kinetic_map) {
+      throw InputError("workstation: the kinetic map needs a study of at least 3 phases");
+    }
     importance::SceneObject context;
     context.name = ct ? "chest" : "breast";
     context.importance = settings.context_importance;
     context.tf = preset(resources, contextPreset);
     styleContext(context, settings);
+    std::shared_ptr<LabelVolume> combined;  // tumour 1, kinetic classes 2..4
+    const bool tumour = focus.mask && dataset.mask;
+    if (dceContext) {
+      scene.volumes.emplace_back(dce->images->subtraction);
+    }
+    if (dceContext && !kinetic) {  // in kinetic colours the breast stays its phase: anatomy
+      context.volume = 1;
+      context.name = "breast (early subtraction)";
+      context.tf = subtractionTf(*dce->images, {0.85, 0.85, 0.8});
+    }
     scene.objects.push_back(context);
-    if (focus.mask && dataset.mask) {
-      scene.labels = dataset.mask;
-      importance::SceneObject tumour;
-      tumour.name = dataset.mask_name.empty() ? "mask" : dataset.mask_name;
-      tumour.source.kind = importance::ObjectSource::Kind::Label;
-      tumour.source.label = 0;  // any label of the mask
-      tumour.importance = settings.focus_importance_scale;
-      tumour.focus = true;
-      tumour.tf = preset(resources, ct ? "nodule-red" : "mr-tumour");
-      tumour.shaded = settings.shaded;
-      scene.objects.push_back(tumour);
+    if (kinetic) {
+      const LabelVolume& k = *dce->images->kinetic_map;
+      combined = std::make_shared<LabelVolume>(dataset.geometry());
+      const std::uint16_t* kv = k.voxels().data();
+      const std::uint16_t* mv = tumour ? dataset.mask->voxels().data() : nullptr;
+      std::uint16_t* out = combined->voxels().data();
+      for (std::size_t v = 0; v < combined->voxels().voxelCount(); ++v) {
+        out[v] = mv != nullptr && mv[v] != 0 ? 1
+                 : kv[v] != 0                ? static_cast<std::uint16_t>(1 + kv[v])
+                                             : 0;
+      }
+      for (const LabelInfo& info : k.labels()) {
+        importance::SceneObject o = context;
+        o.name = info.name + " enhancement";
+        o.volume = 1;  // the subtraction
+        o.source.kind = importance::ObjectSource::Kind::Label;
+        o.source.label = static_cast<std::uint16_t>(1 + info.id);
+        o.tf = subtractionTf(*dce->images,
+                             {info.rgb[0] / 255.0, info.rgb[1] / 255.0, info.rgb[2] / 255.0});
+        scene.objects.push_back(o);
+      }
+      scene.labels = combined;
+    }
+    if (tumour) {
+      if (!combined) {
+        scene.labels = dataset.mask;
+      }
+      importance::SceneObject t;
+      t.name = dataset.mask_name.empty() ? "mask" : dataset.mask_name;
+      t.source.kind = importance::ObjectSource::Kind::Label;
+      t.source.label = combined ? 1 : 0;  // 0: any label of the mask
+      t.importance = settings.focus_importance_scale;
+      t.focus = true;
+      t.tf = preset(resources, ct ? "nodule-red" : "mr-tumour");
+      t.shaded = settings.shaded;
+      scene.objects.push_back(t);
       hasFocus = true;
     }
   }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "idv/core/Finding.h"
 #include "idv/core/Volume.h"
 
 namespace idv::breast {
@@ -27,10 +28,18 @@ struct BreastAnatomy {
   std::string chest_wall_note;  ///< why the chest wall was not found, when it was not
   std::optional<Vec3> nipple_right;
   std::optional<Vec3> nipple_left;
+  bool nipple_right_marked = false;  ///< set by markNipple: a reader's mark, not the skin's tip
+  bool nipple_left_marked = false;
 };
 
 /// The chest wall needs a grid whose rows run along LPS x and columns along y (within 25
 /// degrees); otherwise it is left out with a note. Throws InputError for an empty volume.
 BreastAnatomy findBreastAnatomy(const CtVolume& pre_contrast);
+
+/// A reader's mark of the nipple where the most anterior skin point is not it (a flat or
+/// inverted nipple, a breast turned in the coil): the skin point nearest to `point` (LPS mm)
+/// becomes the nipple of the breast on that side of the midline. Returns the side. Throws
+/// InputError, naming the distance, when no skin point of that breast lies within `max_snap_mm`.
+BodySide markNipple(BreastAnatomy& anatomy, const Vec3& point, double max_snap_mm = 10.0);
 
 }  // namespace idv::breast

@@ -59,6 +59,10 @@ LesionCurve curveOver(const DceSeries& dce, const std::vector<std::int64_t>& vox
 DceAnalysis analyseDce(const DceSeries& dce, const LabelVolume* mask,
                        const DceOptions& options = {}, ProgressDelegate* progress = nullptr);
 
+/// A reader's nipple mark (BreastAnatomy.h markNipple) and every lesion measured again against
+/// it; returns the side marked. Throws InputError as markNipple does, leaving `analysis` as it was.
+BodySide markNipple(DceAnalysis& analysis, const Vec3& point);
+
 nlohmann::json lesionsJson(const DceAnalysis& analysis);
 
 }  // namespace idv::breast

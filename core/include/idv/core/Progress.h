@@ -45,6 +45,25 @@ class ProgressScope {
   ProgressDelegate* delegate_;
 };
 
+/// A step of a longer job: forwards update(f) to `parent` as lo + f (hi - lo), so a function that
+/// reports 0..1 of its own work fills its share of the caller's bar, and a cancel reaches it.
+/// start and complete are the caller's (its ProgressScope); a null parent is allowed.
+class ProgressRange final : public ProgressDelegate {
+ public:
+  ProgressRange(ProgressDelegate* parent, double lo, double hi)
+      : parent_(parent), lo_(lo), hi_(hi) {}
+  void start(std::string_view) override {}
+  bool update(double fraction) override {
+    return parent_ == nullptr || parent_->update(lo_ + fraction * (hi_ - lo_));
+  }
+  void complete() override {}
+
+ private:
+  ProgressDelegate* parent_;
+  double lo_;
+  double hi_;
+};
+
 /// A delegate that only records cancellation requests (for API users and tests).
 class CancelFlag final : public ProgressDelegate {
  public:

@@ -2,7 +2,8 @@
 // relative enhancement in % against seconds) at the cursor or over the selected lesion with its
 // type (persistent / plateau / washout), and the surgical measurements of the tumour (volume,
 // largest diameter, distances to the skin, the chest wall and the nipple) with an STL export
-// button.
+// button; what the slice viewers show (phase or subtraction, kinetic map overlay) and what the
+// 3D view's context is (phase, early subtraction, or the subtraction in kinetic colours).
 #pragma once
 
 #include <QWidget>
@@ -11,6 +12,7 @@
 #include "idv/breast/DceAnalysis.h"
 #include "idv/plugin/Dataset.h"
 #include "idv/plugin/TumourAnalysis.h"
+#include "idv/plugin/WorkstationScene.h"
 
 class QChartView;
 class QCheckBox;
@@ -43,12 +45,16 @@ class DcePanel : public QWidget {
   [[nodiscard]] bool showSubtraction() const;
   /// The slice viewers overlay the kinetic map.
   [[nodiscard]] bool showKineticMap() const;
+  /// The 3D view's context.
+  [[nodiscard]] DceContextKind context3d() const;
+  void setContext3d(DceContextKind kind);
 
  signals:
   void phaseChanged(int phase);
   void curveSourceChanged();
   void exportStlRequested();
   void sliceDisplayChanged();
+  void context3dChanged();
 
  private:
   QSlider* phase_ = nullptr;
@@ -63,6 +69,7 @@ class DcePanel : public QWidget {
   QPushButton* export_ = nullptr;
   QComboBox* display_ = nullptr;
   QCheckBox* kinetics_ = nullptr;
+  QComboBox* context3d_ = nullptr;
   std::vector<double> times_;
   QString curveType_;
 };

@@ -5,8 +5,10 @@
 // VPImC balancing, tumour measurements and the STL export. The reader's side
 // (ImportancePluginReading.cpp): decisions kept per series, nodules added by Shift+click in any
 // view (segmented from the click), a finding's axes redrawn by dragging their endpoints in the
-// axial view, and File > Export report (SR, SEG, HTML; report/ReportExport.h). Results of a job
-// started for an older dataset are dropped.
+// axial view, and File > Export report (SR, SEG, HTML; report/ReportExport.h). The breast DCE
+// side (ImportancePluginDce.cpp): the study's analysis, subtraction and kinetic map (host jobs),
+// the 3D view's DCE context, lesions and the reader's nipple mark. Results of a job started for
+// an older dataset are dropped.
 #pragma once
 
 #include <QObject>
@@ -60,6 +62,10 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   /// Breast DCE: cursor to the lesion's centre, its curve and measurements in the DCE panel, and
   /// the 3D view to its best view (a host job). `index` into the analysis' lesions.
   void goToLesion(int index);
+  /// Breast DCE: takes `lps` (mm) as the nipple of its breast (snapped to the skin within 10 mm)
+  /// and measures the lesions again; false, with the reason in the Lesions dock, when the point
+  /// is off the skin or no analysis is there yet.
+  bool markNippleAt(const idv::Vec3& lps);
   /// Writes the mask's surface (the tumour) as STL (a host job).
   void exportSurface(const std::filesystem::path& file);
   /// Detect as soon as a CT dataset arrives (default on).
@@ -80,6 +86,8 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void bestViewApplied(int finding);
   void measuresShown();
   void lesionViewApplied(int lesion);
+  /// The subtraction and kinetic map of the study's current phases are ready.
+  void dceImagesReady();
   void surfaceExported(const QString& file);
   void noduleAdded(const QString& id);
   void noduleNotAdded(const QString& why);
@@ -99,8 +107,16 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   void exportReportDialog();
 
   void updateCurve();
+  void analyseDceStudy();
+  [[nodiscard]] QString lesionsStatus() const;
+  /// The study's phases: motion-corrected once analysed, as acquired before.
+  [[nodiscard]] breast::DceSeries dceSeries() const;
+  /// Computes the subtraction and kinetic map of dceSeries() in a host job (once at a time).
+  void requestDceImages();
   /// Slice viewers: the phase or its subtraction, with or without the kinetic map (DCE dock).
   void updateSliceDisplay();
+  /// The 3D view's context as the DCE dock chose it (its images requested when missing).
+  void updateDceContext();
   /// Global VPImC: balances the visibility for the current view when the scene changes, and
   /// again (warm-started from the last scales) when the camera has settled on a new view.
   void balanceIfGlobal();
@@ -122,8 +138,10 @@ class ImportancePlugin : public QObject, public WorkstationPlugin {
   QPointer<QDockWidget> dceDock_;
   QPointer<LesionsPanel> lesions_;
   QPointer<QDockWidget> lesionsDock_;
-  std::shared_ptr<const breast::DceAnalysis> analysis_;
-  std::shared_ptr<const LabelVolume> kineticMap_;   ///< of the phases the analysis read
+  std::shared_ptr<breast::DceAnalysis> analysis_;  ///< changed in place on the UI thread only
+  std::shared_ptr<const DceImages> dceImages_;     ///< of dceSeries(), once computed
+  bool dceImagesPending_ = false;
+  std::uint64_t dceSeriesVersion_ = 0;              ///< increments when the corrected phases arrive
   std::shared_ptr<const LabelVolume> regions_;      ///< the detected findings' regions
   std::shared_ptr<const FloatVolume> probability_;  ///< nodule probability
   std::shared_ptr<const LabelVolume> lungs_;        ///< lung mask (from detection, or for a click)

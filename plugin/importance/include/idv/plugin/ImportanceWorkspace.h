@@ -42,7 +42,12 @@ class ImportanceWorkspace : public QWidget {
   /// The dataset's mask as focus (MR tumour).
   void setMaskFocus(bool on);
   void setSettings(const RenderSettings& settings);
+  /// A breast DCE study's 3D context (WorkstationScene.h); the phase until set.
+  void setDceContext(DceContext context);
   void setPhase(std::size_t phase);
+  /// Shows `phases` (a DCE study's motion-corrected phases: as many as the dataset's, on its
+  /// grid; otherwise ignored) instead of the acquired ones, in the slice viewers and the 3D view.
+  void setPhases(std::vector<std::shared_ptr<const CtVolume>> phases);
   /// The slice viewers show `volume` instead of the current phase (a DCE subtraction; null: the
   /// phase again), windowed on its own percentiles; the 3D view keeps the phase.
   void setSliceImage(std::shared_ptr<const CtVolume> volume);
@@ -63,6 +68,7 @@ class ImportanceWorkspace : public QWidget {
   /// Replaces the 3D view's scene as is (e.g. with balanced opacity scales).
   void showScene(importance::Scene scene);
   [[nodiscard]] const RenderSettings& settings() const { return settings_; }
+  [[nodiscard]] const DceContext& dceContext() const { return dceContext_; }
   [[nodiscard]] const std::vector<Finding>& findings() const { return findings_; }
   [[nodiscard]] const std::vector<int>& focusFindings() const { return focus_; }
   [[nodiscard]] std::size_t phase() const { return phase_; }
@@ -103,6 +109,7 @@ class ImportanceWorkspace : public QWidget {
   std::vector<int> focus_;
   bool maskFocus_ = false;
   RenderSettings settings_;
+  DceContext dceContext_;
   std::size_t phase_ = 0;
   std::shared_ptr<const CtVolume> sliceImage_;      ///< shown instead of the phase when set
   std::shared_ptr<const LabelVolume> sliceLabels_;  ///< overlay instead of mask/regions when set

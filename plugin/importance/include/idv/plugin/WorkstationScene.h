@@ -2,14 +2,18 @@
 // it): the dataset's current phase as context, the selected findings (CT: focus from their
 // probability, context in distance bands, thesis Sec. 6.1) or the tumour mask (MR) as focus,
 // and the rendering panel's settings (compositing, cut-out slope, levels of sparseness, style of
-// the context, halo, transfer-function preset). No focus: plain DVR of the context.
+// the context, halo, transfer-function preset). No focus: plain DVR of the context. A breast
+// DCE study's context may be its early subtraction instead of the phase, or the subtraction
+// coloured by the kinetic map (DceContext).
 #pragma once
 
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "idv/breast/DceSeries.h"
 #include "idv/core/Finding.h"
 #include "idv/importance/Scene.h"
 #include "idv/plugin/Dataset.h"
@@ -37,6 +41,32 @@ struct RenderSettings {
   double local_mip_threshold = 0.0;  ///< context local MIP (HU for CT)
 };
 
+/// A breast DCE study's context in the 3D view (the DCE dock's choice): the shown phase, the early
+/// subtraction (phase 1 - phase 0: unenhanced tissue clear, enhancement bright), or the phase
+/// with its enhancing voxels in kinetic colours (the kinetic map's persistent blue, plateau
+/// yellow, washout red, their opacity from the early subtraction; each class an object of the
+/// breast's importance: a higher one made the scattered classified voxels cut the breast away
+/// in front of them everywhere, under MImP's importance tiers).
+enum class DceContextKind { Phase, Subtraction, KineticMap };
+
+/// The images a DCE context other than the phase needs, computed once per study (a host job).
+struct DceImages {
+  std::shared_ptr<const FloatVolume> subtraction;  ///< early subtraction, scanner units
+  std::shared_ptr<const LabelVolume> kinetic_map;  ///< breast/KineticMap.h; null for < 3 phases
+  double enhancement_lo = 0.0;  ///< subtraction value at which the context becomes visible: 3
+                                ///< sigma of the noise (from the positive values' median)
+  double enhancement_hi = 1.0;  ///< ... and most opaque: the 99.9th percentile of those values
+};
+
+/// The early subtraction, its enhancement range and (3 phases or more) the kinetic map of `dce`.
+/// Throws InputError for a study of fewer than 2 phases.
+DceImages dceImages(const breast::DceSeries& dce);
+
+struct DceContext {
+  DceContextKind kind = DceContextKind::Phase;
+  std::shared_ptr<const DceImages> images;  ///< needed for Subtraction and KineticMap
+};
+
 struct FocusChoice {
   std::vector<Finding> findings;         ///< the selected findings (CT)
   const LabelVolume* regions = nullptr;  ///< their voxels (label = Finding::label), optional
@@ -44,11 +74,13 @@ struct FocusChoice {
 };
 
 /// The scene for phase `phase` of `dataset` seen by `camera`; presets are read from
-/// `resources`/tf. Throws InputError for an unknown preset or a phase out of range.
+/// `resources`/tf. `dce` (MR only; null: the phase) chooses the context of a DCE study. Throws
+/// InputError for an unknown preset, a phase out of range, or a DCE context without its images.
 importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phase,
                                         const RenderSettings& settings, const FocusChoice& focus,
                                         const std::filesystem::path& resources,
-                                        const importance::Camera& camera);
+                                        const importance::Camera& camera,
+                                        const DceContext* dce = nullptr);
 
 /// `indices` sorted, without duplicates and without those outside [0, count).
 std::vector<int> validFindingIndices(const std::vector<int>& indices, std::size_t count);
