@@ -12,7 +12,7 @@ find_package(OpenGL QUIET)
 # Qt 6 for the workstation (views/, apps/workstation) and the report's plots.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Test)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage ImagingCore
-             FiltersCore FiltersGeneral IOGeometry)
+             FiltersCore FiltersGeneral IOGeometry RenderingCore RenderingFreeType)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM
              ITKConnectedComponents ITKDistanceMap ITKBinaryMathematicalMorphology
              ITKImageFeature ITKThresholding ITKSmoothing ITKRegistrationMethodsv4 ITKMetricsv4

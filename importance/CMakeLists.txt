@@ -1,5 +1,5 @@
 # importance: the importance-driven renderer (scene, plan, ray caster, importance compositing).
-# No Qt; VTK only for PNG files.
+# No Qt; VTK only for PNG files and the labels' text (FreeType).
 idv_add_module(importance
   SOURCES
     src/Camera.cpp
@@ -10,6 +10,8 @@ idv_add_module(importance
     src/GeneralRay.cpp
     src/HaloPass.cpp
     src/ImportancePass.cpp
+    src/LabelDrawing.cpp
+    src/LabelLayout.cpp
     src/MainCast.cpp
     src/PrepareScene.cpp
     src/FindingImportance.cpp
@@ -24,4 +26,5 @@ idv_add_module(importance
     src/VisibilityPass.cpp
     src/VpimcLocalPass.cpp
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS TBB::tbb VTK::IOImage VTK::CommonDataModel)
+  PRIVATE_DEPS TBB::tbb VTK::IOImage VTK::CommonDataModel VTK::RenderingCore
+    VTK::RenderingFreeType)

@@ -135,6 +135,7 @@ void runDemo(const DemoArgs& a) {
         std::pair{importance::Compositing::None, "thorax-dvr.png"}}) {
     scene.compositing = mode;
     scene.effects.halo = mode != importance::Compositing::None;
+    scene.effects.labels = mode != importance::Compositing::None;  // id, long axis, probability
     importance::Renderer renderer(scene);
     importance::RenderStats stats;
     const importance::RgbaImage image = renderer.render(nullptr, &stats);

@@ -69,7 +69,8 @@ json statsJson(const importance::RenderStats& s) {
           {"gradient_evaluations", s.gradient_evaluations},
           {"gradient_bricks_built", s.gradient_bricks_built},
           {"samples_cut", s.samples_cut},
-          {"segments", s.segments}};
+          {"segments", s.segments},
+          {"labels", s.labels}};
 }
 
 json objectsJson(const importance::RenderStats& s) {

@@ -1,5 +1,7 @@
 #include "idv/importance/FindingImportance.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -16,6 +18,19 @@ double findingImportance(double p, const FindingImportanceParams& o) {
   const double span = 1.0 - o.min_probability;
   const double t = span > 0.0 ? std::clamp((p - o.min_probability) / span, 0.0, 1.0) : 1.0;
   return o.focus_min + t * (o.focus_max - o.focus_min);
+}
+
+std::string findingAnnotation(const Finding& f, const std::string& name) {
+  // The long axis a reader reports, else the equivalent-sphere diameter marked as such.
+  char buf[96];
+  if (f.long_axis.length_mm > 0.0) {
+    std::snprintf(buf, sizeof buf, "%s  %.1f mm  p %.2f", name.c_str(), f.long_axis.length_mm,
+                  f.probability);
+  } else {
+    std::snprintf(buf, sizeof buf, "%s  ~%.1f mm  p %.2f", name.c_str(), f.diameter_mm,
+                  f.probability);
+  }
+  return buf;
 }
 
 FindingObjects importanceFromFindings(const std::vector<Finding>& findings, const Geometry& g,
@@ -105,6 +120,7 @@ FindingObjects importanceFromFindings(const std::vector<Finding>& findings, cons
     labels->setLabel({own, f.id.empty() ? "finding " + std::to_string(own) : f.id, {230, 40, 40}});
     SceneObject obj;
     obj.name = f.id.empty() ? "finding " + std::to_string(own) : f.id;
+    obj.annotation = findingAnnotation(f, obj.name);
     obj.source.kind = ObjectSource::Kind::Label;
     obj.source.label = own;
     obj.importance = findingImportance(f.probability, o);

@@ -23,6 +23,8 @@ const char* passName(Pass pass) {
       return "visibility";
     case Pass::Halo:
       return "halo";
+    case Pass::Labels:
+      return "labels";
   }
   return "?";
 }
@@ -96,6 +98,9 @@ RenderPlan RenderPlan::build(const Scene& scene) {
   }
   if (halo) {
     plan.passes.push_back(Pass::Halo);
+  }
+  if (scene.effects.labels && !plan.focus.empty()) {
+    plan.passes.push_back(Pass::Labels);
   }
   return plan;
 }

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "FramePasses.h"
 #include "IndexRay.h"
 #include "PreparedScene.h"
 #include "idv/core/Errors.h"
+#include "idv/importance/LabelDrawing.h"
+#include "idv/importance/LabelLayout.h"
 
 namespace idv::importance {
 
@@ -44,6 +47,7 @@ struct Renderer::Frame {
   detail::SparsenessWork sparseWork;
   std::vector<float> sparse;
   detail::CastTargets cast;
+  std::optional<std::vector<LabelRequest>> labels;  // the focus objects' centres, found once
 };
 
 Renderer::Renderer(Scene scene) : scene_(std::move(scene)) {
@@ -194,6 +198,20 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   }
   if (plan_.has(Pass::Halo)) {
     timed(st, Pass::Halo, [&] { detail::haloPass(f, fr.cut, ds, fr.cast.image); });
+  }
+  if (plan_.has(Pass::Labels) && ds == 1) {  // text on a preview would be unreadable
+    timed(st, Pass::Labels, [&] {
+      if (!fr.labels) {
+        fr.labels = focusLabels(scene_);
+      }
+      // Around what the picture shows (the volume's box may fill the image).
+      const PixelBox avoid =
+          contentBox(fr.cast.image).value_or(projectedBox(camera, scene_.geometry()));
+      const std::vector<PlacedLabel> placed =
+          layoutLabels(*fr.labels, camera, avoid, labelTextSize());
+      drawLabels(fr.cast.image, placed);
+      st.labels = static_cast<int>(placed.size());
+    });
   }
   return std::move(fr.cast.image);
 }

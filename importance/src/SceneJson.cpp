@@ -259,6 +259,7 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
     for (const json& o : j.value("objects", json::array())) {
       SceneObject obj;
       obj.name = o.value("name", "object " + std::to_string(s.objects.size() + 1));
+      obj.annotation = o.value("annotation", std::string());
       const std::string w = where + ": object '" + obj.name + "'";
       if (!o.contains("source")) {
         throw InputError(w + " has no 'source'");
@@ -323,6 +324,7 @@ SceneFile parseScene(const std::string& text, const std::string& where, const fs
       }
       s.effects.wall_layer_mm = number(e, "wall_layer_mm", s.effects.wall_layer_mm, where);
       s.effects.tone_shading = e.value("tone_shading", false);
+      s.effects.labels = e.value("labels", false);
       s.effects.light_azimuth_deg =
           number(e, "light_azimuth_deg", s.effects.light_azimuth_deg, where);
       s.effects.light_elevation_deg =

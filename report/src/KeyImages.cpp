@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -95,9 +96,22 @@ void writeImportanceView(const CtVolume& ct, const LabelVolume& regions,
       importance::importanceFromFindings(focus, scene.geometry(), params, &regions);
   scene.labels = objects.labels;
   scene.objects = std::move(objects.objects);
+  // Labelled with what the report states: the id and the long axis (the reader's nodules carry
+  // no detection probability worth printing).
+  for (importance::SceneObject& o : scene.objects) {
+    for (const Finding& f : findings) {
+      if (o.focus && o.name == f.id) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%s  %.1f mm", f.id.c_str(),
+                      f.long_axis.length_mm > 0.0 ? f.long_axis.length_mm : f.diameter_mm);
+        o.annotation = text;
+      }
+    }
+  }
   scene.compositing =
       focus.empty() ? importance::Compositing::None : importance::Compositing::MImPConical;
   scene.effects.halo = !focus.empty();
+  scene.effects.labels = !focus.empty();
   scene.effects.halo_width_px = 4;
   scene.sample_distance_mm = 0.8;
   scene.camera = importance::cameraFromJson(nlohmann::json{{"from", "anterior"}, {"elevation", 10}},

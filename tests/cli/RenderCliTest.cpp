@@ -40,6 +40,45 @@ TEST(RenderCli, ThoraxNodulesSceneWritesImageStatsAndMatchesItsGolden) {
   test::expectMatchesGolden("thorax-nodules", dir / "t.png");
 }
 
+// effects.labels: the nested spheres' focus (the cube) labelled, the labels pass last in the
+// plan and in the stats; the same scene without it has no such pass and differs in the picture.
+TEST(RenderCli, SceneLabelsAreAPassOfThePlanAndDrawTheFocusLabel) {
+  test::TempDir dir("render-labels");
+  nlohmann::json scene = nlohmann::json::parse(std::ifstream(kScenes / "nested-spheres.json"));
+  scene["effects"]["labels"] = true;
+  scene["objects"][2]["annotation"] = "focus: cube";
+  std::ofstream(dir / "labelled.json") << scene.dump();
+  std::string out;
+  for (const char* name : {"nested-spheres", "labelled"}) {
+    const fs::path json =
+        std::string(name) == "labelled" ? dir / "labelled.json" : kScenes / "nested-spheres.json";
+    ASSERT_EQ(test::run(std::string(IDV_CLI) + " render " + json.string() + " --out " +
+                            (dir / (std::string(name) + ".png")).string() + " --stats " +
+                            (dir / (std::string(name) + ".stats.json")).string(),
+                        &out),
+              0)
+        << out;
+  }
+  const auto plain = nlohmann::json::parse(std::ifstream(dir / "nested-spheres.stats.json"));
+  const auto with = nlohmann::json::parse(std::ifstream(dir / "labelled.stats.json"));
+  EXPECT_EQ(plain["labels"], 0);
+  EXPECT_EQ(with["labels"], 1);
+  EXPECT_EQ(with["plan"].back()["pass"], "labels");
+  EXPECT_NE(plain["plan"].back()["pass"], "labels");
+  EXPECT_EQ(with["cut_tiers"].size(), 2U);  // the nested cut-aways stay
+  const importance::RgbaImage a = importance::readPng(dir / "nested-spheres.png");
+  const importance::RgbaImage b = importance::readPng(dir / "labelled.png");
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  int white = 0;
+  for (std::size_t p = 0; p < a.pixels.size(); ++p) {
+    white +=
+        b.pixels[p].r > 0.8F && b.pixels[p].g > 0.8F && b.pixels[p].b > 0.8F && a.pixels[p].r < 0.3F
+            ? 1
+            : 0;
+  }
+  EXPECT_GT(white, 30);  // the text's glyphs where the plain picture is dark
+}
+
 TEST(RenderCli, BreastTumourSceneMatchesItsGoldenAndOrbitWritesFrames) {
   test::TempDir dir("render");
   std::string out;

@@ -438,6 +438,74 @@ TEST(ImportancePlugin, GlobalVpimcIsBalancedAgainWhenTheCameraSettlesOnANewView)
   EXPECT_TRUE(status->isHidden());
 }
 
+// The panel's "labels": each focus finding labelled in the 3D view with its id, long axis and
+// probability, placed again when the camera moves, never crossing; off again: none.
+TEST(ImportancePlugin, FindingLabelsInThe3dViewFollowTheSelectionAndTheCamera) {
+  Workstation ws;
+  const int detected = ws.openThoraxAndWait();
+  ASSERT_GE(detected, 3);
+  ImportanceWorkspace* w = ws.plugin->workspace();
+  auto* labels = ws.plugin->renderingPanel()->findChild<QCheckBox*>("labels");
+  ASSERT_NE(labels, nullptr);
+  EXPECT_FALSE(labels->isChecked());
+  views::View3D& view = w->view3d();
+  view.repaint();
+  EXPECT_TRUE(view.labels().empty());
+  labels->setChecked(true);
+  EXPECT_TRUE(w->scene()->effects.labels);
+  ws.plugin->findingsPanel()->select({0, 1, 2});
+  view.repaint();
+  ASSERT_EQ(view.labels().size(), 3U);
+  const Finding& f0 = w->findings()[0];
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "%s  %.1f mm  p %.2f", f0.id.c_str(),
+                f0.long_axis.length_mm, f0.probability);
+  EXPECT_EQ(view.labels()[0].text, expected);
+  const auto noCrossing = [&] {
+    const auto& l = view.labels();
+    for (std::size_t a = 0; a < l.size(); ++a) {
+      for (std::size_t b = a + 1; b < l.size(); ++b) {
+        if (importance::segmentsCross(
+                {l[a].anchor_x, l[a].anchor_y}, {l[a].leader_x, l[a].leader_y},
+                {l[b].anchor_x, l[b].anchor_y}, {l[b].leader_x, l[b].leader_y})) {
+          return false;
+        }
+      }
+    }
+    return true;
+  };
+  EXPECT_TRUE(noCrossing());
+  // The anchor is the finding's centre as the view projects it.
+  importance::Camera c = view.camera();
+  c.width = view.width();
+  c.height = view.height();
+  const auto p0 = c.project(f0.center_lps);
+  ASSERT_TRUE(p0.has_value());
+  EXPECT_LT(std::hypot(view.labels()[0].anchor_x - (*p0)[0], view.labels()[0].anchor_y - (*p0)[1]),
+            3.0);
+  // A new view: placed again (the best view centres finding 0; the others move).
+  const std::vector<importance::PlacedLabel> before = view.labels();
+  importance::Camera side = c;
+  side.position = c.focal_point + Vec3{norm(c.position - c.focal_point), 0.0, 0.0};
+  view.setCamera(side);
+  view.repaint();
+  ASSERT_EQ(view.labels().size(), 3U);
+  double moved = 0.0;
+  for (const auto& a : before) {
+    for (const auto& b : view.labels()) {
+      if (a.text == b.text) {
+        moved = std::max(moved, std::hypot(a.anchor_x - b.anchor_x, a.anchor_y - b.anchor_y));
+      }
+    }
+  }
+  EXPECT_GT(moved, 10.0);
+  EXPECT_TRUE(noCrossing());
+  labels->setChecked(false);
+  view.repaint();
+  EXPECT_TRUE(view.labels().empty());
+  ASSERT_TRUE(waitFor([&] { return !ws.window.busy(); }));
+}
+
 TEST(ImportancePlugin, ImportanceHaloQualityAndStyleControlsReachTheScene) {
   Workstation ws;
   ASSERT_GT(ws.openThoraxAndWait(), 0);

@@ -1,5 +1,6 @@
 #include "idv/views/View3D.h"
 
+#include <QFontMetricsF>
 #include <QMetaObject>
 #include <QMouseEvent>
 #include <QPainter>
@@ -54,6 +55,12 @@ View3D::~View3D() {
 }
 
 void View3D::setScene(importance::Scene scene) {
+  labelRequests_.clear();
+  if (scene.effects.labels) {  // drawn here, crisp over previews too
+    labelRequests_ = importance::focusLabels(scene);
+    labelGrid_ = scene.geometry();
+    scene.effects.labels = false;
+  }
   {
     std::unique_lock<std::mutex> lock(mutex_);
     // Wait for a running frame to end before the renderer is replaced.
@@ -212,8 +219,21 @@ void View3D::worker() {
         o.cancel = &cancel_;
         const importance::RgbaImage img = renderer->render(&r.camera, nullptr, o);
         const QImage q = toQImage(img, bg);
+        // What the picture shows, in full-size pixels: the labels go around it.
+        std::optional<importance::PixelBox> content = importance::contentBox(img);
+        if (content) {
+          for (double& v : *content) {
+            v *= static_cast<double>(ds);
+          }
+        }
         QMetaObject::invokeMethod(
-            this, [this, q, ds, serial = r.serial] { show(q, ds, serial); }, Qt::QueuedConnection);
+            this,
+            [this, q, ds, content, serial = r.serial] {
+              if (show(q, ds, serial)) {
+                content_ = content;
+              }
+            },
+            Qt::QueuedConnection);
       } catch (const Cancelled&) {
         ++cancelled_;
         break;
@@ -227,15 +247,16 @@ void View3D::worker() {
   }
 }
 
-void View3D::show(const QImage& image, int downsample, std::uint64_t serial) {
+bool View3D::show(const QImage& image, int downsample, std::uint64_t serial) {
   if (serial < imageSerial_ || (serial == imageSerial_ && downsample > imageDownsample_)) {
-    return;  // an older camera or a coarser frame than the one shown
+    return false;  // an older camera or a coarser frame than the one shown
   }
   image_ = image;
   imageDownsample_ = downsample;
   imageSerial_ = serial;
   update();
   emit frameShown();
+  return true;
 }
 
 void View3D::paintEvent(QPaintEvent* /*event*/) {
@@ -252,6 +273,35 @@ void View3D::paintEvent(QPaintEvent* /*event*/) {
     p.drawLine(QPointF(m->x() + 2, m->y()), QPointF(m->x() + r, m->y()));
     p.drawLine(QPointF(m->x(), m->y() - r), QPointF(m->x(), m->y() - 2));
     p.drawLine(QPointF(m->x(), m->y() + 2), QPointF(m->x(), m->y() + r));
+  }
+  placed_.clear();
+  if (!labelRequests_.empty()) {
+    importance::Camera c = camera();
+    c.width = std::max(16, width());
+    c.height = std::max(16, height());
+    const QFontMetricsF metrics(font());
+    constexpr double pad = 3.0;
+    placed_ = importance::layoutLabels(
+        labelRequests_, c, content_.value_or(importance::projectedBox(c, labelGrid_)),
+        [&](const std::string& text) -> std::array<double, 2> {
+          return {metrics.horizontalAdvance(QString::fromStdString(text)) + 2.0 * pad,
+                  metrics.height() + 2.0 * pad};
+        });
+    p.setRenderHint(QPainter::Antialiasing, true);
+    const QColor leader(242, 230, 115);
+    for (const importance::PlacedLabel& l : placed_) {
+      // Pixel centres at integers in the camera's image: +0.5 in widget coordinates.
+      const QPointF anchor(l.anchor_x + 0.5, l.anchor_y + 0.5);
+      p.setPen(QPen(leader, 1.2));
+      p.drawLine(anchor, QPointF(l.leader_x, l.leader_y));
+      p.setBrush(leader);
+      p.drawEllipse(anchor, 2.0, 2.0);
+      const QRectF box(l.box_x, l.box_y, l.box_w, l.box_h);
+      p.setBrush(QColor(0, 0, 0, 150));
+      p.drawRect(box);
+      p.setPen(Qt::white);
+      p.drawText(box, Qt::AlignCenter, QString::fromStdString(l.text));
+    }
   }
 }
 

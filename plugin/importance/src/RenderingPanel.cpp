@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
@@ -76,6 +77,9 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   fill(style_, styleChoices());
   halo_ = new QCheckBox(tr("halo around the focus"), this);
   halo_->setObjectName("halo");
+  labels_ = new QCheckBox(tr("labels"), this);
+  labels_->setObjectName("labels");
+  labels_->setToolTip(tr("Label each focus object (id, long axis, probability) in the 3D view"));
   shaded_ = new QCheckBox(tr("shading"), this);
   shaded_->setObjectName("shaded");
   preset_ = new QComboBox(this);
@@ -91,7 +95,13 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Sparseness"), sparseness_);
   form->addRow(tr("Context style"), style_);
   form->addRow(tr("Context colours"), preset_);
-  form->addRow(halo_);
+  {
+    auto* row = new QHBoxLayout;  // one row: the panel keeps its height
+    row->addWidget(halo_);
+    row->addWidget(labels_);
+    row->addStretch(1);
+    form->addRow(row);
+  }
   // Folded away by default: importances, halo, quality and the context style's parameters.
   auto* toggle = new QToolButton(this);
   toggle->setObjectName("detailToggle");
@@ -210,6 +220,7 @@ RenderingPanel::RenderingPanel(QWidget* parent) : QWidget(parent) {
   connect(style_, &QComboBox::currentIndexChanged, this, &RenderingPanel::emitChange);
   connect(preset_, &QComboBox::currentIndexChanged, this, &RenderingPanel::emitChange);
   connect(halo_, &QCheckBox::toggled, this, &RenderingPanel::emitChange);
+  connect(labels_, &QCheckBox::toggled, this, &RenderingPanel::emitChange);
   connect(shaded_, &QCheckBox::toggled, this, &RenderingPanel::emitChange);
   for (QDoubleSpinBox* b : {focusImportance_, bandImportance_[0], bandImportance_[1],
                             bandImportance_[2], contextImportance_, haloWidth_, sampleDistance_,
@@ -226,6 +237,7 @@ RenderSettings RenderingPanel::settings() const {
   s.sparseness = sparsenessChoices()[static_cast<std::size_t>(sparseness_->currentIndex())].second;
   s.context_style = styleChoices()[static_cast<std::size_t>(style_->currentIndex())].second;
   s.halo = halo_->isChecked();
+  s.labels = labels_->isChecked();
   s.shaded = shaded_->isChecked();
   s.context_preset =
       preset_->currentIndex() <= 0 ? std::string() : preset_->currentText().toStdString();
@@ -252,6 +264,7 @@ void RenderingPanel::setSettings(const RenderSettings& s) {
   sparseness_->setCurrentIndex(indexOf(sparsenessChoices(), s.sparseness));
   style_->setCurrentIndex(indexOf(styleChoices(), s.context_style));
   halo_->setChecked(s.halo);
+  labels_->setChecked(s.labels);
   shaded_->setChecked(s.shaded);
   const int p = preset_->findText(QString::fromStdString(s.context_preset));
   preset_->setCurrentIndex(std::max(p, 0));

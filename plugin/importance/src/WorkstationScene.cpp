@@ -184,6 +184,7 @@ importance::Scene buildWorkstationScene(const Dataset& dataset, std::size_t phas
   }
   scene.compositing = hasFocus ? settings.compositing : importance::Compositing::None;
   scene.effects.halo = hasFocus && settings.halo;
+  scene.effects.labels = hasFocus && settings.labels;
   scene.validate();
   return scene;
 }

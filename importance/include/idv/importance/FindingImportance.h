@@ -40,6 +40,10 @@ FindingObjects importanceFromFindings(const std::vector<Finding>& findings, cons
                                       const FindingImportanceParams& params,
                                       const LabelVolume* regions = nullptr);
 
+/// A finding's label in the 3D view: "F01  12.4 mm  p 0.97" (the long axis; without one the
+/// equivalent-sphere diameter, "~").
+std::string findingAnnotation(const Finding& f, const std::string& name);
+
 /// Importance of a finding of probability p (0 below min_probability).
 double findingImportance(double probability, const FindingImportanceParams& params);
 

@@ -22,6 +22,7 @@ enum class Pass {
   VpimcLocal,  ///< the occluding context rescaled to its target opacity (Eq. 5.1)
   Visibility,  ///< each object's visibility (Sec. 5.1)
   Halo,        ///< image-space halo around the footprint
+  Labels,      ///< the focus objects' labels and leaders (full-size frames; previews skip it)
 };
 
 /// The pass's name as `idv render --stats` prints it ("prepare", "main_cast", ...).
@@ -91,6 +92,7 @@ struct RenderStats {
   std::vector<ObjectVisibility> objects;    ///< when the plan has the visibility pass
   LocalVpimcStats local_vpimc;              ///< when the plan has the vpimc_local pass
   std::vector<CutTier> cut_tiers;           ///< MImP with importance tiers, most important first
+  int labels = 0;                           ///< labels drawn (the labels pass)
 };
 
 }  // namespace idv::importance

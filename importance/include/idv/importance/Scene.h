@@ -60,6 +60,7 @@ struct ObjectSource {
 
 struct SceneObject {
   std::string name;
+  std::string annotation;  ///< its label's text in the image (Effects::labels); empty: the name
   ObjectSource source;
   double importance = 1.0;  ///< >= 0
   bool focus = false;       ///< true: a focus object (default: the objects of highest importance)
@@ -100,7 +101,8 @@ struct Effects {
   /// MImP's importance tiers, the most important ones (1: the focus's cut alone; at most 4).
   int max_cut_tiers = 2;
   bool halo = false;
-  bool tone_shading = false;      ///< cool-to-warm instead of Phong, over the full N.L range
+  bool tone_shading = false;  ///< cool-to-warm instead of Phong, over the full N.L range
+  bool labels = false;  ///< each focus object labelled, with a leader to its centre (LabelLayout.h)
   bool fast_gradients = false;    ///< gradient of the trilinear cell (no extra lookups, faceted)
                                   ///< instead of central differences one voxel apart
   bool visibility = false;        ///< evaluate per-object visibility (Sec. 5.1) into the stats

@@ -5,7 +5,9 @@
 // data between frames; only one frame is rendered at a time. A left click (no drag) picks, on
 // the render thread, the first visible sample of the most important object under the pointer
 // (signal picked, LPS mm); Shift+click picks the same way and then asks to add a nodule there
-// (markRequested). setMarker() shows the linked cursor as a cross.
+// (markRequested). setMarker() shows the linked cursor as a cross. A scene with effects.labels
+// gets its focus objects' labels drawn by Qt over every frame (importance/LabelLayout.h, placed
+// again for each camera; the renderer's own labels pass is left to files).
 #pragma once
 
 #include <QImage>
@@ -18,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "idv/importance/LabelLayout.h"
 #include "idv/importance/Renderer.h"
 
 namespace idv::views {
@@ -57,6 +60,8 @@ class View3D : public QWidget {
   void requestPick(const QPointF& widgetPos, bool mark = false);
   /// The linked cursor (LPS mm) drawn as a cross where it projects; hidden when unset.
   void setMarker(const Vec3& lps);
+  /// The labels drawn with the last paint (widget pixels; empty without effects.labels).
+  [[nodiscard]] const std::vector<importance::PlacedLabel>& labels() const { return placed_; }
   /// Widget position of the marker, when it projects inside the view.
   [[nodiscard]] std::optional<QPointF> markerPosition() const;
 
@@ -85,7 +90,8 @@ class View3D : public QWidget {
   };
   void post(bool coarseOnly);
   void worker();
-  void show(const QImage& image, int downsample, std::uint64_t serial);
+  /// False when the frame is older or coarser than the one shown (then it is dropped).
+  bool show(const QImage& image, int downsample, std::uint64_t serial);
 
   std::unique_ptr<importance::Renderer> renderer_;
   importance::Camera camera_;
@@ -110,6 +116,10 @@ class View3D : public QWidget {
   QPointF pressMouse_;
   bool dragging_ = false;
   std::optional<Vec3> marker_;
+  std::vector<importance::LabelRequest> labelRequests_;  ///< of the scene's focus objects
+  Geometry labelGrid_;
+  std::vector<importance::PlacedLabel> placed_;
+  std::optional<importance::PixelBox> content_;  ///< the shown frame's content (widget pixels)
 };
 
 }  // namespace idv::views

@@ -1,7 +1,7 @@
 // The rendering panel: compositing mode (DVR, MImP cylindrical / conical with its slope, AImC
 // image / object space, VPImC local / global), levels-of-sparseness scheme, style of the
-// context, halo, shading and the context's transfer-function preset; folded away below them,
-// the importances (focus, each context band), halo width and colour, the 3D view's quality
+// context, halo, labels, shading and the context's transfer-function preset; folded away below
+// them, the importances (focus, each context band), halo width and colour, the 3D view's quality
 // (sample distance, and whether the frame shown is a preview) and the context style's
 // parameters. Every change is emitted at once as the whole RenderSettings. Below, the slice
 // viewers' window (CT presets, or the MR percentile window) and the overlays' opacity.
@@ -79,6 +79,7 @@ class RenderingPanel : public QWidget {
   QComboBox* sparseness_ = nullptr;
   QComboBox* style_ = nullptr;
   QCheckBox* halo_ = nullptr;
+  QCheckBox* labels_ = nullptr;
   QCheckBox* shaded_ = nullptr;
   QComboBox* preset_ = nullptr;
   QComboBox* window_ = nullptr;

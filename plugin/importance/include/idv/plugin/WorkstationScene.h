@@ -26,6 +26,7 @@ struct RenderSettings {
   importance::Sparseness sparseness = importance::Sparseness::Opacity;
   importance::Style context_style = importance::Style::DVR;
   bool halo = true;
+  bool labels = false;  ///< each focus object labelled in the 3D view (id, long axis, probability)
   std::string context_preset;  ///< empty: ct-lung for CT, mr-breast for MR
   bool shaded = true;
   double sample_distance_mm = 1.0;  ///< the 3D view's quality: smaller is finer and slower
