@@ -15,6 +15,7 @@ idv_add_module(importance
     src/MainCast.cpp
     src/PrepareScene.cpp
     src/FindingImportance.cpp
+    src/FindingScene.cpp
     src/GradientBricks.cpp
     src/VisibilityBalance.cpp
     src/PngIo.cpp

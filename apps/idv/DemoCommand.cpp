@@ -13,8 +13,9 @@
 #include "TerminalProgress.h"
 #include "idv/core/Errors.h"
 #include "idv/core/FindingsJson.h"
+#include "idv/detection/Froc.h"
 #include "idv/detection/NoduleDetector.h"
-#include "idv/importance/FindingImportance.h"
+#include "idv/importance/FindingScene.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
 #include "idv/phantoms/PhantomWriter.h"
@@ -100,7 +101,9 @@ void runDemo(const DemoArgs& a) {
   for (const Finding& f : found.findings) {
     std::string truth = "false positive";
     for (const auto& l : p.truth.lesions) {
-      if (norm(l.center_lps - f.center_lps) <= std::max(0.5 * l.diameter_mm, 3.0)) {
+      // The FROC's hit rule: the same a test counts as found.
+      if (detection::hits({f.center_lps, f.probability, f.diameter_mm},
+                          {l.name, l.center_lps, l.diameter_mm, l.type, l.context})) {
         truth =
             l.name + " (" + l.context + ", " + std::to_string(std::lround(l.diameter_mm)) + " mm)";
       }
@@ -109,34 +112,21 @@ void runDemo(const DemoArgs& a) {
                 std::string(toString(f.type)).c_str(), truth.c_str());
   }
 
-  importance::Scene scene;
   const auto ct = std::make_shared<const CtVolume>(std::move(p.hu));
-  scene.volumes.emplace_back(ct);
-  auto preset = [](const char* name) {
-    return importance::transferFunctionFromJson(nlohmann::json{{"preset", name}}, resourceDir(),
-                                                "demo");
-  };
-  importance::FindingImportanceParams params;
-  params.focus_tf = preset("nodule-red");
-  params.context_tf = preset("ct-lung");
-  params.shaded = true;
-  params.min_probability = 0.5;
-  importance::FindingObjects objects =
-      importance::importanceFromFindings(found.findings, scene.geometry(), params, &found.regions);
-  scene.labels = objects.labels;
-  scene.objects = std::move(objects.objects);
-  scene.effects.halo = true;
-  scene.effects.halo_width_px = 5;
-  scene.sample_distance_mm = 0.7;
-  scene.camera = importance::cameraFromJson(nlohmann::json{{"from", "anterior"}, {"elevation", 10}},
-                                            scene.geometry(), 512, 512);
+  importance::FindingSceneOptions sceneOptions;
+  sceneOptions.min_probability = 0.5;
+  importance::Scene scene =
+      importance::findingScene(ct, found.findings, &found.regions, resourceDir(), sceneOptions);
   for (const auto& [mode, name] :
        {std::pair{importance::Compositing::MImPConical, "thorax-importance.png"},
         std::pair{importance::Compositing::None, "thorax-dvr.png"}}) {
-    scene.compositing = mode;
-    scene.effects.halo = mode != importance::Compositing::None;
-    scene.effects.labels = mode != importance::Compositing::None;  // id, long axis, probability
-    importance::Renderer renderer(scene);
+    importance::Scene view = scene;  // the volumes are shared, not copied
+    if (mode == importance::Compositing::None) {
+      view.compositing = mode;
+      view.effects.halo = false;
+      view.effects.labels = false;
+    }
+    importance::Renderer renderer(std::move(view));
     importance::RenderStats stats;
     const importance::RgbaImage image = renderer.render(nullptr, &stats);
     const fs::path out = fs::path(a.out) / name;

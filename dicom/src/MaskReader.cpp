@@ -86,27 +86,39 @@ std::array<std::uint8_t, 3> labToRgb(DcmItem& item) {
   return {c(r), c(g), c(b)};
 }
 
-}  // namespace
-
-static LoadedMask readSegmentationUnguarded(const fs::path& file, const Geometry& grid,
-                                            const std::string& expected) {
+/// Reads `file` into `ff` and checks it is `what` (its SOP class) referencing the expected
+/// series: the mask's modality, references and empty labels on `grid`. Throws InputError naming
+/// the file and the problem.
+LoadedMask openMask(DcmFileFormat& ff, const fs::path& file, const char* sop_class,
+                    const char* what, const char* modality, const Geometry& grid,
+                    const std::string& expected) {
   detail::requireDictionary();
-  detail::registerCodecs();
-  DcmFileFormat ff;
-  OFCondition c = ff.loadFile(file.c_str());
+  const OFCondition c = ff.loadFile(file.c_str());
   if (c.bad()) {
     throw InputError(file.string() + ": cannot read: " + c.text());
   }
   DcmDataset& ds = *ff.getDataset();
-  if (str(ds, DCM_SOPClassUID) != UID_SegmentationStorage) {
-    throw InputError(file.string() + ": not a DICOM Segmentation (SOP class " +
-                     str(ds, DCM_SOPClassUID) + ")");
+  if (str(ds, DCM_SOPClassUID) != sop_class) {
+    throw InputError(file.string() + ": not " + what + " (SOP class " + str(ds, DCM_SOPClassUID) +
+                     ")");
   }
   LoadedMask out;
-  out.modality = "SEG";
+  out.modality = modality;
   collectReferencedSeries(ds, out.referenced_series_uids);
   checkReference(file, out.referenced_series_uids, expected);
   out.labels = LabelVolume(grid);
+  return out;
+}
+
+}  // namespace
+
+static LoadedMask readSegmentationUnguarded(const fs::path& file, const Geometry& grid,
+                                            const std::string& expected) {
+  detail::registerCodecs();
+  DcmFileFormat ff;
+  LoadedMask out =
+      openMask(ff, file, UID_SegmentationStorage, "a DICOM Segmentation", "SEG", grid, expected);
+  DcmDataset& ds = *ff.getDataset();
 
   DcmSequenceOfItems* segments = nullptr;
   if (ds.findAndGetSequence(DCM_SegmentSequence, segments).bad() || segments->card() == 0) {
@@ -146,8 +158,8 @@ static LoadedMask readSegmentationUnguarded(const fs::path& file, const Geometry
   ff.getMetaInfo()->findAndGetOFString(DCM_TransferSyntaxUID, tsUid);
   const bool known = tsUid.empty() || DcmXfer(tsUid.c_str()).getXfer() != EXS_Unknown;
   if (!known || original.isEncapsulated()) {
-    c = known ? ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr)
-              : EC_CannotChangeRepresentation;
+    const OFCondition c = known ? ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr)
+                                : EC_CannotChangeRepresentation;
     if (c.bad() || !ds.canWriteXfer(EXS_LittleEndianExplicit)) {
       throw InputError(
           file.string() + ": cannot decode SEG pixel data in transfer syntax " +
@@ -248,22 +260,10 @@ static LoadedMask readSegmentationUnguarded(const fs::path& file, const Geometry
 
 static LoadedMask readRtStructUnguarded(const fs::path& file, const Geometry& grid,
                                         const std::string& expected) {
-  detail::requireDictionary();
   DcmFileFormat ff;
-  const OFCondition c = ff.loadFile(file.c_str());
-  if (c.bad()) {
-    throw InputError(file.string() + ": cannot read: " + c.text());
-  }
+  LoadedMask out = openMask(ff, file, UID_RTStructureSetStorage, "an RT Structure Set", "RTSTRUCT",
+                            grid, expected);
   DcmDataset& ds = *ff.getDataset();
-  if (str(ds, DCM_SOPClassUID) != UID_RTStructureSetStorage) {
-    throw InputError(file.string() + ": not an RT Structure Set (SOP class " +
-                     str(ds, DCM_SOPClassUID) + ")");
-  }
-  LoadedMask out;
-  out.modality = "RTSTRUCT";
-  collectReferencedSeries(ds, out.referenced_series_uids);
-  checkReference(file, out.referenced_series_uids, expected);
-  out.labels = LabelVolume(grid);
 
   DcmSequenceOfItems* rois = nullptr;
   DcmSequenceOfItems* contours = nullptr;

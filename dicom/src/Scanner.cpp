@@ -16,6 +16,18 @@
 
 namespace idv::dicom {
 
+SeriesIdentity SeriesIdentity::of(const ImageHeader& h) {
+  SeriesIdentity id;
+  id.series_uid = h.series_uid;
+  id.study_uid = h.study_uid;
+  id.frame_of_reference_uid = h.frame_of_reference_uid;
+  id.patient_id = h.patient_id;
+  id.patient_name = h.patient_name;
+  id.modality = h.modality;
+  id.description = h.series_description;
+  return id;
+}
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -347,15 +359,9 @@ ScanResult scanFiles(const std::vector<fs::path>& files, const ScanOptions& opti
     SeriesInfo& se = series[h.series_uid];
     seriesParents[h.series_uid] = {pid, h.study_uid};
     if (se.series_uid.empty()) {
-      se.series_uid = h.series_uid;
-      se.modality = h.modality;
-      se.description = h.series_description;
+      static_cast<SeriesIdentity&>(se) = SeriesIdentity::of(h);
       se.date = h.study_date;
       se.series_number = h.series_number;
-      se.study_uid = h.study_uid;
-      se.patient_id = h.patient_id;
-      se.patient_name = h.patient_name;
-      se.frame_of_reference_uid = h.frame_of_reference_uid;
     }
     std::string notSlice;
     if (!isImageSop(h)) {

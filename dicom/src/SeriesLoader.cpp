@@ -172,13 +172,7 @@ class StackLoader {
     }
 
     LoadedSeries out;
-    out.series_uid = series_.series_uid;
-    out.study_uid = series_.study_uid;
-    out.frame_of_reference_uid = series_.frame_of_reference_uid;
-    out.patient_id = series_.patient_id;
-    out.patient_name = series_.patient_name;
-    out.modality = series_.modality;
-    out.description = series_.description;
+    static_cast<SeriesIdentity&>(out) = series_;
     out.sop_class_uid = images_.front()->sop_class_uid;
     out.geometry = g;
     out.phase_times_s = split.times_s;

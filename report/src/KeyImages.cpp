@@ -6,7 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "idv/importance/FindingImportance.h"
+#include "idv/importance/FindingScene.h"
 #include "idv/importance/Image.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
@@ -75,27 +75,17 @@ void writeAxialKeyImage(const CtVolume& ct, const LabelVolume& regions, const Fi
 void writeImportanceView(const CtVolume& ct, const LabelVolume& regions,
                          const std::vector<Finding>& findings,
                          const std::filesystem::path& resources, const std::filesystem::path& png) {
-  importance::Scene scene;
   // The renderer keeps the volume; a copy (the report runs once, the CT stays the caller's).
   const auto volume = std::make_shared<const CtVolume>(ct.clone());
-  scene.volumes.emplace_back(volume);
-  auto preset = [&](const char* name) {
-    return importance::transferFunctionFromJson(nlohmann::json{{"preset", name}}, resources,
-                                                "report");
-  };
-  importance::FindingImportanceParams params;
-  params.focus_tf = preset("nodule-red");
-  params.context_tf = preset("ct-lung");
-  params.shaded = true;
-  params.min_probability = 0.0;
   std::vector<Finding> focus = findings;
   for (Finding& f : focus) {
     f.probability = 1.0;  // reported: the reader's nodules, all of the highest importance
   }
-  importance::FindingObjects objects =
-      importance::importanceFromFindings(focus, scene.geometry(), params, &regions);
-  scene.labels = objects.labels;
-  scene.objects = std::move(objects.objects);
+  importance::FindingSceneOptions options;
+  options.min_probability = 0.0;
+  options.sample_distance_mm = 0.8;
+  options.halo_width_px = 4.0;
+  importance::Scene scene = importance::findingScene(volume, focus, &regions, resources, options);
   // Labelled with what the report states: the id and the long axis (the reader's nodules carry
   // no detection probability worth printing).
   for (importance::SceneObject& o : scene.objects) {
@@ -108,14 +98,6 @@ void writeImportanceView(const CtVolume& ct, const LabelVolume& regions,
       }
     }
   }
-  scene.compositing =
-      focus.empty() ? importance::Compositing::None : importance::Compositing::MImPConical;
-  scene.effects.halo = !focus.empty();
-  scene.effects.labels = !focus.empty();
-  scene.effects.halo_width_px = 4;
-  scene.sample_distance_mm = 0.8;
-  scene.camera = importance::cameraFromJson(nlohmann::json{{"from", "anterior"}, {"elevation", 10}},
-                                            scene.geometry(), 512, 512);
   importance::Renderer renderer(scene);
   importance::writePng(renderer.render(), png);
 }

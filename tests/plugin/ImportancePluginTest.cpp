@@ -417,17 +417,23 @@ TEST(ImportancePlugin, GlobalVpimcIsBalancedAgainWhenTheCameraSettlesOnANewView)
   ASSERT_NE(status, nullptr);
   EXPECT_TRUE(status->isHidden());
   mode->setCurrentIndex(mode->findText("VPImC global"));
-  ASSERT_TRUE(waitFor([&] { return !ws.window.busy() && w->view3d().showsFinalFrame(); }));
+  // The balance renders up to 40 times on the chest: on a loaded 2-core machine that can take
+  // more than the usual minute (a hang guard, not a time limit).
+  constexpr int kBalanceMs = 240000;
+  ASSERT_TRUE(
+      waitFor([&] { return !ws.window.busy() && w->view3d().showsFinalFrame(); }, kBalanceMs));
   const importance::BalanceReport first = ws.plugin->lastBalance();
   EXPECT_FALSE(first.warm_start);
   EXPECT_FALSE(first.scales.empty());
   EXPECT_TRUE(status->text().contains("cold")) << status->text().toStdString();
   // A new view: once its full frame is shown, the balance runs again from the last scales.
   w->view3d().setCamera(w->view3d().camera().orbited(0.7));
-  ASSERT_TRUE(waitFor([&] {
-    return !ws.window.busy() && w->view3d().showsFinalFrame() &&
-           ws.plugin->lastBalance().warm_start;
-  }));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        return !ws.window.busy() && w->view3d().showsFinalFrame() &&
+               ws.plugin->lastBalance().warm_start;
+      },
+      kBalanceMs));
   const importance::BalanceReport& again = ws.plugin->lastBalance();
   EXPECT_TRUE(status->text().contains("warm")) << status->text().toStdString();
   EXPECT_TRUE(std::isfinite(again.residual));

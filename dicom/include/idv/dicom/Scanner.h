@@ -34,16 +34,24 @@ struct OtherImage {
   std::string reason;
 };
 
-struct SeriesInfo {
+/// What names a series, for display and for the exports (SEG, SR) that reference it: the same
+/// fields in the scan's listing (SeriesInfo) and in the loaded volume (LoadedSeries).
+struct SeriesIdentity {
   std::string series_uid;
-  std::string modality;
-  std::string description;
-  std::string date;
-  int series_number = 0;
   std::string study_uid;
+  std::string frame_of_reference_uid;
   std::string patient_id;
   std::string patient_name;
-  std::string frame_of_reference_uid;
+  std::string modality;
+  std::string description;
+
+  /// The identity an image's header carries.
+  static SeriesIdentity of(const ImageHeader& h);
+};
+
+struct SeriesInfo : SeriesIdentity {
+  std::string date;
+  int series_number = 0;
   std::vector<ImageHeader> images;       ///< image files of the stacks
   std::vector<ImageHeader> localizers;   ///< listed apart, never stacked
   std::vector<ImageHeader> others;       ///< SEG, RTSTRUCT, SR, ...: not images to stack

@@ -27,15 +27,7 @@ struct LoadOptions {
   int threads = 2;
 };
 
-struct LoadedSeries {
-  // Identity, for display and for exports (SEG) that reference the source.
-  std::string series_uid;
-  std::string study_uid;
-  std::string frame_of_reference_uid;
-  std::string patient_id;
-  std::string patient_name;
-  std::string modality;
-  std::string description;
+struct LoadedSeries : SeriesIdentity {  // the identity, for display and for exports (SEG)
   std::string sop_class_uid;
   std::vector<std::string> sop_instance_uids;  ///< source image of each slice k (phase 0)
   std::vector<std::string> source_files;       ///< same order
