@@ -101,21 +101,20 @@ DceAnalysis analyseDce(const DceSeries& dce, const LabelVolume* mask, const DceO
 
 BodySide markNipple(DceAnalysis& a, const Vec3& point) {
   const BodySide side = markNipple(a.anatomy, point);
-  std::vector<std::vector<std::int64_t>> voxels(a.lesions.size());
+  // Each lesion's voxels, gathered in one pass by its label (lesion_labels holds the ids).
+  std::uint16_t top = 0;
+  for (const LesionReport& r : a.lesions) {
+    top = std::max(top, r.lesion.id);
+  }
+  std::vector<std::vector<std::int64_t>> voxels(std::size_t{top} + 1);
   const std::uint16_t* l = a.lesion_labels.voxels().data();
   for (std::size_t v = 0; v < a.lesion_labels.voxels().voxelCount(); ++v) {
-    if (l[v] == 0) {
-      continue;
-    }
-    for (std::size_t n = 0; n < a.lesions.size(); ++n) {
-      if (a.lesions[n].lesion.id == l[v]) {
-        voxels[n].push_back(static_cast<std::int64_t>(v));
-        break;
-      }
+    if (l[v] != 0 && l[v] <= top) {
+      voxels[l[v]].push_back(static_cast<std::int64_t>(v));
     }
   }
-  for (std::size_t n = 0; n < a.lesions.size(); ++n) {
-    a.lesions[n].measures = measureLesion(a.anatomy, voxels[n]);
+  for (LesionReport& r : a.lesions) {
+    r.measures = measureLesion(a.anatomy, voxels[r.lesion.id]);
   }
   return side;
 }
