@@ -4,7 +4,8 @@
 // and as acquired. Per row: the time, the peak resident memory, and against the truth the
 // largest motion residual (voxels; as acquired: the motion itself), the tumours whose kinetic
 // type is right, and the largest volume and distance errors.
-//   idv_bench_dce [--quick] --out results-dce.csv     (--quick: one seed instead of three)
+//   idv_bench_dce [--quick] --out results-dce.csv
+// (--quick: one seed instead of three, on 128 x 128 x 32 at 2.8 x 2.8 x 5 mm)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,6 +30,10 @@ int main(int argc, char** argv) {
   for (const std::uint64_t seed : seeds) {
     phantoms::BreastDceSpec spec;
     spec.seed = seed;
+    if (quick) {  // the same breasts on a grid of half the resolution (1/8 of the voxels)
+      spec.size = {128, 128, 32};
+      spec.spacing_mm = {2.8, 2.8, 5.0};
+    }
     spec.effects = phantoms::EffectSpec::parse("noise,pve,motion");
     const phantoms::BreastPhantom p = phantoms::makeBreastDce(spec);
     const breast::DceSeries dce = breast::DceSeries::fromMr(p.dce);

@@ -1,7 +1,8 @@
 // Our plain DVR against VTK 9.1's vtkFixedPointVolumeRayCastMapper on the same volume, transfer
 // function, camera, sample distance and image size, in one run; plus our importance modes and
 // the preview frame. Medians over repeated frames; ratio = ours / VTK; PSNR between the images.
-// Run under xvfb-run (VTK needs a render window): bench/run-render-bench.sh.
+// Run under xvfb-run (VTK needs a render window): bench/run-render-bench.sh. --quick: the
+// 256x256x99 phantom at 256x256 pixels, 3 frames (the smoke run of `idv bench --quick`).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -207,7 +208,7 @@ int main(int argc, char** argv) {
                      std::make_shared<CtVolume>(std::move(l.int16_phases.front())), nullptr,
                      "ct-lung"});
   }
-  const int size = 512;
+  const int size = quick ? 256 : 512;
   const double step = 0.68;
   for (Case& c : cases) {
     const TransferFunction tf =

@@ -389,7 +389,9 @@ void runBench(const BenchArgs& a) {
   };
   if (sibling("idv_bench_dce", quick, "dce.csv")) {
     rep.md << "\n## Breast DCE-MRI: motion correction on and off\n\nThe analysis of `idv dce` on "
-              "the breast phantom (256 x 256 x 64 x 6, noise, partial volume, motion; `dce.csv`), "
+              "the breast phantom ("
+           << (a.quick ? "128 x 128 x 32" : "256 x 256 x 64")
+           << " x 6, noise, partial volume, motion; `dce.csv`), "
               "against its truth:\n\n| seed | motion correction | s | peak MB | residual (voxels) "
               "| kinetics right | volume error % | distance error mm | tumour voxels typed right % "
               "|\n|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";

@@ -655,7 +655,10 @@ TEST(ImportancePlugin, ModeChangesReachTheRendererAndPickingMovesTheCursor) {
   EXPECT_TRUE(w->view3d().isVisible());
 }
 
-TEST(ImportancePlugin, BreastDcePhasesCurvesMeasuresAndStl) {
+// The breast DCE workflow on one analysis of the demo study (the motion-corrected analysis takes
+// 13-15 s, so one test walks the whole reading): phases, curves, measures, slice displays, STL,
+// the 3D context and the reader's nipple mark.
+TEST(ImportancePlugin, BreastDceReading) {
   Workstation ws;
   bool measured = false;
   QObject::connect(ws.plugin, &ImportancePlugin::measuresShown, [&] { measured = true; });
@@ -747,19 +750,15 @@ TEST(ImportancePlugin, BreastDcePhasesCurvesMeasuresAndStl) {
   ASSERT_TRUE(waitFor([&] { return !written.isEmpty(); }));
   EXPECT_GT(std::filesystem::file_size(dir / "tumour.stl"), 84u + 50u * 100u);
   EXPECT_NE(ws.window.statusText().indexOf("triangles"), -1);
-}
 
-// The DCE dock's 3D context: the early subtraction (a second volume the breast samples) or the
-// subtraction in kinetic colours (an object per kinetic class around the tumour); the reader's
-// nipple mark measures the lesions again, and a mark off the skin is refused with the reason.
-TEST(ImportancePlugin, BreastDceContextIn3dAndTheReadersNippleMark) {
-  Workstation ws;
-  bool measured = false;
-  QObject::connect(ws.plugin, &ImportancePlugin::measuresShown, [&] { measured = true; });
-  ws.window.setDataset(breastDemo());
-  ASSERT_TRUE(waitFor([&] { return measured && !ws.window.busy(); }));
-  ImportanceWorkspace* w = ws.plugin->workspace();
-  DcePanel* dce = ws.plugin->dcePanel();
+  // The DCE dock's 3D context: the early subtraction (a second volume the breast samples) or the
+  // subtraction in kinetic colours (an object per kinetic class around the tumour); the reader's
+  // nipple mark measures the lesions again, and a mark off the skin is refused with the reason.
+  // Back to the first lesion (the washout tumour, label 1) first.
+  bool back = false;
+  QObject::connect(ws.plugin, &ImportancePlugin::lesionViewApplied, [&](int l) { back = l == 0; });
+  ws.plugin->goToLesion(0);
+  ASSERT_TRUE(waitFor([&] { return back && !ws.window.busy(); }));
   ASSERT_EQ(w->scene()->volumes.size(), 1U);  // the phase, until asked
   const auto objectNamed = [&](const std::string& n) -> const importance::SceneObject* {
     for (const auto& o : w->scene()->objects) {
@@ -777,14 +776,7 @@ TEST(ImportancePlugin, BreastDceContextIn3dAndTheReadersNippleMark) {
   EXPECT_EQ(breast->volume, 1);
   EXPECT_EQ(objectNamed("washout enhancement"), nullptr);
   // The subtraction is phase 1 - phase 0 of the motion-corrected study.
-  const auto analysis = ws.plugin->dceAnalysis();
   const auto& sub = *std::get<std::shared_ptr<const FloatVolume>>(w->scene()->volumes[1]);
-  const auto& mask = *ws.window.dataset()->mask;
-  const auto washout = mask.centroidLps(1);
-  Index3 v;
-  const Geometry& g = ws.window.dataset()->geometry();
-  ASSERT_TRUE(g.nearestVoxel(g.lpsToIndex(*washout), v));
-  const std::size_t at = g.size().x * (g.size().y * v.k + v.j) + v.i;
   EXPECT_EQ(sub.data()[at], static_cast<float>(analysis->dce.phases[1]->data()[at] -
                                                analysis->dce.phases[0]->data()[at]));
 
@@ -831,7 +823,6 @@ TEST(ImportancePlugin, BreastDceContextIn3dAndTheReadersNippleMark) {
   const auto marked = ws.plugin->dceAnalysis();
   EXPECT_TRUE(left ? marked->anatomy.nipple_left_marked : marked->anatomy.nipple_right_marked);
   EXPECT_GT(std::abs(*marked->lesions[0].measures.distance_to_nipple_mm - before), 1.0);
-  LesionsPanel* lesions = ws.plugin->lesionsPanel();
   EXPECT_NE(lesions->status().indexOf("nipple marked"), -1) << lesions->status().toStdString();
   EXPECT_NE(
       dce->findChild<QLabel*>("tumourMeasures")
@@ -879,8 +870,17 @@ TEST(ImportancePlugin, AJobForAnOlderDatasetIsDropped) {
   Workstation ws;
   int detected = -1;
   QObject::connect(ws.plugin, &ImportancePlugin::detectionFinished, [&](int n) { detected = n; });
+  bool detectionEnded = false;
+  QObject::connect(&ws.window, &HostWindow::jobFinished,
+                   [&](const QString& title, bool, const QString&) {
+                     detectionEnded = detectionEnded || title == "Detecting nodules";
+                   });
   ws.window.setDataset(thoraxDemo());  // detection starts ...
   ws.window.setDataset(breastDemo());  // ... and the dataset changes before it ends
+  // The detection's done() has run when its job reports the end; the breast analysis queued
+  // behind it is not what this test is about: cancel it rather than wait its 15 s.
+  ASSERT_TRUE(waitFor([&] { return detectionEnded; }));
+  ws.window.findChild<QPushButton*>("cancelJob")->click();
   ASSERT_TRUE(waitFor([&] { return !ws.window.busy(); }));
   EXPECT_EQ(detected, -1);
   EXPECT_TRUE(ws.plugin->workspace()->findings().empty());

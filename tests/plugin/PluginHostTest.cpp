@@ -7,6 +7,7 @@
 #include <QDockWidget>
 #include <QFile>
 #include <QFileInfo>
+#include <QPushButton>
 #include <QTabWidget>
 #include <atomic>
 #include <filesystem>
@@ -69,7 +70,15 @@ TEST(PluginRegistry, LoadedPluginsAttachToTheHostAndShareTheCursor) {
   EXPECT_NE(w.findChild<QDockWidget*>("findingsDock"), nullptr);
   EXPECT_NE(w.findChild<QDockWidget*>("dceDock"), nullptr);
   w.setDataset(breastDemo());
-  ASSERT_TRUE(waitFor([&] { return !w.busy(); }));
+  // The importance plugin's DCE analysis (15 s) is not what this test is about: cancelled.
+  auto* cancel = w.findChild<QPushButton*>("cancelJob");
+  ASSERT_NE(cancel, nullptr);
+  ASSERT_TRUE(waitFor([&] {
+    if (w.busy()) {
+      cancel->click();
+    }
+    return !w.busy();
+  }));
   // The slices plugin shows the dataset and follows the cursor moved elsewhere.
   w.viewTabs()->setCurrentIndex(1);
   auto* viewer = w.findChild<QWidget*>("slicesViewer");
