@@ -15,6 +15,7 @@ add_executable(idv
   idv/DetectCommand.cpp
   idv/InfoCommand.cpp
   idv/NumberList.cpp
+  idv/PacsCommand.cpp
   idv/PhantomCommand.cpp
   idv/RenderCommand.cpp
   idv/ReportCommand.cpp
@@ -22,7 +23,7 @@ add_executable(idv
   idv/SceneResolver.cpp
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
-target_link_libraries(idv PRIVATE idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_breast idv_phantoms idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_link_libraries(idv PRIVATE idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_breast idv_phantoms idv_dicom_net idv_dicom idv_core_itk idv_core CLI11::CLI11)
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}")
 idv_target_defaults(idv)
 # CLI11 and nlohmann-json are header-only and heavy; every command file includes both.

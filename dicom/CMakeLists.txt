@@ -18,3 +18,4 @@ idv_add_module(dicom
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb DCMTK::dcmdata DCMTK::dcmimgle DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::dcmseg
                DCMTK::dcmfg DCMTK::dcmiod DCMTK::dcmrt DCMTK::dcmsr DCMTK::cmr)
+add_subdirectory(net)

@@ -10,10 +10,12 @@ target_link_libraries(idv_plugin_api INTERFACE idv_core idv_dicom idv_views Qt6:
 
 add_library(idv_plugin_host STATIC
   host/src/PluginRegistry.cpp host/src/JobRunner.cpp host/src/HostWindow.cpp
-  host/src/DatasetSources.cpp
-  host/include/idv/plugin/JobRunner.h host/include/idv/plugin/HostWindow.h)
+  host/src/DatasetSources.cpp host/src/PacsDialog.cpp
+  host/include/idv/plugin/JobRunner.h host/include/idv/plugin/HostWindow.h
+  host/include/idv/plugin/PacsDialog.h)
 target_include_directories(idv_plugin_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include)
-target_link_libraries(idv_plugin_host PUBLIC idv_plugin_api idv_dicom idv_phantoms idv_breast)
+target_link_libraries(idv_plugin_host PUBLIC idv_plugin_api idv_dicom idv_dicom_net idv_phantoms
+  idv_breast)
 set_target_properties(idv_plugin_host PROPERTIES AUTOMOC ON)
 idv_target_defaults(idv_plugin_host)
 

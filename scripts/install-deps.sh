@@ -23,6 +23,10 @@ PACKAGES=(
   dcmtk dicom3tools
   # packaging: cpack's dependency list (dpkg-shlibdeps) and the desktop entry's validator
   dpkg-dev desktop-file-utils
+  # the PACS the network tests start on 127.0.0.1 (Orthanc, seeded with curl through its REST
+  # API; openssl makes its TLS certificates), and strace for the test that no program opens a
+  # socket unless told to
+  orthanc curl strace openssl
 )
 
 missing=()
@@ -43,3 +47,11 @@ echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+# Debian starts an installed Orthanc as a system service (ports 4242 and 8042). The tests start
+# their own on free ports; a service idv's set-up installed is stopped and disabled again.
+for p in "${missing[@]}"; do
+  if [ "$p" = orthanc ] && command -v systemctl > /dev/null && [ -d /run/systemd/system ]; then
+    echo "install-deps: stopping and disabling the orthanc service the package started"
+    $SUDO systemctl disable --now orthanc || true
+  fi
+done

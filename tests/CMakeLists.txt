@@ -35,6 +35,7 @@ add_subdirectory(breast)
 add_subdirectory(reading)
 add_subdirectory(views)
 add_subdirectory(plugin)
+add_subdirectory(pacs)
 
 add_subdirectory(fuzz)
 

@@ -25,5 +25,7 @@ void addReportCommand(CLI::App& app);
 void addSliceCommand(CLI::App& app);
 /// `idv dce PATH [--mask FILE] [--no-motion-correction] --out DIR` (DceCommand.cpp).
 void addDceCommand(CLI::App& app);
+/// `idv pacs echo|find|get|send --pacs AET@HOST:PORT` (PacsCommand.cpp; dicom/net).
+void addPacsCommand(CLI::App& app);
 
 }  // namespace idv::cli

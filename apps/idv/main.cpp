@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   idv::cli::addReportCommand(app);
   idv::cli::addSliceCommand(app);
   idv::cli::addDceCommand(app);
+  idv::cli::addPacsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

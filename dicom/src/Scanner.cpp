@@ -251,6 +251,12 @@ ScanResult scan(const fs::path& path, const ScanOptions& options, ProgressDelega
         result.warnings.push_back(dir.string() + ": " + walkEc.message());
         break;
       }
+      // Hidden folders are not the dataset's: a PACS retrieval in progress
+      // (.idv-retrieving-*), version control, a viewer's cache.
+      if (it->is_directory(walkEc) && it->path().filename().string().front() == '.') {
+        it.disable_recursion_pending();
+        continue;
+      }
       if (it->is_regular_file(walkEc)) {
         files.push_back(it->path());
       }

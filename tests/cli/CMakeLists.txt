@@ -54,3 +54,8 @@ add_dependencies(install_tests idv idv-workstation idv-fit-nodule-model idv-impo
 if(TARGET idv-plot)
   add_dependencies(install_tests idv-plot)
 endif()
+# `idv pacs` against Orthanc on 127.0.0.1 (started by the test): find, get, detect, report, send.
+idv_add_gtest(pacs_cli_tests LABELS phantom NOT_SANITIZED
+  SOURCES PacsCliTest.cpp ../support/OrthancServer.cpp ../support/TestSupport.cpp
+  DEPS idv_core idv_reading nlohmann_json::nlohmann_json)
+add_dependencies(pacs_cli_tests idv)

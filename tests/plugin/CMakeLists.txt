@@ -21,9 +21,9 @@ foreach(bad wrong-iid wrong-version needs-more)
 endforeach()
 
 idv_add_gtest(plugin_host_tests LABELS gui
-  SOURCES PluginHostTest.cpp HostWindowTest.cpp ../support/TestSupport.cpp
-    ../support/QtTestMain.cpp
-  DEPS idv_plugin_host Qt6::Test)
+  SOURCES PluginHostTest.cpp HostWindowTest.cpp PacsDialogTest.cpp ../support/TestSupport.cpp
+    ../support/OrthancServer.cpp ../support/QtTestMain.cpp
+  DEPS idv_plugin_host idv_test_dicom_fixtures Qt6::Test)
 add_dependencies(plugin_host_tests idv idv-importance idv-slices idv-test-wrong-iid
   idv-test-wrong-version idv-test-needs-more)
 target_compile_definitions(plugin_host_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGIN_DIR}"
@@ -40,4 +40,4 @@ idv_add_gtest(security_tests LABELS unit NOT_SANITIZED
   DEPS idv_core)
 add_dependencies(security_tests idv idv-workstation idv-importance idv-slices)
 target_compile_definitions(security_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGIN_DIR}"
-  IDV_WORKSTATION="$<TARGET_FILE:idv-workstation>")
+  IDV_WORKSTATION="$<TARGET_FILE:idv-workstation>" IDV_BUILD_DIR="${CMAKE_BINARY_DIR}")

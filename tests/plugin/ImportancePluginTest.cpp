@@ -416,6 +416,9 @@ TEST(ImportancePlugin, GlobalVpimcIsBalancedAgainWhenTheCameraSettlesOnANewView)
   auto* status = ws.plugin->renderingPanel()->findChild<QLabel*>("vpimcStatus");
   ASSERT_NE(status, nullptr);
   EXPECT_TRUE(status->isHidden());
+  // The camera settled first (the best view's fly-to ends on a full frame): on a loaded machine
+  // the balance could otherwise start mid-flight and run again, warm, when the flight ends.
+  ASSERT_TRUE(waitFor([&] { return !ws.window.busy() && w->view3d().showsFinalFrame(); }));
   mode->setCurrentIndex(mode->findText("VPImC global"));
   // The balance renders up to 40 times on the chest: on a loaded 2-core machine that can take
   // more than the usual minute (a hang guard, not a time limit).

@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <exception>
 
 #include <unistd.h>
 
@@ -43,6 +44,15 @@ int run(const std::string& command, std::string* output) {
 
 bool haveProgram(const std::string& program) {
   return run("command -v " + program + " >/dev/null") == 0;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
 }
 
 }  // namespace idv::test

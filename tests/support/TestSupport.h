@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace idv::test {
@@ -26,5 +27,8 @@ int run(const std::string& command, std::string* output = nullptr);
 
 /// True when `program` is on PATH.
 bool haveProgram(const std::string& program);
+
+/// What `f` threw (its what()), or "(no error)": for asserting an error message exactly.
+std::string errorOf(const std::function<void()>& f);
 
 }  // namespace idv::test

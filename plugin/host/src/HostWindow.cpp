@@ -12,6 +12,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <cstdio>
@@ -19,7 +20,9 @@
 #include "idv/core/Errors.h"
 #include "idv/core/StagedPath.h"
 #include "idv/dicom/Scanner.h"
+#include "idv/dicom/net/PacsStore.h"
 #include "idv/plugin/DatasetSources.h"
+#include "idv/plugin/PacsDialog.h"
 
 namespace idv::plugin {
 namespace {
@@ -124,6 +127,18 @@ void HostWindow::buildMenus() {
   file->addAction(tr("&Open DICOM folder..."), QKeySequence::Open, this,
                   [this] { openDialog(false); });
   file->addAction(tr("Open DICOM&DIR..."), this, [this] { openDialog(true); });
+  file->addAction(tr("Open from &PACS..."), this, [this] {
+    pacsDialog()->show();
+    pacsDialog()->raise();
+  });
+  file->addAction(tr("Send folder to PACS..."), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(
+        this, tr("Send the DICOM files of a folder (a report's SR and SEG) to the PACS"));
+    if (!dir.isEmpty()) {
+      sendToPacs(dir);
+    }
+  });
+  file->addSeparator();
   file->addAction(tr("Open demo: thorax CT"), this, [this] { setDataset(thoraxDemo()); });
   file->addAction(tr("Open demo: breast DCE-MRI"), this, [this] { setDataset(breastDemo()); });
   file->addSeparator();
@@ -329,6 +344,41 @@ void HostWindow::runJob(Job job) {
 
 void HostWindow::showStatus(const QString& message) {
   status_->setText(message);
+}
+
+PacsDialog* HostWindow::pacsDialog() {
+  if (pacs_ == nullptr) {
+    pacs_ = new PacsDialog(*this, this);
+  }
+  return pacs_;
+}
+
+QString HostWindow::pacsCache() const {
+  const QString env = qEnvironmentVariable("IDV_PACS_CACHE");
+  if (!env.isEmpty()) {
+    return env;
+  }
+  return QStandardPaths::writableLocation(QStandardPaths::CacheLocation) + "/pacs";
+}
+
+void HostWindow::sendToPacs(const QString& folder) {
+  const auto node = pacsDialog()->node();
+  if (!node) {
+    showStatus(tr("Send to PACS: choose the node in File > Open from PACS (%1)")
+                   .arg(pacsDialog()->status()));
+    pacsDialog()->show();
+    return;
+  }
+  auto sent = std::make_shared<dicom::net::StoreResult>();
+  runJob(Job{"Sending to " + node->label(),
+             [n = *node, f = folder.toStdString(), sent](ProgressDelegate& progress) {
+               *sent = dicom::net::store(n, {f}, &progress);
+             },
+             [this, sent, label = QString::fromStdString(node->label())] {
+               showStatus(tr("Sent %1 file(s) to %2").arg(sent->sent).arg(label));
+               emit sentToPacs(sent->sent);
+             },
+             {}});
 }
 
 }  // namespace idv::plugin

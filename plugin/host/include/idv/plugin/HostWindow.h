@@ -3,7 +3,8 @@
 // Cancel sit in the status bar. File > Open scans a DICOM folder or DICOMDIR in the background,
 // asks which series when there are several, and loads it with progress; File > Export writes a
 // screenshot of the current view or the whole window (default names carry no patient data);
-// Help > Plugins lists what loaded and what was refused and why.
+// File > Open from PACS queries and retrieves (PacsDialog), File > Send folder to PACS stores a
+// report back; Help > Plugins lists what loaded and what was refused and why.
 #pragma once
 
 #include <QMainWindow>
@@ -48,6 +49,14 @@ class HostWindow : public QMainWindow, public PluginHost {
     chooser_ = std::move(chooser);
   }
 
+  /// File > Open from PACS: the query dialog (created once, kept with its last node and keys).
+  class PacsDialog* pacsDialog();
+  /// Where PACS retrievals go: $IDV_PACS_CACHE, else the user's cache folder + /pacs.
+  [[nodiscard]] QString pacsCache() const;
+  /// C-STOREs the DICOM files of `folder` (a report's SR and SEG, say) to the dialog's node, as
+  /// a job; the status says what was sent or why not.
+  void sendToPacs(const QString& folder);
+
   /// Writes the current view (or the whole window) as PNG; false when it cannot be written.
   bool saveScreenshot(const QString& file, bool wholeWindow);
   /// True while a job runs or a plugin's view is still rendering.
@@ -68,6 +77,7 @@ class HostWindow : public QMainWindow, public PluginHost {
 
  signals:
   void datasetOpened();
+  void sentToPacs(int files);
   void jobFinished(const QString& title, bool ok, const QString& message);
 
  private:
@@ -88,6 +98,7 @@ class HostWindow : public QMainWindow, public PluginHost {
   QPushButton* cancel_ = nullptr;
   std::map<QString, QMenu*> menus_;
   std::function<int(const QStringList&)> chooser_;
+  class PacsDialog* pacs_ = nullptr;
   QString jobStatus_;  ///< the status text the running job put up
 };
 
