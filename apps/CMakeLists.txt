@@ -7,6 +7,8 @@ idv_target_defaults(idv_bench_scenes)
 # apps: the idv command-line tool (and, later, the workstation host).
 add_executable(idv
   idv/main.cpp
+  idv/BatchCommand.cpp
+  idv/BatchManifest.cpp
   idv/BenchCommand.cpp
   idv/BenchRealCt.cpp
   idv/ConvertCommand.cpp

@@ -27,6 +27,8 @@ PACKAGES=(
   # API; openssl makes its TLS certificates), and strace for the test that no program opens a
   # socket unless told to
   orthanc curl strace openssl
+  # the screening workflow the tests run on two cores (deploy/snakemake)
+  snakemake
 )
 
 missing=()

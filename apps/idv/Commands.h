@@ -27,5 +27,7 @@ void addSliceCommand(CLI::App& app);
 void addDceCommand(CLI::App& app);
 /// `idv pacs echo|find|get|send --pacs AET@HOST:PORT` (PacsCommand.cpp; dicom/net).
 void addPacsCommand(CLI::App& app);
+/// `idv batch MANIFEST --out DIR [--study N]`: detection and a pre-read report per study.
+void addBatchCommand(CLI::App& app);
 
 }  // namespace idv::cli

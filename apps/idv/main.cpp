@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   idv::cli::addSliceCommand(app);
   idv::cli::addDceCommand(app);
   idv::cli::addPacsCommand(app);
+  idv::cli::addBatchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -156,9 +156,7 @@ WrittenReport writeMeasurementReport(const fs::path& file, const SrReferences& r
   WrittenReport out;
   out.series_uid = newUid();
   out.sop_instance_uid = newUid();
-  check(doc.setSeriesDescription(refs.series_description.c_str()), file.string());
   check(doc.setManufacturer("idv"), file.string());
-  check(doc.setSeriesNumber("1001"), file.string());
   check(doc.setInstanceNumber("1"), file.string());
   doc.completeDocument();
   for (std::size_t k = 0; k < refs.ct.sop_instance_uids.size(); ++k) {
@@ -178,6 +176,10 @@ WrittenReport writeMeasurementReport(const fs::path& file, const SrReferences& r
   // Patient and study from the CT (the document takes them from there), then the SR's own
   // series and instance.
   check(doc.createNewSeriesInStudy(refs.ct.study_uid.c_str()), file.string() + ": study");
+  // The new series starts blank: its description and number after it (set before, DCMTK drops
+  // them with the old series and the SR went without SeriesDescription).
+  check(doc.setSeriesDescription(refs.series_description.c_str()), file.string());
+  check(doc.setSeriesNumber("1001"), file.string());
   check(doc.write(*ds), file.string() + ": cannot encode the report");
   // What files the report with its CT, nothing more: as the SEG, no birth date, no physicians,
   // no institution (type 2 attributes the IOD requires stay present and empty).

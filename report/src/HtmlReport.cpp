@@ -81,6 +81,11 @@ std::string htmlReport(const HtmlReportContent& c) {
     << "</head><body>\n<h1>Lung nodule report</h1>\n<p>Patient " << escapeHtml(c.patient_name)
     << " (" << escapeHtml(c.patient_id) << "), series " << escapeHtml(c.series_description)
     << " <code>" << escapeHtml(c.series_uid) << "</code></p>\n";
+  if (c.pre_read) {
+    o << "<p class=\"suggestion\"><strong>Automatic pre-read, not reviewed by a reader.</strong> "
+         "The reported nodules are idv's detections above its operating point; a radiologist "
+         "confirms, rejects or adds to them in the workstation before this is a report.</p>\n";
+  }
   o << "<div class=\"suggestion\"><strong>Suggested Lung-RADS v2022 category (baseline "
        "screening): "
     << toString(c.lung_rads.category) << "</strong> &ndash; " << escapeHtml(c.lung_rads.management)

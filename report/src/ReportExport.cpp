@@ -125,6 +125,9 @@ ExportedReport exportReport(const dicom::LoadedSeries& ct, const CtVolume& volum
   const fs::path dir = staged.temp();
 
   dicom::SrReferences refs;
+  if (options.pre_read) {
+    refs.series_description = "idv lung nodule pre-read, not reviewed";
+  }
   refs.ct_file = ct.source_files.front();
   refs.ct = ct.reference();
   std::vector<dicom::SrNodule> sr;
@@ -163,6 +166,7 @@ ExportedReport exportReport(const dicom::LoadedSeries& ct, const CtVolume& volum
   page.reported = out.reported;
   page.uncertain = out.uncertain;
   page.lung_rads = out.lung_rads;
+  page.pre_read = options.pre_read;
   for (const Finding& f : nodules) {
     const std::string name = "nodule-" + f.id + "-axial.png";
     writeAxialKeyImage(volume, regions, f, dir / name);

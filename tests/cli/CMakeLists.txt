@@ -59,3 +59,8 @@ idv_add_gtest(pacs_cli_tests LABELS phantom NOT_SANITIZED
   SOURCES PacsCliTest.cpp ../support/OrthancServer.cpp ../support/TestSupport.cpp
   DEPS idv_core idv_reading nlohmann_json::nlohmann_json)
 add_dependencies(pacs_cli_tests idv)
+# `idv batch`, the Snakemake workflow and Orthanc's routing script of deploy/.
+idv_add_gtest(batch_tests LABELS phantom NOT_SANITIZED
+  SOURCES BatchTest.cpp ../support/OrthancServer.cpp ../support/TestSupport.cpp
+  DEPS idv_core nlohmann_json::nlohmann_json)
+add_dependencies(batch_tests idv)

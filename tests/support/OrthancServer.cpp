@@ -86,6 +86,9 @@ OrthancServer::OrthancServer(const Options& o) : aet_(o.aet) {
     c["DicomModalities"]["idv"] = {
         {"AET", o.modality_aet}, {"Host", "127.0.0.1"}, {"Port", o.modality_port}};
   }
+  for (const auto& script : o.lua_scripts) {
+    c["LuaScripts"].push_back(script.string());
+  }
   if (!o.tls_certificate.empty()) {
     c["DicomTlsEnabled"] = true;
     c["DicomTlsCertificate"] = o.tls_certificate.string();

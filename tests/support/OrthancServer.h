@@ -33,6 +33,8 @@ class OrthancServer {
     std::filesystem::path tls_certificate;
     std::filesystem::path tls_private_key;
     std::filesystem::path tls_trusted_client;
+    /// Lua scripts Orthanc loads, in order (its routing: deploy/orthanc/).
+    std::vector<std::filesystem::path> lua_scripts;
   };
   /// Starts Orthanc and waits (up to 30 s) until its REST API answers; throws otherwise.
   explicit OrthancServer(const Options& options);

@@ -10,9 +10,6 @@
 
 namespace idv::dicom::net {
 
-/// True for a DICOM UID that is safe as a file name (1-64 characters of digits and dots).
-bool isUid(const std::string& s);
-
 class RetrievalFolder {
  public:
   explicit RetrievalFolder(const std::filesystem::path& out);

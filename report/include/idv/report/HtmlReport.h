@@ -21,6 +21,7 @@ struct HtmlReportContent {
   std::vector<std::string> key_images;  ///< file names beside the page, one per reported nodule
   std::string view_image;               ///< the importance-driven 3D view, or empty
   reading::LungRadsSuggestion lung_rads;
+  bool pre_read = false;  ///< an automatic pre-read, not reviewed by a reader
 };
 
 /// Text is HTML-escaped (notes and names may hold anything).

@@ -25,6 +25,9 @@ struct ReportOptions {
   /// The CT's lung mask (detection/LungMask.h labels, on its grid) when the caller has it (the
   /// workstation, after detection); null: segmented here.
   std::shared_ptr<const LabelVolume> lungs;
+  /// An automatic pre-read (`idv batch`): the accepted findings are the detection's, not a
+  /// reader's. The SR's series says so ("... pre-read, not reviewed") and the HTML opens with it.
+  bool pre_read = false;
 };
 
 struct ExportedReport {

@@ -15,6 +15,10 @@
 
 namespace idv::dicom::net {
 
+/// True for a DICOM UID that is safe as a file or folder name (1-64 digits and dots): what a UID
+/// from the network or a list must be before it names anything on disk.
+bool isUid(const std::string& s);
+
 struct RetrieveRequest {
   std::string study_uid;   ///< the study, or the series' study (optional with a series)
   std::string series_uid;  ///< empty: the whole study
