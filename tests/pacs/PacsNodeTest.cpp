@@ -105,6 +105,13 @@ TEST(PacsRetrieve, BadRequestsAreRefusedBeforeAnythingIsWritten) {
               dicom::net::retrieve(n, {"1.2.3", ""}, dir / "out", move);
             }).find("storage port is not configured"),
             std::string::npos);
+  PacsNode secure = n;
+  secure.tls = dicom::net::TlsFiles{"ca.pem", {}, {}};
+  move.storage_port = 11112;
+  EXPECT_NE(errorOf([&] {
+              dicom::net::retrieve(secure, {"1.2.3", ""}, dir / "out", move);
+            }).find("the node asks for TLS and idv's storage SCP listens without it"),
+            std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 

@@ -218,6 +218,12 @@ RetrieveResult retrieve(const PacsNode& node, const RetrieveRequest& request,
                         const std::filesystem::path& out, const RetrieveOptions& options,
                         ProgressDelegate* progress) {
   checkRequest(request);
+  if (options.method == RetrieveMethod::Move && node.tls) {
+    // The PACS would send the instances to idv's storage SCP, which listens without TLS.
+    throw InputError("retrieve by C-MOVE from " + node.label() +
+                     ": the node asks for TLS and idv's storage SCP listens without it; "
+                     "retrieve by C-GET (on the TLS association)");
+  }
   if (options.method == RetrieveMethod::Move && !options.storage_port) {
     throw InputError(
         "retrieve by C-MOVE: idv's storage port is not configured (--port or "

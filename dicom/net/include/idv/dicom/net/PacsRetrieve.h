@@ -43,9 +43,11 @@ struct RetrieveResult {
 };
 
 /// Retrieves into `out` (created when missing); a series already there is replaced by the one
-/// retrieved. PacsError naming the node for what the network or the PACS refused (the count of
-/// failed sub-operations among them), InputError for a bad request or folder, Cancelled when
-/// the progress delegate asks; in every failure nothing of this retrieval stays in `out`.
+/// retrieved. C-MOVE from a TLS node is refused (idv's storage SCP listens without TLS: C-GET
+/// runs on the TLS association). PacsError naming the node for what the network or the PACS refused
+/// (the count of failed sub-operations among them), InputError for a bad request or folder,
+/// Cancelled when the progress delegate asks; in every failure nothing of this retrieval stays in
+/// `out`.
 RetrieveResult retrieve(const PacsNode& node, const RetrieveRequest& request,
                         const std::filesystem::path& out, const RetrieveOptions& options = {},
                         ProgressDelegate* progress = nullptr);
