@@ -38,6 +38,13 @@ TEST(PacsDialog, SearchRetrieveOpenAndSendAReportBack) {
   qputenv("IDV_PACS_CONFIG", QByteArray::fromStdString((dir / "no-pacs.json").string()));
 
   HostWindow w;
+  {  // A pacs.json that cannot be read: the dialog opens and says why.
+    std::ofstream(dir / "bad-pacs.json") << "{not json";
+    qputenv("IDV_PACS_CONFIG", QByteArray::fromStdString((dir / "bad-pacs.json").string()));
+    const PacsDialog bad(w);
+    EXPECT_NE(bad.status().indexOf("bad-pacs.json: not JSON"), -1) << bad.status().toStdString();
+    qputenv("IDV_PACS_CONFIG", QByteArray::fromStdString((dir / "no-pacs.json").string()));
+  }
   PacsDialog* d = w.pacsDialog();
   int found = -2;
   QObject::connect(d, &PacsDialog::searched, [&](int n) { found = n; });

@@ -29,6 +29,7 @@ constexpr int kStudyRole = Qt::UserRole + 1;
 PacsDialog::PacsDialog(HostWindow& host, QWidget* parent) : QDialog(parent), host_(host) {
   setWindowTitle(tr("Open from PACS"));
   setObjectName("pacsDialog");
+  QString configError;
   try {
     const std::filesystem::path file = net::PacsConfig::defaultPath();
     if (std::filesystem::exists(file)) {
@@ -36,7 +37,7 @@ PacsDialog::PacsDialog(HostWindow& host, QWidget* parent) : QDialog(parent), hos
     }
   } catch (const std::exception& e) {
     config_.reset();
-    setStatus(QString::fromStdString(e.what()));
+    configError = QString::fromStdString(e.what());  // shown once the status line exists
   }
   auto* form = new QFormLayout;
   nodes_ = new QComboBox;
@@ -89,6 +90,7 @@ PacsDialog::PacsDialog(HostWindow& host, QWidget* parent) : QDialog(parent), hos
   status_ = new QLabel;
   status_->setObjectName("pacsStatus");
   status_->setWordWrap(true);
+  status_->setText(configError);
   auto* close = new QDialogButtonBox(QDialogButtonBox::Close);
   connect(close, &QDialogButtonBox::rejected, this, &QDialog::reject);
   auto* layout = new QVBoxLayout(this);
