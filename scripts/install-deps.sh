@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs exactly the Debian 12 packages idv needs, only when missing.
+# Installs exactly the Debian 12 packages idv needs, only when missing (with --tests, also what
+# only the tests use).
 # Idempotent: runs `apt-get update` only when something must be installed,
 # and prints what it installs.
 set -euo pipefail
@@ -23,13 +24,14 @@ PACKAGES=(
   dcmtk dicom3tools
   # packaging: cpack's dependency list (dpkg-shlibdeps) and the desktop entry's validator
   dpkg-dev desktop-file-utils
-  # the PACS the network tests start on 127.0.0.1 (Orthanc, seeded with curl through its REST
-  # API; openssl makes its TLS certificates), and strace for the test that no program opens a
-  # socket unless told to
-  orthanc curl strace openssl
-  # the screening workflow the tests run on two cores (deploy/snakemake)
-  snakemake
 )
+# Only for the tests (`install-deps.sh --tests`, as scripts/test.sh calls it): the PACS the
+# network tests start on 127.0.0.1 (Orthanc, seeded with curl through its REST API; openssl
+# makes its TLS certificates), strace for the test that no program opens a socket unless told
+# to, and the screening workflow the tests run on two cores (deploy/snakemake).
+if [ "${1:-}" = "--tests" ]; then
+  PACKAGES+=(orthanc curl strace openssl snakemake)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -2,7 +2,8 @@
 # Runs every test, cheapest stage first, so that a mistake fails in seconds or minutes rather
 # than at the end. Each stage prints its time, and a summary closes the run (also when a stage
 # fails):
-#   install  the missing Debian packages (scripts/install-deps.sh; nothing when all are there)
+#   install  the missing Debian packages, the tests' own among them (scripts/install-deps.sh
+#            --tests; nothing when all are there)
 #   format   clang-format check of every C/C++ file against the repo's .clang-format
 #   clang    clang -Werror build of the `fuzz` preset (core, dicom, phantoms, importance and the
 #            fuzz targets, ASan + UBSan): clang-only warnings fail here. ITK's headers refuse
@@ -64,7 +65,7 @@ asan() {
   ctest --preset asan
 }
 
-stage install bash scripts/install-deps.sh
+stage install bash scripts/install-deps.sh --tests
 stage format format_check
 stage clang clang_build
 stage release release
