@@ -4,7 +4,9 @@
 # detection_phantom_tests' lung masks), the DICOM scanner's and loader's parallel header reads
 # and slice decoding (dicom_import_tests) -- every parallel loop goes through core/Parallel.h,
 # which uses std::threads in TSan builds -- the 3D view's render thread with its cancel and pick
-# requests (view3d_tests) and the host's job runner (plugin_host_tests). Qt and oneTBB are not instrumented; scripts/tsan.supp names what is
+# requests (view3d_tests), the host's job runner (plugin_host_tests) and dicom/net's C-MOVE
+# destination, a storage SCP on its own thread while the move is asked (pacs_orthanc_tests,
+# against Orthanc; skipped where it is not installed). Qt and oneTBB are not instrumented; scripts/tsan.supp names what is
 # suppressed in them and why. Exits non-zero on any report.
 #   bash scripts/tsan.sh
 set -euo pipefail
@@ -23,8 +25,9 @@ status=0
 # phantoms through the idv CLI, which is what the release and asan runs cover).
 # detection_phantom_tests: the lung masks (the 1 mm working-grid case takes minutes under TSan).
 declare -A filter=([importance_tests]='*' [view3d_tests]='*' [plugin_host_tests]='JobRunner.*:PluginRegistry.*Refused*:PluginRegistry.DefaultFolders*'
-  [detection_unit_tests]='*' [detection_phantom_tests]='LungMask*' [dicom_import_tests]='*')
-for t in importance_tests view3d_tests plugin_host_tests detection_unit_tests detection_phantom_tests dicom_import_tests; do
+  [detection_unit_tests]='*' [detection_phantom_tests]='LungMask*' [dicom_import_tests]='*'
+  [pacs_orthanc_tests]='*')
+for t in importance_tests view3d_tests plugin_host_tests detection_unit_tests detection_phantom_tests dicom_import_tests pacs_orthanc_tests; do
   echo "== $t"
   if ! "build/tsan/bin/$t" --gtest_brief=1 --gtest_filter="${filter[$t]}" 2> "build/tsan/$t.tsan.log"; then
     status=1
