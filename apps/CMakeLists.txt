@@ -12,6 +12,7 @@ add_executable(idv
   idv/BenchCommand.cpp
   idv/BenchRealCt.cpp
   idv/ConvertCommand.cpp
+  idv/CtInput.cpp
   idv/DceCommand.cpp
   idv/DemoCommand.cpp
   idv/DetectCommand.cpp

@@ -12,6 +12,7 @@
 
 #include "BatchManifest.h"
 #include "Commands.h"
+#include "CtInput.h"
 #include "SceneResolver.h"
 #include "TerminalProgress.h"
 #include "idv/core/Errors.h"
@@ -64,18 +65,13 @@ nlohmann::json screen(const BatchStudy& s, const BatchArgs& a, const fs::path& d
     if (a.pacs.empty()) {
       throw InputError("study " + s.pacs_uid + " is on the PACS: give --pacs AET@HOST:PORT");
     }
-    const net::RetrieveResult got = net::retrieve(net::PacsNode::parse(a.pacs, a.aet),
-                                                  {s.pacs_uid, ""}, dir / "ct", {}, &progress);
+    net::retrieve(net::PacsNode::parse(a.pacs, a.aet), {s.pacs_uid, ""}, dir / "ct", {}, &progress);
     path = (dir / "ct").string();
-    (void)got;
   }
   const dicom::LoadedSeries ct = dicom::loadPath(path, "", {}, &progress);
-  if (ct.modality != "CT" || ct.isFloat()) {
-    throw InputError(path + ": nodule detection needs a CT series in HU; series " + ct.series_uid +
-                     " is " + (ct.modality.empty() ? "of unknown modality" : ct.modality));
-  }
+  requireCtInHu(ct, path);
   detection::DetectionOptions o;
-  o.model = detection::NoduleModel::readFile(resourceDir() / "detection" / "nodule-model.json");
+  o.model = detection::NoduleModel::readFile(noduleModelFile());
   detection::DetectionResult r = detection::detectNodules(ct.int16_phases.front(), o, &progress);
   writeFindingsFile(dir / "findings.json", ct.series_uid, r.findings, r.warnings);
   reading::Reading pre(ct.series_uid);

@@ -85,8 +85,7 @@ void runDemo(const DemoArgs& a) {
   // Detection: the findings become the focus, importance from their probability; the chest
   // around them in distance bands, less important the further away (thesis Sec. 6.1).
   detection::DetectionOptions options;
-  options.model =
-      detection::NoduleModel::readFile(resourceDir() / "detection" / "nodule-model.json");
+  options.model = detection::NoduleModel::readFile(noduleModelFile());
   options.probability_volume = false;
   TerminalProgress progress;
   const detection::DetectionResult found = detection::detectNodules(p.hu, options, &progress);

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "Commands.h"
+#include "CtInput.h"
 #include "NumberList.h"
 #include "SceneResolver.h"
 #include "TerminalProgress.h"
@@ -44,8 +45,8 @@ void runDetect(const DetectArgs& a) {
                      ": unknown format for --lungs (use .nrrd, .nii, .nii.gz, .mha or .mhd)");
   }
   detection::DetectionOptions o;
-  o.model = detection::NoduleModel::readFile(
-      a.model.empty() ? resourceDir() / "detection" / "nodule-model.json" : fs::path(a.model));
+  o.model =
+      detection::NoduleModel::readFile(a.model.empty() ? noduleModelFile() : fs::path(a.model));
   if (!a.scales.empty()) {
     o.scales.sigmas_mm = parseNumberList(a.scales, "--scales (sigmas in mm, e.g. 1,1.5,2.5,4)");
   }
@@ -77,11 +78,7 @@ void runDetect(const DetectArgs& a) {
     for (const auto& w : series->warnings) {
       std::cerr << "warning: " << w << "\n";
     }
-    if (series->modality != "CT" || series->isFloat()) {
-      throw InputError(a.path + ": nodule detection needs a CT series in HU; series " +
-                       series->series_uid + " is " +
-                       (series->modality.empty() ? "of unknown modality" : series->modality));
-    }
+    requireCtInHu(*series, a.path);
     ct = std::move(series->int16_phases.front());
   }
 

@@ -26,6 +26,10 @@ fs::path resourceDir() {
   return idv::resourceDir();
 }
 
+fs::path noduleModelFile() {
+  return resourceDir() / "detection" / "nodule-model.json";
+}
+
 namespace {
 
 struct Resolved {
@@ -152,7 +156,7 @@ importance::Scene resolveScene(importance::SceneFile file, const fs::path& dir) 
         throw InputError("findings 'detect' needs a CT volume (HU) as the scene's first volume");
       }
       detection::DetectionOptions o;
-      o.model = detection::NoduleModel::readFile(resourceDir() / "detection" / "nodule-model.json");
+      o.model = detection::NoduleModel::readFile(noduleModelFile());
       o.probability_volume = false;
       detection::DetectionResult r = detection::detectNodules(**ct, o);
       findings = std::move(r.findings);

@@ -15,4 +15,7 @@ importance::Scene resolveScene(importance::SceneFile file, const std::filesystem
 /// Where transfer-function presets and example scenes live (IDV_RESOURCES overrides).
 std::filesystem::path resourceDir();
 
+/// The nodule model the detection uses by default (resourceDir()/detection/nodule-model.json).
+std::filesystem::path noduleModelFile();
+
 }  // namespace idv::cli

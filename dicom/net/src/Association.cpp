@@ -1,5 +1,6 @@
 #include "Association.h"
 
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <mutex>
@@ -172,6 +173,27 @@ void Association::abort() {
   if (open_) {
     open_ = false;
     (void)scu_.abortAssociation();
+  }
+}
+
+void findEach(Scu& scu, const Association& a, DcmDataset& keys, const std::string& step,
+              const std::function<void(DcmDataset&)>& each) {
+  const T_ASC_PresentationContextID id =
+      a.context(UID_FINDStudyRootQueryRetrieveInformationModel, step);
+  OFList<QRResponse*> responses;
+  const OFCondition c = scu.sendFINDRequest(id, &keys, &responses);
+  const std::vector<std::unique_ptr<QRResponse>> owned(responses.begin(), responses.end());
+  if (c.bad()) {
+    fail(a.node(), step, c);
+  }
+  for (const auto& r : owned) {
+    if (r->m_dataset != nullptr && DICOM_PENDING_STATUS(r->m_status)) {
+      each(*r->m_dataset);
+    } else if (r->m_status != STATUS_Success && !DICOM_PENDING_STATUS(r->m_status)) {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "0x%04X", r->m_status);
+      fail(a.node(), step, std::string("the PACS answered status ") + hex);
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 // node asks for it; and the one place DCMTK conditions become PacsErrors naming the node.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,5 +59,10 @@ class Association {
   std::unique_ptr<DcmTransportLayer> tls_;
   bool open_ = false;
 };
+
+/// One study-root C-FIND on an open association: `each` sees every matching dataset; a failure
+/// status or condition is a PacsError naming the node and `step`.
+void findEach(Scu& scu, const Association& a, DcmDataset& keys, const std::string& step,
+              const std::function<void(DcmDataset&)>& each);
 
 }  // namespace idv::dicom::net

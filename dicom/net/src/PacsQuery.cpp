@@ -49,31 +49,6 @@ int number(DcmItem& item, const DcmTagKey& tag) {
   }
 }
 
-/// Runs one C-FIND and hands each matching dataset to `each`; the responses are freed here.
-template <class Each>
-void query(Scu& scu, const Association& a, DcmDataset& keys, const char* step, Each each) {
-  const T_ASC_PresentationContextID id =
-      a.context(UID_FINDStudyRootQueryRetrieveInformationModel, step);
-  OFList<QRResponse*> responses;
-  const OFCondition c = scu.sendFINDRequest(id, &keys, &responses);
-  std::vector<std::unique_ptr<QRResponse>> owned;
-  for (QRResponse* r : responses) {
-    owned.emplace_back(r);
-  }
-  if (c.bad()) {
-    fail(a.node(), step, c);
-  }
-  for (const auto& r : owned) {
-    if (r->m_dataset != nullptr && DICOM_PENDING_STATUS(r->m_status)) {
-      each(*r->m_dataset);
-    } else if (r->m_status != STATUS_Success && !DICOM_PENDING_STATUS(r->m_status)) {
-      char hex[16];
-      std::snprintf(hex, sizeof hex, "0x%04X", r->m_status);
-      fail(a.node(), step, std::string("the PACS answered status ") + hex);
-    }
-  }
-}
-
 }  // namespace
 
 std::vector<PatientMatch> find(const PacsNode& node, const QueryKeys& keys,
@@ -101,7 +76,7 @@ std::vector<PatientMatch> find(const PacsNode& node, const QueryKeys& keys,
   study.putAndInsertString(DCM_ModalitiesInStudy, keys.modality.c_str());
   study.putAndInsertString(DCM_NumberOfStudyRelatedInstances, "");
   std::vector<PatientMatch> patients;
-  query(scu, a, study, "C-FIND (studies)", [&](DcmDataset& d) {
+  findEach(scu, a, study, "C-FIND (studies)", [&](DcmDataset& d) {
     const std::string id = text(d, DCM_PatientID);
     PatientMatch* p = nullptr;
     for (auto& have : patients) {
@@ -133,7 +108,7 @@ std::vector<PatientMatch> find(const PacsNode& node, const QueryKeys& keys,
       series.putAndInsertString(DCM_SeriesNumber, "");
       series.putAndInsertString(DCM_SeriesDescription, "");
       series.putAndInsertString(DCM_NumberOfSeriesRelatedInstances, "");
-      query(scu, a, series, "C-FIND (series)", [&](DcmDataset& d) {
+      findEach(scu, a, series, "C-FIND (series)", [&](DcmDataset& d) {
         s.series.push_back({text(d, DCM_SeriesInstanceUID), text(d, DCM_Modality),
                             text(d, DCM_SeriesDescription), number(d, DCM_SeriesNumber),
                             number(d, DCM_NumberOfSeriesRelatedInstances)});

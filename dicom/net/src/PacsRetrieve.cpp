@@ -146,32 +146,21 @@ int countAndComplete(Scu& scu, const Association& a, RetrieveRequest& r) {
   }
   keys.putAndInsertString(
       series ? DCM_NumberOfSeriesRelatedInstances : DCM_NumberOfStudyRelatedInstances, "");
-  OFList<QRResponse*> responses;
-  const OFCondition c = scu.sendFINDRequest(
-      a.context(UID_FINDStudyRootQueryRetrieveInformationModel, "C-FIND"), &keys, &responses);
-  std::vector<std::unique_ptr<QRResponse>> owned(responses.begin(), responses.end());
-  if (c.bad()) {
-    fail(a.node(), "C-FIND", c);
-  }
   int count = 0;
   bool found = false;
-  for (const auto& q : owned) {
-    if (q->m_dataset == nullptr || !DICOM_PENDING_STATUS(q->m_status)) {
-      continue;
-    }
+  findEach(scu, a, keys, "C-FIND", [&](DcmDataset& d) {
     found = true;
     OFString v;
-    if (r.study_uid.empty() && q->m_dataset->findAndGetOFString(DCM_StudyInstanceUID, v).good()) {
+    if (r.study_uid.empty() && d.findAndGetOFString(DCM_StudyInstanceUID, v).good()) {
       r.study_uid = v.c_str();
     }
     Sint32 n = 0;
-    if (q->m_dataset
-            ->findAndGetSint32(
-                series ? DCM_NumberOfSeriesRelatedInstances : DCM_NumberOfStudyRelatedInstances, n)
+    if (d.findAndGetSint32(
+             series ? DCM_NumberOfSeriesRelatedInstances : DCM_NumberOfStudyRelatedInstances, n)
             .good()) {
       count += n;
     }
-  }
+  });
   if (!found) {
     fail(a.node(), "retrieve",
          std::string("no ") + (series ? "series " + r.series_uid : "study " + r.study_uid) +

@@ -101,10 +101,12 @@ StoreResult store(const PacsNode& node, const std::vector<fs::path>& inputs,
   Association a(scu, node);
   int& sent = result.sent;
   for (const Outgoing& o : files) {
-    const T_ASC_PresentationContextID id =
-        scu.findPresentationContextID(o.sop_class.c_str(), o.transfer_syntax.c_str()) != 0
-            ? scu.findPresentationContextID(o.sop_class.c_str(), o.transfer_syntax.c_str())
-            : a.context(o.sop_class, "C-STORE of " + o.file.string());
+    // The file's own transfer syntax, else any the PACS accepted for its class (DCMTK converts).
+    T_ASC_PresentationContextID id =
+        scu.findPresentationContextID(o.sop_class.c_str(), o.transfer_syntax.c_str());
+    if (id == 0) {
+      id = a.context(o.sop_class, "C-STORE of " + o.file.string());
+    }
     Uint16 status = 0;
     if (const OFCondition c = scu.sendSTORERequest(id, o.file.c_str(), nullptr, status); c.bad()) {
       fail(node, "C-STORE of " + o.file.string(), c);
