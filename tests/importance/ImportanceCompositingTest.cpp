@@ -219,7 +219,7 @@ TEST(Sparseness, SchemesThinTheContextInTheirOwnWay) {
     s.objects[1].importance = 1.0;
     Renderer r(std::move(s));
     const RgbaImage img = r.render();
-    alphaAtCentre[k++] = img.at(24, 24).a;
+    alphaAtCentre[k++] = static_cast<double>(img.at(24, 24).a);
     // Outside every footprint the context is dense: no ball there, S = 1.
     EXPECT_GT(img.at(2, 2).a, 0.8f);
   }

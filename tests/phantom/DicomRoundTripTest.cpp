@@ -33,7 +33,7 @@ std::vector<double> voxelsOf(const dicom::LoadedSeries& l) {
   std::vector<double> out;
   if (l.isFloat()) {
     for (float v : l.float_phases.at(0).voxels())
-      out.push_back(v);
+      out.push_back(static_cast<double>(v));
   } else {
     for (std::int16_t v : l.int16_phases.at(0).voxels())
       out.push_back(v);

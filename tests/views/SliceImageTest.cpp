@@ -215,7 +215,7 @@ TEST(SliceImage, AxisAlignedSlabsAgreeWithTheGeneralPath) {
       }
       // The MIP sees the blob's peak region from 3 mm away; the plain slice at 14 mm does not.
       const auto mip = resliceValues(va, fa, -2000.0F, {10.0, SlabMode::Mip});
-      const double peak = *std::max_element(mip.begin(), mip.end());
+      const double peak = static_cast<double>(*std::max_element(mip.begin(), mip.end()));
       if (offMm == 3.0) {
         EXPECT_GT(peak, -850.0 + 0.95 * 900.0);
       }
