@@ -5,14 +5,11 @@
 #   install  the missing Debian packages, the tests' own among them (scripts/install-deps.sh
 #            --tests; nothing when all are there)
 #   format   clang-format check of every C/C++ file against the repo's .clang-format
-#   clang    clang -Werror build of the `fuzz` preset (ASan + UBSan): core, dicom, dicom/net,
-#            phantoms, importance, reading, the slice logic, the fuzz targets and every unit and
-#            phantom suite that needs no ITK; clang-only warnings fail here. ITK's headers refuse
-#            clang as a compiler here, so detection, breast and the ITK adapters build with gcc.
+#   clang    clang -Werror build of the `fuzz` preset (core, dicom, phantoms, importance and the
+#            fuzz targets, ASan + UBSan): clang-only warnings fail here. ITK's headers refuse
+#            clang as a compiler here, so detection and the ITK adapters build with gcc only.
 #   release  the `release` build (gcc, -Werror) and every ctest label on it
-#   asan     the unit and phantom labels again under AddressSanitizer + UBSan: the suites that
-#            need ITK from a gcc build (`asan` preset), the others from the clang stage's build
-#            (`clang-asan` test preset), so each instrumented library is compiled once
+#   asan     the unit and phantom labels again under AddressSanitizer + UBSan (gcc)
 #   fuzz     30 s of each libFuzzer target (built in the clang stage; seeds from the release build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -66,7 +63,6 @@ asan() {
   cmake --preset asan > /dev/null
   cmake --build --preset asan
   ctest --preset asan
-  ctest --preset clang-asan
 }
 
 stage install bash scripts/install-deps.sh --tests
