@@ -141,9 +141,12 @@ void GradientBricks<T>::at(float x, float y, float z, float out[4]) const {
         weight[2], out);
 }
 
+// Inline (the explicit instantiation below would otherwise keep it out of the sample loop: a
+// call per shaded sample was 18% of a plain frame).
 template <typename T>
-void GradientBricks<T>::lanes(const T* blk, std::int64_t li, std::int64_t lj, std::int64_t lk,
-                              float u, float v, float w, float out[4]) const {
+inline void GradientBricks<T>::lanes(const T* blk, std::int64_t li, std::int64_t lj,
+                                     std::int64_t lk, float u, float v, float w,
+                                     float out[4]) const {
   interpolateLanes(blk + 4 * (li + kEdge * (lj + kEdge * lk)), u, v, w, scale_, out);
 }
 
