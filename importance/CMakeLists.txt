@@ -2,6 +2,7 @@
 # No Qt; VTK only for PNG files and the labels' text (FreeType).
 idv_add_module(importance
   SOURCES
+    src/BlockStats.cpp
     src/Camera.cpp
     src/BestView.cpp
     src/CutoutBuffer.cpp

@@ -1,8 +1,11 @@
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <variant>
 
+#include "BlockStats.h"
 #include "DvrKernel.h"
 #include "PreparedScene.h"
 #include "idv/core/Parallel.h"
@@ -204,15 +207,38 @@ struct BlockClass {
   float top_importance = -1.0f;  // of the visible objects
 };
 
+/// Whether any object present in a block (present(o)) has non-zero opacity for the values
+/// there (lo, hi per volume); which ones, whether a focus does and the top importance.
+template <typename Present>
+BlockClass classifyRanges(const Scene& scene, const PreparedScene& p, std::uint8_t owner,
+                          const float* lo, const float* hi, Present present) {
+  BlockClass c;
+  c.owner = owner;
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    if (!present(o)) {
+      continue;
+    }
+    const auto v = static_cast<std::size_t>(scene.objects[o].volume);
+    if (p.tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
+      c.empty = false;
+      c.focus = c.focus || p.focus[o];
+      c.top_importance = std::max(c.top_importance, p.importance[o]);
+      if (o < 64) {
+        c.visible |= std::uint64_t{1} << o;
+      }
+    }
+  }
+  return c;
+}
+
 /// Whether any object present among the voxels [i0, i1] x [j0, j1] x [k0, k1] (clipped to the
-/// grid) has non-zero opacity for the values there; which ones, and whether a focus does. lo,
-/// hi (per volume) and present (per object) are the caller's scratch.
+/// grid) has non-zero opacity for the values there, voxel by voxel (scenes of more objects than
+/// BlockStats records). lo, hi (per volume) and present (per object) are the caller's scratch.
 BlockClass classifyBlock(const Scene& scene, const PreparedScene& p, std::int64_t i0,
                          std::int64_t i1, std::int64_t j0, std::int64_t j1, std::int64_t k0,
                          std::int64_t k1, std::vector<float>& lo, std::vector<float>& hi,
                          std::vector<std::uint8_t>& present) {
   const Size3 n = scene.geometry().size();
-  const std::size_t nObj = scene.objects.size();
   std::fill(lo.begin(), lo.end(), kInf);
   std::fill(hi.begin(), hi.end(), -kInf);
   std::fill(present.begin(), present.end(), std::uint8_t{0});
@@ -251,23 +277,20 @@ BlockClass classifyBlock(const Scene& scene, const PreparedScene& p, std::int64_
       }
     }
   }
-  BlockClass c;
-  c.owner = static_cast<std::uint8_t>(std::max(owner, 0));
-  for (std::size_t o = 0; o < nObj; ++o) {
-    if (!present[o]) {
-      continue;
-    }
-    const auto v = static_cast<std::size_t>(scene.objects[o].volume);
-    if (p.tables[o].maxOpacity(lo[v], hi[v]) > 0.0f) {
-      c.empty = false;
-      c.focus = c.focus || p.focus[o];
-      c.top_importance = std::max(c.top_importance, p.importance[o]);
-      if (o < 64) {
-        c.visible |= std::uint64_t{1} << o;
-      }
-    }
-  }
-  return c;
+  return classifyRanges(scene, p, static_cast<std::uint8_t>(std::max(owner, 0)), lo.data(),
+                        hi.data(), [&](std::size_t o) { return present[o] != 0; });
+}
+
+/// The same from a block's statistics (BlockStats: values are object-map values).
+BlockClass classifyStats(const Scene& scene, const PreparedScene& p, const BlockStats& s,
+                         std::size_t block) {
+  const std::uint64_t values = s.values[block];
+  // One value on every voxel: it owns the block (0: none); several: 255.
+  const auto owner =
+      static_cast<std::uint8_t>(std::popcount(values) == 1 ? std::countr_zero(values) : 255);
+  return classifyRanges(scene, p, owner, s.lo.data() + block * s.volumes,
+                        s.hi.data() + block * s.volumes,
+                        [&](std::size_t o) { return ((values >> (o + 1)) & 1U) != 0; });
 }
 
 /// Bricks of kBrick^3 voxels: flags, visible objects, owner and top importance.
@@ -286,15 +309,23 @@ void brickGrid(const Scene& scene, PreparedScene& p) {
   auto interiorAxis = [](std::int64_t b, std::int64_t size) {
     return b * kBrick - 2 >= 0 && b * kBrick + kBrick + 1 < size;
   };
+  // Each brick is classified over its voxels and a one-voxel border: 8b - 1 .. 8b + 8.
+  const std::optional<BlockStats> stats =
+      nObj <= kBlockStatsMaxValue
+          ? std::optional<BlockStats>(
+                blockStats(p.views, p.objects, {kBrick, -1, kBrick + 2, p.bx, p.by, p.bz}))
+          : std::nullopt;
   parallelFor(std::int64_t{0}, p.bz, [&](std::int64_t kb) {
     std::vector<float> lo(p.views.size());
     std::vector<float> hi(p.views.size());
     std::vector<std::uint8_t> present(nObj);
     for (std::int64_t jb = 0; jb < p.by; ++jb) {
       for (std::int64_t ib = 0; ib < p.bx; ++ib) {
-        const BlockClass c = classifyBlock(scene, p, ib * kBrick - 1, ib * kBrick + kBrick,
-                                           jb * kBrick - 1, jb * kBrick + kBrick, kb * kBrick - 1,
-                                           kb * kBrick + kBrick, lo, hi, present);
+        const BlockClass c =
+            stats ? classifyStats(scene, p, *stats, stats->index(ib, jb, kb))
+                  : classifyBlock(scene, p, ib * kBrick - 1, ib * kBrick + kBrick, jb * kBrick - 1,
+                                  jb * kBrick + kBrick, kb * kBrick - 1, kb * kBrick + kBrick, lo,
+                                  hi, present);
         const bool interior =
             interiorAxis(ib, n.x) && interiorAxis(jb, n.y) && interiorAxis(kb, n.z);
         p.brickFlags[static_cast<std::size_t>(ib + p.bx * (jb + p.by * kb))] =
@@ -345,6 +376,11 @@ void cellGrid(const Scene& scene, PreparedScene& p) {
   p.cy = (n.y + kCell - 1) / kCell;
   p.cz = (n.z + kCell - 1) / kCell;
   p.cellEmpty.assign(static_cast<std::size_t>(p.cx * p.cy * p.cz), 0);
+  const std::optional<BlockStats> stats =
+      nObj <= kBlockStatsMaxValue
+          ? std::optional<BlockStats>(
+                blockStats(p.views, p.objects, {kCell, 0, kCell + 1, p.cx, p.cy, p.cz}))
+          : std::nullopt;
   parallelFor(std::int64_t{0}, p.cz, [&](std::int64_t kc) {
     std::vector<float> lo(p.views.size());
     std::vector<float> hi(p.views.size());
@@ -353,11 +389,12 @@ void cellGrid(const Scene& scene, PreparedScene& p) {
       for (std::int64_t ic = 0; ic < p.cx; ++ic) {
         static_assert(kBrick == 2 * kCell, "a cell block is half a brick");
         const auto brick = static_cast<std::size_t>(ic / 2 + p.bx * (jc / 2 + p.by * (kc / 2)));
-        const bool empty =
-            (p.brickFlags[brick] & kBrickEmpty) != 0 ||
-            classifyBlock(scene, p, ic * kCell, ic * kCell + kCell, jc * kCell, jc * kCell + kCell,
-                          kc * kCell, kc * kCell + kCell, lo, hi, present)
-                .empty;
+        const bool empty = (p.brickFlags[brick] & kBrickEmpty) != 0 ||
+                           (stats ? classifyStats(scene, p, *stats, stats->index(ic, jc, kc))
+                                  : classifyBlock(scene, p, ic * kCell, ic * kCell + kCell,
+                                                  jc * kCell, jc * kCell + kCell, kc * kCell,
+                                                  kc * kCell + kCell, lo, hi, present))
+                               .empty;
         p.cellEmpty[static_cast<std::size_t>(ic + p.cx * (jc + p.cy * kc))] = empty ? 1 : 0;
       }
     }
