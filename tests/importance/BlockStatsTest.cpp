@@ -8,10 +8,13 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <tuple>
 #include <vector>
 
 #include "../../importance/src/BlockStats.h"
+#include "RenderTestScenes.h"
+#include "idv/importance/Renderer.h"
 
 using namespace idv;
 using idv::importance::detail::BlockStats;
@@ -109,6 +112,54 @@ TEST(BlockStats, SeparableStatisticsEqualAVoxelByVoxelPassOverEveryBlock) {
     }
     EXPECT_GT(uniform, 0) << "some blocks hold one object value only (the fast path)";
   }
+}
+
+}  // namespace
+
+namespace {
+
+using namespace idv::importance;
+using namespace idv::importance::test;
+
+// A scene of more objects than the block statistics record (70 spheres and the rest) takes the
+// voxel-by-voxel classification; with one transfer function for all, its plain DVR must be the
+// image (and the sample counts) of the same volume as one object, classified from statistics.
+TEST(BlockStats, AScenePastSixtyThreeObjectsIsClassifiedVoxelByVoxelToTheSameImage) {
+  const auto volume =
+      std::shared_ptr<const Volume<float>>(field(48, 48, 48, 1.0, [](const Vec3& p) {
+        return 400.0f + 300.0f * static_cast<float>(std::sin(0.31 * p[0]) * std::cos(0.23 * p[1]) +
+                                                    std::sin(0.17 * p[2]));
+      }));
+  const TransferFunction tf = step(500, 0.9, 0.6, 0.3, 0.08);
+  Scene one;
+  one.volumes.push_back(volume);
+  one.objects.push_back(object("all", everything(), 1.0, tf));
+  one.camera = orthoFront(64, 26.0);
+  one.camera.position = {60, -300, 40};  // oblique: rays cross many bricks and cells
+  one.sample_distance_mm = 0.5;
+  Scene many = one;
+  many.objects.clear();
+  for (int k = 0; k < 70; ++k) {
+    const Vec3 c{-18.0 + 6.0 * (k % 7), -15.0 + 10.0 * ((k / 7) % 4), -20.0 + 14.0 * (k / 28)};
+    many.objects.push_back(object("s" + std::to_string(k), sphere(c, 2.5), 1.0, tf));
+  }
+  many.objects.push_back(object("rest", everything(), 1.0, tf));
+  RenderStats a;
+  RenderStats b;
+  const RgbaImage ia = Renderer(std::move(one)).render(nullptr, &a);
+  const RgbaImage ib = Renderer(std::move(many)).render(nullptr, &b);
+  ASSERT_EQ(ia.pixels.size(), ib.pixels.size());
+  double visible = 0.0;
+  for (std::size_t i = 0; i < ia.pixels.size(); ++i) {
+    ASSERT_EQ(ia.pixels[i].a, ib.pixels[i].a) << "pixel " << i;
+    ASSERT_EQ(ia.pixels[i].r, ib.pixels[i].r) << "pixel " << i;
+    visible += static_cast<double>(ia.pixels[i].a);
+  }
+  EXPECT_GT(visible, 0.1 * static_cast<double>(ia.pixels.size()));
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.cells_skipped, b.cells_skipped);
+  EXPECT_EQ(a.bricks_skipped, b.bricks_skipped);
+  EXPECT_GT(a.cells_skipped + a.bricks_skipped, 0U) << "the scene has empty space to skip";
 }
 
 }  // namespace
