@@ -112,6 +112,31 @@ void GradientBricks<T>::build(std::int64_t ib, std::int64_t jb, std::int64_t kb,
     return data + static_cast<std::size_t>(nx * (j + ny * k));
   };
   T* o = out;
+  // Exact int16 lanes of a block whose voxels and neighbours along x lie inside the grid: the
+  // row's indices are consecutive, so the loop reads the rows directly (the same numbers).
+  if constexpr (std::is_same_v<T, std::int16_t>) {
+    const bool interiorX = ib * kBrick - 2 >= 0 && ib * kBrick + kBrick + 1 < nx;
+    if (exact && interiorX) {
+      const std::int64_t x0 = ib * kBrick - 1;
+      for (int lk = 0; lk < kEdge; ++lk) {
+        for (int lj = 0; lj < kEdge; ++lj) {
+          const T* r = row(jy[lj], kz[lk]) + x0;
+          const T* rym = row(jym[lj], kz[lk]) + x0;
+          const T* ryp = row(jyp[lj], kz[lk]) + x0;
+          const T* rzm = row(jy[lj], kzm[lk]) + x0;
+          const T* rzp = row(jy[lj], kzp[lk]) + x0;
+          for (int li = 0; li < kEdge; ++li) {
+            o[0] = r[li];
+            o[1] = static_cast<T>(r[li + 1] - r[li - 1]);
+            o[2] = static_cast<T>(ryp[li] - rym[li]);
+            o[3] = static_cast<T>(rzp[li] - rzm[li]);
+            o += 4;
+          }
+        }
+      }
+      return;
+    }
+  }
   for (int lk = 0; lk < kEdge; ++lk) {
     for (int lj = 0; lj < kEdge; ++lj) {
       const T* r = row(jy[lj], kz[lk]);
