@@ -293,6 +293,16 @@ BlockClass classifyStats(const Scene& scene, const PreparedScene& p, const Block
                         [&](std::size_t o) { return ((values >> (o + 1)) & 1U) != 0; });
 }
 
+/// The block statistics of `lattice`, or none when the scene has more objects than they record
+/// (classifyBlock then reads each block's voxels).
+std::optional<BlockStats> statsIfRecordable(const PreparedScene& p, std::size_t objects,
+                                            const WindowLattice& lattice) {
+  if (objects > kBlockStatsMaxValue) {
+    return std::nullopt;
+  }
+  return blockStats(p.views, p.objects, lattice);
+}
+
 /// Bricks of kBrick^3 voxels: flags, visible objects, owner and top importance.
 void brickGrid(const Scene& scene, PreparedScene& p) {
   const Size3 n = scene.geometry().size();
@@ -311,10 +321,7 @@ void brickGrid(const Scene& scene, PreparedScene& p) {
   };
   // Each brick is classified over its voxels and a one-voxel border: 8b - 1 .. 8b + 8.
   const std::optional<BlockStats> stats =
-      nObj <= kBlockStatsMaxValue
-          ? std::optional<BlockStats>(
-                blockStats(p.views, p.objects, {kBrick, -1, kBrick + 2, p.bx, p.by, p.bz}))
-          : std::nullopt;
+      statsIfRecordable(p, nObj, {kBrick, -1, kBrick + 2, p.bx, p.by, p.bz});
   parallelFor(std::int64_t{0}, p.bz, [&](std::int64_t kb) {
     std::vector<float> lo(p.views.size());
     std::vector<float> hi(p.views.size());
@@ -377,10 +384,7 @@ void cellGrid(const Scene& scene, PreparedScene& p) {
   p.cz = (n.z + kCell - 1) / kCell;
   p.cellEmpty.assign(static_cast<std::size_t>(p.cx * p.cy * p.cz), 0);
   const std::optional<BlockStats> stats =
-      nObj <= kBlockStatsMaxValue
-          ? std::optional<BlockStats>(
-                blockStats(p.views, p.objects, {kCell, 0, kCell + 1, p.cx, p.cy, p.cz}))
-          : std::nullopt;
+      statsIfRecordable(p, nObj, {kCell, 0, kCell + 1, p.cx, p.cy, p.cz});
   parallelFor(std::int64_t{0}, p.cz, [&](std::int64_t kc) {
     std::vector<float> lo(p.views.size());
     std::vector<float> hi(p.views.size());
