@@ -134,11 +134,9 @@ Index3 levelFactor(const Geometry& g, double sigma_mm, double min_level_sigma_vo
 
 FloatVolume ScaleSpaceBuffers::take(int which, const Geometry& g) {
   const auto n = static_cast<std::size_t>(g.voxelCount());
-  auto& buffer = buffer_[which];
-  std::size_t& capacity = capacity_[which];
-  if (n > capacity) {
-    buffer.reset(new float[n]);  // left uninitialised: every level writes all of its voxels
-    capacity = n;
+  VoxelBuffer<float>& buffer = buffer_[which];
+  if (n > buffer.size()) {
+    buffer = VoxelBuffer<float>(n);  // not filled: every level writes all of its voxels
   }
   return FloatVolume::view(g, buffer.get());
 }

@@ -1,3 +1,5 @@
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -20,6 +22,34 @@ TEST(Volume, OffsetIsXFastest) {
   EXPECT_EQ(v.slice(1)[1 + 4 * 2], 40);
   EXPECT_EQ(v.voxelCount(), 24u);
   EXPECT_TRUE(v.ownsBuffer());
+}
+
+// A large volume's buffer is a kernel-zeroed mapping whose zero fill is skipped; any other fill
+// (including -0.0, whose bits are not zero) is still written, small and large buffers alike.
+TEST(Volume, LargeAndSmallBuffersHoldTheirFill) {
+  const Geometry large({512, 512, 9}, {0.7, 0.7, 1.25}, {0, 0, 0});  // 9.4 MB of floats
+  for (const Geometry& g : {kGrid, large}) {
+    const FloatVolume zero(g);
+    const FloatVolume minusZero(g, -0.0F);
+    const Volume<std::int16_t> air(g, -1024);
+    for (const std::size_t v : {std::size_t{0}, zero.voxelCount() / 2, zero.voxelCount() - 1}) {
+      EXPECT_EQ(zero.data()[v], 0.0F);
+      EXPECT_FALSE(std::signbit(zero.data()[v]));
+      EXPECT_TRUE(std::signbit(minusZero.data()[v]));
+      EXPECT_EQ(air.data()[v], -1024);
+    }
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(zero.data()) % 64, 0U);
+  }
+  // Written through, cloned, moved: the values stay and the moved-from volume is empty.
+  FloatVolume a(large, 3.0F);
+  a.at(511, 511, 8) = -7.5F;
+  FloatVolume b = a.clone();
+  EXPECT_EQ(b.at(511, 511, 8), -7.5F);
+  EXPECT_EQ(b.at(0, 0, 0), 3.0F);
+  FloatVolume c = std::move(b);
+  EXPECT_TRUE(b.empty());  // NOLINT(bugprone-use-after-move): the moved-from state is the point
+  EXPECT_EQ(c.at(511, 511, 8), -7.5F);
+  EXPECT_TRUE(c.ownsBuffer());
 }
 
 TEST(Volume, ViewAliasesForeignBufferWithoutOwning) {

@@ -6,12 +6,14 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
-#include <memory>
+#include <cstring>
 #include <span>
 #include <utility>
 
 #include "idv/core/Geometry.h"
+#include "idv/core/VoxelBuffer.h"
 
 namespace idv {
 
@@ -21,11 +23,14 @@ class Volume {
   using value_type = T;
 
   Volume() = default;
-  /// Allocates an owned buffer filled with `fill`.
+  /// Allocates an owned buffer filled with `fill` (a zero fill of a kernel-zeroed buffer is
+  /// skipped: its pages are touched first where the voxels are written).
   explicit Volume(const Geometry& g, T fill = T{})
-      : geometry_(g), buffer_(new T[static_cast<std::size_t>(g.voxelCount())]) {
+      : geometry_(g), buffer_(static_cast<std::size_t>(g.voxelCount())) {
     data_ = buffer_.get();
-    std::fill_n(data_, g.voxelCount(), fill);
+    if (!buffer_.zeroed() || !allZeroBits(fill)) {
+      std::fill_n(data_, g.voxelCount(), fill);
+    }
   }
   /// A non-owning view of `data` (at least g.voxelCount() elements, outliving the view).
   static Volume view(const Geometry& g, T* data) {
@@ -59,7 +64,7 @@ class Volume {
   [[nodiscard]] const Geometry& geometry() const { return geometry_; }
   [[nodiscard]] const Size3& size() const { return geometry_.size(); }
   [[nodiscard]] bool empty() const { return data_ == nullptr; }
-  [[nodiscard]] bool ownsBuffer() const { return buffer_ != nullptr; }
+  [[nodiscard]] bool ownsBuffer() const { return static_cast<bool>(buffer_); }
   [[nodiscard]] std::size_t voxelCount() const {
     return static_cast<std::size_t>(geometry_.voxelCount());
   }
@@ -88,8 +93,13 @@ class Volume {
   const T& at(const Index3& v) const { return at(v.i, v.j, v.k); }
 
  private:
+  static bool allZeroBits(const T& v) {
+    const std::array<unsigned char, sizeof(T)> zero{};
+    return std::memcmp(&v, zero.data(), sizeof(T)) == 0;
+  }
+
   Geometry geometry_;
-  std::unique_ptr<T[]> buffer_;
+  VoxelBuffer<T> buffer_;
   T* data_ = nullptr;
 };
 

@@ -76,8 +76,7 @@ class ScaleSpaceBuffers {
   FloatVolume take(int which, const Geometry& g);
 
  private:
-  std::unique_ptr<float[]> buffer_[2];
-  std::size_t capacity_[2] = {0, 0};
+  VoxelBuffer<float> buffer_[2];
 };
 
 /// Subsampling factors for sigma on grid g (see min_level_sigma_vox).

@@ -1,0 +1,62 @@
+#include "idv/core/VoxelBuffer.h"
+
+#include <sys/mman.h>
+
+#include <cstdint>
+#include <new>
+
+namespace idv {
+namespace {
+
+constexpr std::size_t kMapAtLeast = std::size_t{4} << 20;  // below: operator new
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::align_val_t kAlign{64};
+
+std::size_t roundUp(std::size_t n, std::size_t to) {
+  return (n + to - 1) / to * to;
+}
+
+}  // namespace
+
+void* allocateVoxels(std::size_t bytes, bool& zeroed) {
+  if (bytes < kMapAtLeast) {
+    zeroed = false;
+    return ::operator new(bytes == 0 ? 1 : bytes, kAlign);
+  }
+  // Over-map by one huge page and trim, so the buffer starts on a 2 MiB boundary and every
+  // whole 2 MiB of it can be a huge page.
+  const std::size_t length = roundUp(bytes, kHugePage);
+  const std::size_t span = length + kHugePage;
+  void* p = ::mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) {
+    throw std::bad_alloc();
+  }
+  const auto base = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t start = roundUp(base, kHugePage);
+  if (start > base) {
+    ::munmap(p, start - base);
+  }
+  const std::uintptr_t end = base + span;
+  if (end > start + length) {
+    ::munmap(reinterpret_cast<void*>(start + length), end - (start + length));
+  }
+  auto* q = reinterpret_cast<void*>(start);
+#if defined(MADV_HUGEPAGE)
+  (void)::madvise(q, length, MADV_HUGEPAGE);  // a hint: without THP the pages stay 4 KiB
+#endif
+  zeroed = true;
+  return q;
+}
+
+void freeVoxels(void* p, std::size_t bytes) noexcept {
+  if (p == nullptr) {
+    return;
+  }
+  if (bytes < kMapAtLeast) {
+    ::operator delete(p, kAlign);
+    return;
+  }
+  ::munmap(p, roundUp(bytes, kHugePage));
+}
+
+}  // namespace idv
