@@ -8,7 +8,19 @@
 namespace idv {
 namespace {
 
+// Under AddressSanitizer every buffer comes from operator new, so that the sanitizer's redzones
+// guard volumes of every size (it does not watch anonymous mappings).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kMapAtLeast = SIZE_MAX;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr std::size_t kMapAtLeast = SIZE_MAX;
+#else
 constexpr std::size_t kMapAtLeast = std::size_t{4} << 20;  // below: operator new
+#endif
+#else
+constexpr std::size_t kMapAtLeast = std::size_t{4} << 20;  // below: operator new
+#endif
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 constexpr std::align_val_t kAlign{64};
 
