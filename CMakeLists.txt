@@ -22,6 +22,17 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# LLVM's lld links the tests, plugins and programs in a fraction of GNU ld's time (measured in
+# docs/architecture.md, "Build time"); GNU ld where lld is missing.
+option(IDV_USE_LLD "Link with lld when the compiler accepts -fuse-ld=lld" ON)
+if(IDV_USE_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld IDV_HAVE_LLD)
+  if(IDV_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(IdvTargets)
 include(IdvDependencies)

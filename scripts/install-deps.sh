@@ -8,6 +8,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   cmake ninja-build ccache g++ clang clang-format clang-tidy pkg-config
+  # LLVM's linker (the build links with it where the compiler accepts -fuse-ld=lld)
+  lld
   # libFuzzer and the sanitizer runtimes for clang (scripts/fuzz.sh)
   libclang-rt-14-dev
   # Qt 6 (Charts' CMake config needs the OpenGL and xkbcommon dev packages)
