@@ -43,16 +43,16 @@ void* allocateVoxels(std::size_t bytes, bool& zeroed) {
   if (p == MAP_FAILED) {
     throw std::bad_alloc();
   }
+  char* const mapped = static_cast<char*>(p);
   const auto base = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t start = roundUp(base, kHugePage);
-  if (start > base) {
-    ::munmap(p, start - base);
+  const std::size_t head = roundUp(base, kHugePage) - base;
+  if (head > 0) {
+    ::munmap(mapped, head);
   }
-  const std::uintptr_t end = base + span;
-  if (end > start + length) {
-    ::munmap(reinterpret_cast<void*>(start + length), end - (start + length));
+  char* const q = mapped + head;
+  if (span > head + length) {
+    ::munmap(q + length, span - head - length);
   }
-  auto* q = reinterpret_cast<void*>(start);
 #if defined(MADV_HUGEPAGE)
   (void)::madvise(q, length, MADV_HUGEPAGE);  // a hint: without THP the pages stay 4 KiB
 #endif
