@@ -404,21 +404,49 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
       }
     }
   });
-  IndexBox box{{g.size().x, g.size().y, g.size().z}, {0, 0, 0}};
-  std::int64_t nr = 0;
-  std::int64_t nl = 0;
-  for (std::int64_t k = 0; k < g.size().z; ++k) {
+  // Per slice (in parallel), then merged: integer counts and bounds, the same as one pass.
+  struct SliceExtent {
+    IndexBox box;
+    std::int64_t right = 0;
+    std::int64_t left = 0;
+  };
+  std::vector<SliceExtent> extents(static_cast<std::size_t>(g.size().z));
+  parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
+    SliceExtent& e = extents[static_cast<std::size_t>(k)];
+    e.box = IndexBox{{g.size().x, g.size().y, k}, {0, 0, k + 1}};
+    bool any = false;
     for (std::int64_t j = 0; j < g.size().y; ++j) {
+      const std::uint16_t* row = &dst.at(0, j, k);
       for (std::int64_t i = 0; i < g.size().x; ++i) {
-        const std::uint16_t l = dst.at(i, j, k);
+        const std::uint16_t l = row[i];
         if (l == 0) {
           continue;
         }
-        (l == 1 ? nr : nl) += 1;
-        box.lo = {std::min(box.lo.i, i), std::min(box.lo.j, j), std::min(box.lo.k, k)};
-        box.hi = {std::max(box.hi.i, i + 1), std::max(box.hi.j, j + 1), std::max(box.hi.k, k + 1)};
+        any = true;
+        (l == 1 ? e.right : e.left) += 1;
+        e.box.lo.i = std::min(e.box.lo.i, i);
+        e.box.lo.j = std::min(e.box.lo.j, j);
+        e.box.hi.i = std::max(e.box.hi.i, i + 1);
+        e.box.hi.j = std::max(e.box.hi.j, j + 1);
       }
     }
+    if (!any) {
+      e.box = IndexBox{};
+    }
+  });
+  IndexBox box{{g.size().x, g.size().y, g.size().z}, {0, 0, 0}};
+  std::int64_t nr = 0;
+  std::int64_t nl = 0;
+  for (const SliceExtent& e : extents) {
+    nr += e.right;
+    nl += e.left;
+    if (e.box.empty()) {
+      continue;
+    }
+    box.lo = {std::min(box.lo.i, e.box.lo.i), std::min(box.lo.j, e.box.lo.j),
+              std::min(box.lo.k, e.box.lo.k)};
+    box.hi = {std::max(box.hi.i, e.box.hi.i), std::max(box.hi.j, e.box.hi.j),
+              std::max(box.hi.k, e.box.hi.k)};
   }
   out.bbox = box.empty() ? IndexBox{} : box;
   out.right_ml = static_cast<double>(nr) * g.voxelVolumeMm3() / 1000.0;
