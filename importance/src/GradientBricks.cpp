@@ -1,11 +1,8 @@
 #include "GradientBricks.h"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <new>
 #include <thread>
 #include <type_traits>
 
@@ -18,18 +15,10 @@ GradientBricks<T>::GradientBricks(const VolumeView& vol, std::int64_t bx, std::i
   const auto bricks = static_cast<std::size_t>(bx * by * bz);
   state_ = std::make_unique<std::atomic<std::uint8_t>[]>(bricks);  // value-initialised: 0
   slot_ = std::make_unique<std::uint32_t[]>(bricks);
-  // An anonymous mapping costs nothing until a brick is built in it. Huge pages where the
-  // kernel offers them: first touches are what a fresh table costs on a VM (measured: 4 KB
-  // pages 1.17 s, 2 MB pages 0.91 s for 415 MB).
-  const std::size_t bytes = bricks * kBlock * sizeof(T);
-  void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED) {
-    throw std::bad_alloc();
-  }
-#if defined(MADV_HUGEPAGE)
-  (void)::madvise(p, bytes, MADV_HUGEPAGE);
-#endif
-  pool_ = std::unique_ptr<T, Unmap>(static_cast<T*>(p), Unmap{bytes});
+  // Not filled (a brick's block is written whole when it is built): a large pool is an
+  // anonymous mapping on huge pages where the kernel offers them, so it costs nothing until a
+  // brick is built in it (measured: 4 KB pages 1.17 s, 2 MB pages 0.91 s for 415 MB).
+  pool_ = VoxelBuffer<T>(bricks * kBlock);
   // Whole differences of int16 voxels fit in int16 when the values span at most 32767 (CT
   // does): stored exactly. A wider span is quantised to it; float lanes are exact.
   const float range = vol.hi - vol.lo;
@@ -37,11 +26,6 @@ GradientBricks<T>::GradientBricks(const VolumeView& vol, std::int64_t bx, std::i
     quantise_ = 32767.0f / range;
   }
   scale_ = 0.5f / quantise_;
-}
-
-template <typename T>
-void GradientBricks<T>::Unmap::operator()(T* p) const {
-  ::munmap(p, bytes);
 }
 
 template <typename T>

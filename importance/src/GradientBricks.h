@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "VolumeView.h"
+#include "idv/core/VoxelBuffer.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -66,11 +67,7 @@ class GradientBricks {
   // time on LIDC-IDRI-0001).
   std::unique_ptr<std::uint32_t[]> slot_;
   mutable std::atomic<std::uint32_t> next_slot_{0};
-  struct Unmap {
-    std::size_t bytes = 0;
-    void operator()(T* p) const;
-  };
-  std::unique_ptr<T, Unmap> pool_;  // mapped, not touched: pages fault in brick by brick
+  VoxelBuffer<T> pool_;  // not filled: pages fault in brick by brick, 2 MiB at a time
   mutable std::atomic<std::uint64_t> built_{0};
 };
 
