@@ -413,8 +413,7 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
   std::vector<SliceExtent> extents(static_cast<std::size_t>(g.size().z));
   parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
     SliceExtent& e = extents[static_cast<std::size_t>(k)];
-    e.box = IndexBox{{g.size().x, g.size().y, k}, {0, 0, k + 1}};
-    bool any = false;
+    e.box = IndexBox{{g.size().x, g.size().y, k}, {0, 0, k + 1}};  // empty until a voxel
     for (std::int64_t j = 0; j < g.size().y; ++j) {
       const std::uint16_t* row = &dst.at(0, j, k);
       for (std::int64_t i = 0; i < g.size().x; ++i) {
@@ -422,16 +421,12 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
         if (l == 0) {
           continue;
         }
-        any = true;
         (l == 1 ? e.right : e.left) += 1;
         e.box.lo.i = std::min(e.box.lo.i, i);
         e.box.lo.j = std::min(e.box.lo.j, j);
         e.box.hi.i = std::max(e.box.hi.i, i + 1);
         e.box.hi.j = std::max(e.box.hi.j, j + 1);
       }
-    }
-    if (!any) {
-      e.box = IndexBox{};
     }
   });
   IndexBox box{{g.size().x, g.size().y, g.size().z}, {0, 0, 0}};
