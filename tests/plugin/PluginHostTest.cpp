@@ -10,6 +10,7 @@
 #include <QPushButton>
 #include <QTabWidget>
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <thread>
 
@@ -220,6 +221,24 @@ TEST(JobRunner, ProgressThenDoneOnTheUiThreadInOrder) {
   // At most one report per percent (plus start and end), ending at 1.
   EXPECT_LE(fractions.size(), 104u);
   EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
+  EXPECT_FALSE(runner.busy());
+}
+
+// A job whose work has ended is still busy until its done has run on the UI thread: whoever
+// polls busy() (a waiting test, the close guard) never reads a result done has not applied yet.
+TEST(JobRunner, AJobIsBusyUntilItsDoneHasRunOnTheUiThread) {
+  JobRunner runner;
+  std::atomic<bool> worked{false};
+  bool doneRan = false;
+  runner.run(Job{"short", [&](ProgressDelegate&) { worked = true; }, [&] { doneRan = true; }, {}});
+  // The UI thread does not process events here, so done cannot run yet.
+  while (!worked.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the worker is idle again
+  EXPECT_TRUE(runner.busy());
+  EXPECT_FALSE(doneRan);
+  ASSERT_TRUE(waitFor([&] { return doneRan; }));
   EXPECT_FALSE(runner.busy());
 }
 

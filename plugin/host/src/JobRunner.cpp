@@ -70,7 +70,7 @@ void JobRunner::cancelAll() {
 
 bool JobRunner::busy() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return running_ || !queue_.empty();
+  return running_ || !queue_.empty() || undelivered_ > 0;
 }
 
 void JobRunner::worker() {
@@ -102,7 +102,12 @@ void JobRunner::worker() {
       message = e.what();
     }
     // done / failed and the signal on the UI thread, in this order; dropped if the runner is
-    // destroyed first (Qt discards queued calls to a deleted object).
+    // destroyed first (Qt discards queued calls to a deleted object). The job counts as busy
+    // until then, so nobody reads its result before done has applied it.
+    {
+      std::lock_guard<std::mutex> undelivered(mutex_);
+      ++undelivered_;
+    }
     QMetaObject::invokeMethod(
         this,
         [this, title, ok, message, done = std::move(job.done), failed = std::move(job.failed)] {
@@ -117,6 +122,10 @@ void JobRunner::worker() {
             }
           } else if (!good && failed) {
             failed(message);
+          }
+          {
+            std::lock_guard<std::mutex> delivered(mutex_);
+            --undelivered_;
           }
           emit finished(title, good, text);
         },

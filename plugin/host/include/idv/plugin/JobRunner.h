@@ -30,7 +30,8 @@ class JobRunner : public QObject {
   void cancel();
   /// Cancels the running job and drops the queued ones.
   void cancelAll();
-  /// True while a job runs or waits.
+  /// True while a job runs or waits, and until its `done` / `failed` has run on the UI thread
+  /// (a job whose work ended but whose result is not yet applied is not finished).
   [[nodiscard]] bool busy() const;
 
  signals:
@@ -48,6 +49,7 @@ class JobRunner : public QObject {
   std::condition_variable wake_;
   std::deque<Job> queue_;
   bool running_ = false;
+  int undelivered_ = 0;  // jobs whose work ended, their done / failed not yet run
   bool stop_ = false;
   std::atomic<bool> cancel_{false};
   std::thread thread_;
