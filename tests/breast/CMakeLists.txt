@@ -1,5 +1,5 @@
 idv_add_gtest(breast_unit_tests LABELS unit
-  SOURCES LesionsTest.cpp DceImagesTest.cpp SurfaceExportTest.cpp ../support/TestSupport.cpp
+  SOURCES LesionsTest.cpp DceImagesTest.cpp SurfaceExportTest.cpp
     ../support/ProneBreast.cpp
   DEPS idv_breast)
 # The numbers of #20 on phantoms with noise, partial volume and motion: registration of five

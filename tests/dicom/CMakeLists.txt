@@ -1,6 +1,6 @@
-add_library(idv_test_dicom_fixtures STATIC ../support/DicomFixtures.cpp ../support/TestSupport.cpp)
+add_library(idv_test_dicom_fixtures STATIC ../support/DicomFixtures.cpp)
 target_include_directories(idv_test_dicom_fixtures PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(idv_test_dicom_fixtures PUBLIC idv_dicom DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
+target_link_libraries(idv_test_dicom_fixtures PUBLIC idv_test_support idv_dicom DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
 idv_target_defaults(idv_test_dicom_fixtures)
 
 idv_add_gtest(dicom_sorting_tests LABELS unit SOURCES SliceSortingTest.cpp DEPS idv_dicom)

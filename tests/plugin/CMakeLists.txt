@@ -3,7 +3,6 @@
 # window (gui, offscreen).
 idv_add_gtest(plugin_logic_tests LABELS unit NOT_SANITIZED
   SOURCES WorkstationSceneTest.cpp TumourAnalysisTest.cpp
-    ../support/TestSupport.cpp
   DEPS idv_importance_plugin_ui idv_phantoms)
 
 set(IDV_BAD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/bad-plugins)
@@ -21,8 +20,7 @@ foreach(bad wrong-iid wrong-version needs-more)
 endforeach()
 
 idv_add_gtest(plugin_host_tests LABELS gui
-  SOURCES PluginHostTest.cpp HostWindowTest.cpp PacsDialogTest.cpp ../support/TestSupport.cpp
-    ../support/OrthancServer.cpp ../support/QtTestMain.cpp
+  SOURCES PluginHostTest.cpp HostWindowTest.cpp PacsDialogTest.cpp ../support/QtTestMain.cpp
   DEPS idv_plugin_host idv_test_dicom_fixtures Qt6::Test)
 add_dependencies(plugin_host_tests idv idv-importance idv-slices idv-test-wrong-iid
   idv-test-wrong-version idv-test-needs-more)
@@ -30,13 +28,13 @@ target_compile_definitions(plugin_host_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGI
   IDV_BAD_PLUGIN_DIR="${IDV_BAD_PLUGIN_DIR}")
 
 idv_add_gtest(importance_plugin_tests LABELS gui
-  SOURCES ImportancePluginTest.cpp ../support/TestSupport.cpp ../support/QtTestMain.cpp
+  SOURCES ImportancePluginTest.cpp ../support/QtTestMain.cpp
   DEPS idv_importance_plugin_ui idv_plugin_host idv_phantoms idv_reading Qt6::Test)
 
 # It reads the built programs' imports and folder permissions: nothing a sanitizer would watch,
 # and under ASan it would build the whole Qt workstation and its plugins instrumented.
 idv_add_gtest(security_tests LABELS unit NOT_SANITIZED
-  SOURCES NoNetworkTest.cpp ../support/TestSupport.cpp
+  SOURCES NoNetworkTest.cpp
   DEPS idv_core)
 add_dependencies(security_tests idv idv-workstation idv-importance idv-slices)
 target_compile_definitions(security_tests PRIVATE IDV_PLUGIN_DIR="${IDV_PLUGIN_DIR}"

@@ -84,7 +84,10 @@ TEST(NoNetwork, OnlyDicomNetRefersToTheSocketApiOrToDcmnet) {
   bool netSeen = false;
   for (const auto& e : fs::recursive_directory_iterator(IDV_BUILD_DIR)) {
     const std::string name = e.path().filename().string();
-    if (e.path().extension() != ".a" || name.rfind("libidv_", 0) != 0) {
+    // The suites' own helpers (libidv_test_*: the test Orthanc talks DICOM over a socket) are no
+    // part of the product.
+    if (e.path().extension() != ".a" || name.rfind("libidv_", 0) != 0 ||
+        name.rfind("libidv_test_", 0) == 0) {
       continue;
     }
     std::string out;

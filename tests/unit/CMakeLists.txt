@@ -1,9 +1,8 @@
 idv_add_gtest(core_tests LABELS unit
   SOURCES GeometryTest.cpp VolumeTest.cpp StagedPathTest.cpp RegionAxesTest.cpp
-          ../support/TestSupport.cpp
   DEPS idv_core)
 idv_add_gtest(core_view_tests LABELS unit
-  SOURCES ToolkitViewTest.cpp ../support/TestSupport.cpp
+  SOURCES ToolkitViewTest.cpp
   DEPS idv_core_itk idv_core_vtk)
 idv_add_gtest(phantom_unit_tests LABELS unit
   SOURCES EffectsTest.cpp KineticsTest.cpp ShapesTest.cpp

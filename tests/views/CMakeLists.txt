@@ -9,7 +9,7 @@ idv_add_gtest(view3d_tests LABELS gui
   SOURCES View3DTest.cpp ../support/QtTestMain.cpp
   DEPS idv_views idv_phantoms Qt6::Test)
 idv_add_gtest(workstation_tests LABELS gui
-  SOURCES WorkstationScreenshotTest.cpp ../support/TestSupport.cpp
+  SOURCES WorkstationScreenshotTest.cpp
   DEPS Qt6::Gui)
 add_dependencies(workstation_tests idv-workstation idv)
 target_compile_definitions(workstation_tests PRIVATE IDV_WORKSTATION="$<TARGET_FILE:idv-workstation>")
