@@ -15,7 +15,6 @@ idv_add_module(breast
     src/SurfaceExport.cpp
   PUBLIC_DEPS idv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS idv_core_itk idv_core_vtk TBB::tbb VTK::FiltersGeneral VTK::FiltersCore VTK::IOGeometry)
-# ITK 5.2's neighborhood iterators (instantiated here by the connected-component filters of the
-# body and the lesions) offset a null pointer while setting up (itkConstNeighborhoodIterator.hxx:
-# 705), as in detection/'s lung mask: that one UBSan check is off for these two files only.
-set_source_files_properties(src/BreastAnatomy.cpp src/Lesions.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=pointer-overflow")
+# Mostly ITK template code (registration, connected components): cmake/IdvTargets.cmake.
+set_source_files_properties(src/BreastAnatomy.cpp src/Lesions.cpp src/MotionCorrection.cpp
+  PROPERTIES COMPILE_OPTIONS "${IDV_ITK_UBSAN_TRIM}")

@@ -16,6 +16,8 @@ add_library(idv::core_itk ALIAS idv_core_itk)
 target_include_directories(idv_core_itk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/itk/include)
 target_link_libraries(idv_core_itk PUBLIC idv_core idv_itk)
 idv_target_defaults(idv_core_itk)
+# ITK's image IO templates: cmake/IdvTargets.cmake.
+set_source_files_properties(itk/src/ItkImageIo.cpp PROPERTIES COMPILE_OPTIONS "${IDV_ITK_UBSAN_TRIM}")
 
 add_library(idv_core_vtk INTERFACE)
 add_library(idv::core_vtk ALIAS idv_core_vtk)

@@ -141,11 +141,11 @@ void dump(const Run& r, const Case& c) {
     std::printf(
         "%llu %-10s p=%.3f R=%7.1f s=%.2f d=%5.1f ds=%5.1f core=%6.0f bg=%6.0f sph=%.2f leak=%.2f "
         "ex=%d "
-        "ves=%.2f r31=%.2f solid=%.2f at (%.0f %.0f %.0f) %s\n",
+        "ves=%.2f r31=%.2f solid=%.2f rin=%.1f at (%.0f %.0f %.0f) %s\n",
         static_cast<unsigned long long>(c.seed), c.effects.c_str(), f.probability, f.blob.response,
         f.blob.sigma_mm, f.diameter_mm, f.scale_diameter_mm, f.core_hu, f.background_hu,
         f.sphericity, f.leak_fraction, f.exits, f.vesselness, x[1], f.solid_fraction,
-        f.center_lps[0], f.center_lps[1], f.center_lps[2], hit.c_str());
+        f.inscribed_radius_mm, f.center_lps[0], f.center_lps[1], f.center_lps[2], hit.c_str());
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "idv/detection/BlobMeasure.h"
+#include "idv/detection/DistanceMap.h"
 
 namespace idv::detection {
 namespace {
@@ -19,6 +20,38 @@ double median(std::vector<double>& v, double fallback) {
 
 double hu(const CtVolume& ct, std::size_t offset) {
   return std::clamp(static_cast<double>(ct.data()[offset]), -1024.0, 3071.0);
+}
+
+/// The largest distance (mm) from a region voxel to the region's border, on the region's
+/// bounding box grown by one background voxel on every side.
+double inscribedRadiusMm(const Geometry& g, const std::vector<std::int64_t>& voxels) {
+  if (voxels.empty()) {
+    return 0.0;
+  }
+  const auto index = [&](std::int64_t o) {
+    const std::int64_t i = o % g.size().x;
+    const std::int64_t j = (o / g.size().x) % g.size().y;
+    return Index3{i, j, o / (g.size().x * g.size().y)};
+  };
+  Index3 lo = index(voxels.front());
+  Index3 hi = lo;
+  for (const std::int64_t o : voxels) {
+    const Index3 v = index(o);
+    lo = {std::min(lo.i, v.i), std::min(lo.j, v.j), std::min(lo.k, v.k)};
+    hi = {std::max(hi.i, v.i), std::max(hi.j, v.j), std::max(hi.k, v.k)};
+  }
+  Volume<std::uint8_t> m(
+      Geometry({hi.i - lo.i + 3, hi.j - lo.j + 3, hi.k - lo.k + 3}, g.spacing(), {0, 0, 0}), 0);
+  for (const std::int64_t o : voxels) {
+    const Index3 v = index(o);
+    m.at(v.i - lo.i + 1, v.j - lo.j + 1, v.k - lo.k + 1) = 1;
+  }
+  const FloatVolume d = signedDistanceMm(m);
+  float deepest = 0.0F;
+  for (std::size_t v = 0; v < d.voxelCount(); ++v) {
+    deepest = std::min(deepest, d.data()[v]);
+  }
+  return -static_cast<double>(deepest);
 }
 
 }  // namespace
@@ -207,6 +240,7 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
       }
     }
   }
+  f.inscribed_radius_mm = inscribedRadiusMm(g, f.voxels);
   // Second moments of the region (mm^2) -> sphericity.
   SymMat3 m;
   for (const Vec3& p : points) {

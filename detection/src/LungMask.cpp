@@ -1,7 +1,6 @@
 #include "idv/detection/LungMask.h"
 
 #include <itkConnectedComponentImageFilter.h>
-#include <itkSignedMaurerDistanceMapImageFilter.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "idv/core/ItkView.h"
 #include "idv/core/Parallel.h"
 #include "idv/detection/BallMorphology.h"
+#include "idv/detection/DistanceMap.h"
 
 namespace idv::detection {
 namespace {
@@ -20,7 +20,6 @@ using Mask = Volume<std::uint8_t>;
 using Labels = Volume<std::uint32_t>;
 using MaskImage = itk::Image<std::uint8_t, 3>;
 using LabelImage = itk::Image<std::uint32_t, 3>;
-using DistanceImage = itk::Image<float, 3>;
 
 /// Mean HU over f x f x fz blocks: the working grid (noise falls by sqrt(f f fz)).
 FloatVolume blockMean(const CtVolume& ct, std::int64_t f, std::int64_t fz, Geometry& coarse) {
@@ -238,26 +237,14 @@ void closeLabel(Mask& lung, std::uint8_t l, double radius_mm) {
       }
     }
   }
-  const auto distance = [](Mask& m) {
-    auto filter = itk::SignedMaurerDistanceMapImageFilter<MaskImage, DistanceImage>::New();
-    filter->SetInput(asItkImage(m));
-    filter->SetUseImageSpacing(true);
-    filter->SetSquaredDistance(false);
-    filter->SetInsideIsPositive(false);
-    filter->SetBackgroundValue(0);
-    filter->Update();
-    FloatVolume out(m.geometry());
-    std::copy_n(filter->GetOutput()->GetBufferPointer(), out.voxelCount(), out.data());
-    return out;
-  };
   const auto r = static_cast<float>(radius_mm);
   {
-    const FloatVolume d = distance(crop);
+    const FloatVolume d = signedDistanceMm(crop);
     for (std::size_t v = 0; v < crop.voxelCount(); ++v) {
       crop.data()[v] = d.data()[v] <= r ? 1 : 0;
     }
   }
-  const FloatVolume d = distance(crop);
+  const FloatVolume d = signedDistanceMm(crop);
   for (std::int64_t k = std::max<std::int64_t>(0, padded.lo.k);
        k < std::min(g.size().z, padded.hi.k); ++k) {
     for (std::int64_t j = std::max<std::int64_t>(0, padded.lo.j);

@@ -13,7 +13,7 @@ namespace {
 const std::vector<std::string>& baseFeatureNames() {
   static const std::vector<std::string> names{
       "log_response", "ratio31",    "sphericity",         "log_volume", "contrast",
-      "leak",         "vesselness", "log_diameter_ratio", "exits"};
+      "leak",         "vesselness", "log_diameter_ratio", "exits",      "inscribed_ratio"};
   return names;
 }
 
@@ -37,15 +37,17 @@ std::vector<double> modelFeatures(const CandidateFeatures& f) {
   const double dr = f.scale_diameter_mm > 0.0 && f.diameter_mm > 0.0
                         ? std::log(f.diameter_mm / f.scale_diameter_mm)
                         : -3.0;
-  std::vector<double> x{std::log1p(std::max(0.0, f.blob.response)),
-                        ratio31,
-                        f.sphericity,
-                        std::log1p(f.volume_mm3),
-                        (f.core_hu - f.background_hu) / 1000.0,
-                        f.leak_fraction,
-                        f.vesselness,
-                        dr,
-                        static_cast<double>(std::min(f.exits, 6))};
+  std::vector<double> x{
+      std::log1p(std::max(0.0, f.blob.response)),
+      ratio31,
+      f.sphericity,
+      std::log1p(f.volume_mm3),
+      (f.core_hu - f.background_hu) / 1000.0,
+      f.leak_fraction,
+      f.vesselness,
+      dr,
+      static_cast<double>(std::min(f.exits, 6)),
+      f.diameter_mm > 0.0 ? std::min(2.0, 2.0 * f.inscribed_radius_mm / f.diameter_mm) : 0.0};
   const double path = f.blob.subsolid ? 1.0 : 0.0;
   const std::size_t base = x.size();
   for (std::size_t i = 0; i < base; ++i) {

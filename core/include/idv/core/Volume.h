@@ -95,6 +95,8 @@ class Volume {
  private:
   static bool allZeroBits(const T& v) {
     const std::array<unsigned char, sizeof(T)> zero{};
+    // The bits, not the value, on purpose: -0.0F == 0 but is not what a zeroed page holds.
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
     return std::memcmp(&v, zero.data(), sizeof(T)) == 0;
   }
 

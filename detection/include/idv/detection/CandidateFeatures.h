@@ -5,7 +5,7 @@
 // diameter (mm), mean HU, solid fraction (voxels above -300 HU), sphericity (square root of
 // the smallest over the largest eigenvalue of the region's second moments) and the fraction
 // of the region at the cap (leakage along a vessel or the pleura) with the number of separate
-// exits through the cap.
+// exits through the cap, and the radius of the largest ball inside the region (mm).
 #pragma once
 
 #include <cstdint>
@@ -33,7 +33,11 @@ struct CandidateFeatures {
   double solid_fraction = 0.0;
   double sphericity = 0.0;
   double leak_fraction = 0.0;
-  int exits = 0;            ///< groups of region voxels at the cap (vessels the region runs into)
+  int exits = 0;  ///< groups of region voxels at the cap (vessels the region runs into)
+  /// Largest distance (mm) from a region voxel to the region's border: the radius of the
+  /// biggest ball inside it. Vessels running out of a nodule barely change it; a region that is
+  /// only vessel has the vessel's radius.
+  double inscribed_radius_mm = 0.0;
   double vesselness = 0.0;  ///< z_line / (z_line + z_dot) at the centre, in [0, 1]
   BodySide side = BodySide::Unknown;
   FindingType type = FindingType::Unknown;
