@@ -22,29 +22,20 @@ double hu(const CtVolume& ct, std::size_t offset) {
   return std::clamp(static_cast<double>(ct.data()[offset]), -1024.0, 3071.0);
 }
 
-/// The largest distance (mm) from a region voxel to the region's border, on the region's
-/// bounding box grown by one background voxel on every side.
-double inscribedRadiusMm(const Geometry& g, const std::vector<std::int64_t>& voxels) {
-  if (voxels.empty()) {
-    return 0.0;
-  }
-  const auto index = [&](std::int64_t o) {
-    const std::int64_t i = o % g.size().x;
-    const std::int64_t j = (o / g.size().x) % g.size().y;
-    return Index3{i, j, o / (g.size().x * g.size().y)};
-  };
-  Index3 lo = index(voxels.front());
-  Index3 hi = lo;
-  for (const std::int64_t o : voxels) {
-    const Index3 v = index(o);
-    lo = {std::min(lo.i, v.i), std::min(lo.j, v.j), std::min(lo.k, v.k)};
-    hi = {std::max(hi.i, v.i), std::max(hi.j, v.j), std::max(hi.k, v.k)};
-  }
+/// The largest distance (mm) from a region voxel to the region's border. `inRegion(i, j, k)`
+/// tells a voxel of the region's bounding box [lo, hi] (CT indices) apart; the box is grown by
+/// one background voxel on every side.
+template <typename InRegion>
+double inscribedRadiusMm(const Vec3& spacing, const Index3& lo, const Index3& hi,
+                         const InRegion& inRegion) {
   Volume<std::uint8_t> m(
-      Geometry({hi.i - lo.i + 3, hi.j - lo.j + 3, hi.k - lo.k + 3}, g.spacing(), {0, 0, 0}), 0);
-  for (const std::int64_t o : voxels) {
-    const Index3 v = index(o);
-    m.at(v.i - lo.i + 1, v.j - lo.j + 1, v.k - lo.k + 1) = 1;
+      Geometry({hi.i - lo.i + 3, hi.j - lo.j + 3, hi.k - lo.k + 3}, spacing, {0, 0, 0}), 0);
+  for (std::int64_t k = lo.k; k <= hi.k; ++k) {
+    for (std::int64_t j = lo.j; j <= hi.j; ++j) {
+      for (std::int64_t i = lo.i; i <= hi.i; ++i) {
+        m.at(i - lo.i + 1, j - lo.j + 1, k - lo.k + 1) = inRegion(i, j, k) ? 1 : 0;
+      }
+    }
   }
   const FloatVolume d = signedDistanceMm(m);
   float deepest = 0.0F;
@@ -163,9 +154,13 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
   std::int64_t at_cap = 0;
   std::vector<Vec3> points;
   std::vector<Index3> capVoxels;
+  Index3 regionLo = seed;  // the region's bounding box (inclusive)
+  Index3 regionHi = seed;
   while (!stack.empty()) {
     const Index3 v = stack.back();
     stack.pop_back();
+    regionLo = {std::min(regionLo.i, v.i), std::min(regionLo.j, v.j), std::min(regionLo.k, v.k)};
+    regionHi = {std::max(regionHi.i, v.i), std::max(regionHi.j, v.j), std::max(regionHi.k, v.k)};
     const std::size_t o = ct.offset(v.i, v.j, v.k);
     f.voxels.push_back(static_cast<std::int64_t>(o));
     const Vec3 p = g.indexToLps(v);
@@ -240,7 +235,10 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
       }
     }
   }
-  f.inscribed_radius_mm = inscribedRadiusMm(g, f.voxels);
+  // `seen` holds exactly the region (a voxel is marked when it is accepted).
+  f.inscribed_radius_mm = inscribedRadiusMm(
+      g.spacing(), regionLo, regionHi,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k) { return seen[local(i, j, k)] != 0; });
   // Second moments of the region (mm^2) -> sphericity.
   SymMat3 m;
   for (const Vec3& p : points) {
