@@ -5,6 +5,7 @@ idv_add_module(detection
     src/BallMorphology.cpp
     src/BlobCandidates.cpp
     src/CandidateFeatures.cpp
+    src/CandidateOverlap.cpp
     src/DistanceMap.cpp
     src/Froc.cpp
     src/HessianScaleSpace.cpp

@@ -7,12 +7,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <numeric>
-#include <unordered_set>
 
 #include "idv/core/Errors.h"
 #include "idv/core/Parallel.h"
 #include "idv/detection/BlobCandidates.h"
+#include "idv/detection/CandidateOverlap.h"
 
 namespace idv::detection {
 namespace {
@@ -218,35 +217,12 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
       out.candidates[n].probability = o.model->probability(out.candidates[n]);
     }
   });
-  // A candidate inside a stronger one's region is part of it (a large nodule shows several
-  // maxima at small scales near its surface): dropped when its centre, or most of its region,
-  // lies in a region already kept.
-  {
-    std::vector<std::size_t> order(out.candidates.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return out.candidates[a].blob.response > out.candidates[b].blob.response;
-    });
-    std::unordered_set<std::int64_t> claimed;
-    std::vector<CandidateFeatures> kept;
-    for (const std::size_t n : order) {
-      CandidateFeatures& c = out.candidates[n];
-      Index3 v;
-      const bool centreClaimed =
-          g.nearestVoxel(g.lpsToIndex(c.blob.center_lps), v) &&
-          claimed.count(static_cast<std::int64_t>(ct.offset(v.i, v.j, v.k))) != 0;
-      std::size_t overlap = 0;
-      for (const std::int64_t o2 : c.voxels) {
-        overlap += claimed.count(o2);
-      }
-      if (centreClaimed || 2 * overlap > c.voxels.size()) {
-        continue;
-      }
-      claimed.insert(c.voxels.begin(), c.voxels.end());
-      kept.push_back(std::move(c));
-    }
-    out.candidates = std::move(kept);
-  }
+  // One candidate per structure (CandidateOverlap.h): the more probable reading of a nodule
+  // wins -- a part-solid nodule's whole-nodule candidate from the sub-solid path over its solid
+  // core's stronger blob on the HU image.
+  out.candidates =
+      dropClaimedCandidates(std::move(out.candidates), g,
+                            o.model ? CandidateOrder::Probability : CandidateOrder::Response);
   if (!o.model) {
     out.warnings.push_back(
         "no nodule model: candidates are not scored and no findings are reported");

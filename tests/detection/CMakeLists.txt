@@ -1,6 +1,6 @@
 idv_add_gtest(detection_unit_tests LABELS unit
   SOURCES EigenAndBlobTest.cpp ScaleSpaceTest.cpp ModelAndFrocTest.cpp ScanSuitabilityTest.cpp
-    BallMorphologyTest.cpp CandidateFeaturesTest.cpp
+    BallMorphologyTest.cpp CandidateFeaturesTest.cpp CandidateOverlapTest.cpp
   DEPS idv_detection idv_core_itk)
 idv_add_gtest(detection_phantom_tests LABELS phantom
   SOURCES LungMaskTest.cpp WorkingGridTest.cpp
