@@ -217,12 +217,9 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
       out.candidates[n].probability = o.model->probability(out.candidates[n]);
     }
   });
-  // One candidate per structure (CandidateOverlap.h): the more probable reading of a nodule
-  // wins -- a part-solid nodule's whole-nodule candidate from the sub-solid path over its solid
-  // core's stronger blob on the HU image.
-  out.candidates =
-      dropClaimedCandidates(std::move(out.candidates), g,
-                            o.model ? CandidateOrder::Probability : CandidateOrder::Response);
+  // One candidate per structure (CandidateOverlap.h): the stronger blob's reading of a region,
+  // and a part-solid nodule's whole-nodule candidate over its solid core's.
+  out.candidates = dropClaimedCandidates(std::move(out.candidates), g);
   if (!o.model) {
     out.warnings.push_back(
         "no nodule model: candidates are not scored and no findings are reported");

@@ -1,7 +1,9 @@
 // One candidate per structure: a part-solid nodule's solid core (the stronger blob, the less
-// probable reading) and its whole-nodule candidate share a centre; with a model the more
-// probable one is kept, without one the stronger response. A candidate most of whose region
-// another already holds goes even when its centre is free; one that only touches it stays.
+// probable reading) and its whole-nodule candidate share a centre; the whole nodule replaces the
+// core when it is more probable and the core a small part of it, while two readings of about
+// the same region (LIDC-IDRI-0002's left hilum: 2195 and 2572 voxels, p 0.002 and 0.75) keep the
+// stronger blob's. A candidate most of whose region another holds goes even when its centre is
+// free; one that only touches it stays. Without a model nothing replaces anything.
 #include <gtest/gtest.h>
 
 #include "idv/detection/CandidateOverlap.h"
@@ -28,20 +30,60 @@ CandidateFeatures cube(std::int64_t i, std::int64_t j, std::int64_t k, std::int6
   return c;
 }
 
-TEST(CandidateOverlap, TheMoreProbableReadingOfOneNoduleIsKept) {
+TEST(CandidateOverlap, AWholePartSolidNoduleReplacesItsSolidCore) {
   // The solid core: a strong blob, a 3^3 region, p 0.09; the whole nodule: a weaker blob, a 7^3
-  // region around the same centre, p 0.71 (LIDC-like numbers of a missed 8 mm part-solid one).
-  const std::vector<CandidateFeatures> both{cube(10, 10, 10, 1, 133.7, 0.09),
-                                            cube(10, 10, 10, 3, 48.0, 0.71)};
-  const auto byP = dropClaimedCandidates(both, kGrid, CandidateOrder::Probability);
-  ASSERT_EQ(byP.size(), 1U);
-  EXPECT_DOUBLE_EQ(byP[0].probability, 0.71);
-  EXPECT_EQ(byP[0].voxels.size(), 343U);
+  // region around the same centre, p 0.71 (the numbers of a missed 12 mm part-solid phantom).
+  const std::vector<CandidateFeatures> both{cube(10, 10, 10, 1, 87.3, 0.09),
+                                            cube(10, 10, 10, 3, 36.8, 0.71)};
+  const auto kept = dropClaimedCandidates(both, kGrid);
+  ASSERT_EQ(kept.size(), 1U);
+  EXPECT_DOUBLE_EQ(kept[0].probability, 0.71);
+  EXPECT_EQ(kept[0].voxels.size(), 343U);
 
-  const auto byResponse = dropClaimedCandidates(both, kGrid, CandidateOrder::Response);
-  ASSERT_EQ(byResponse.size(), 1U);
-  EXPECT_DOUBLE_EQ(byResponse[0].blob.response, 133.7);
-  EXPECT_EQ(byResponse[0].voxels.size(), 27U);
+  // Less probable than its core, the whole stays dropped.
+  std::vector<CandidateFeatures> lessProbable = both;
+  lessProbable[1].probability = 0.05;
+  const auto core = dropClaimedCandidates(lessProbable, kGrid);
+  ASSERT_EQ(core.size(), 1U);
+  EXPECT_EQ(core[0].voxels.size(), 27U);
+
+  // A core whose region runs out of the whole (a third of it outside) is not a part of it.
+  std::vector<CandidateFeatures> leaking = both;
+  for (std::int64_t x = 14; x < 18; ++x) {
+    for (std::int64_t y = 9; y <= 11; ++y) {
+      leaking[0].voxels.push_back(x + 20 * (y + 20 * 10));
+    }
+  }
+  const auto leak = dropClaimedCandidates(leaking, kGrid);
+  ASSERT_EQ(leak.size(), 1U);
+  EXPECT_DOUBLE_EQ(leak[0].probability, 0.09);
+
+  // The whole also runs into a kept vessel's region (a minority of its voxels): the core is
+  // replaced, the vessel stays.
+  std::vector<CandidateFeatures> withVessel{cube(10, 10, 10, 1, 87.3, 0.09),
+                                            cube(13, 10, 10, 1, 60.0, 0.01),
+                                            cube(10, 10, 10, 3, 36.8, 0.71)};
+  const auto three = dropClaimedCandidates(withVessel, kGrid);
+  ASSERT_EQ(three.size(), 2U);
+  EXPECT_DOUBLE_EQ(three[0].probability, 0.01);
+  EXPECT_DOUBLE_EQ(three[1].probability, 0.71);
+}
+
+TEST(CandidateOverlap, TwoReadingsOfAboutTheSameRegionKeepTheStrongerBlob) {
+  // The same structure read on both paths: 343 and 343 + 56 voxels (1.16x), the weaker blob far
+  // more probable -- the stronger blob's reading stays, as for LIDC-IDRI-0002's left hilum.
+  CandidateFeatures plain = cube(10, 10, 10, 3, 38.1, 0.002);
+  CandidateFeatures windowed = cube(10, 10, 10, 3, 21.9, 0.753);
+  for (std::int64_t y = 7; y <= 13; ++y) {
+    for (std::int64_t z = 7; z <= 13; ++z) {
+      windowed.voxels.push_back(14 + 20 * (y + 20 * z));
+      windowed.voxels.push_back(6 + 20 * (y + 20 * z));
+    }
+  }
+  ASSERT_LT(windowed.voxels.size(), kTakeOverGrowth * plain.voxels.size());
+  const auto kept = dropClaimedCandidates({plain, windowed}, kGrid);
+  ASSERT_EQ(kept.size(), 1U);
+  EXPECT_DOUBLE_EQ(kept[0].probability, 0.002);
 }
 
 TEST(CandidateOverlap, MostOfARegionClaimedDropsItATouchDoesNot) {
@@ -50,7 +92,7 @@ TEST(CandidateOverlap, MostOfARegionClaimedDropsItATouchDoesNot) {
   const std::vector<CandidateFeatures> c{cube(8, 10, 10, 3, 100.0, 0.9),
                                          cube(12, 10, 10, 3, 90.0, 0.8),
                                          cube(13, 10, 10, 1, 80.0, 0.7)};
-  const auto kept = dropClaimedCandidates(c, kGrid, CandidateOrder::Probability);
+  const auto kept = dropClaimedCandidates(c, kGrid);
   ASSERT_EQ(kept.size(), 2U);
   EXPECT_DOUBLE_EQ(kept[0].probability, 0.9);
   EXPECT_DOUBLE_EQ(kept[1].probability, 0.8);
@@ -60,26 +102,27 @@ TEST(CandidateOverlap, MostOfARegionClaimedDropsItATouchDoesNot) {
   CandidateFeatures mostly = cube(8, 10, 10, 1, 90.0, 0.8);
   mostly.blob.center_lps = kGrid.indexToLps(Index3{2, 10, 10});
   mostly.voxels.push_back(2 + 20 * (10 + 20 * 10));
-  EXPECT_EQ(dropClaimedCandidates({c[0], mostly}, kGrid, CandidateOrder::Probability).size(), 1U);
+  EXPECT_EQ(dropClaimedCandidates({c[0], mostly}, kGrid).size(), 1U);
   CandidateFeatures touching = mostly;
   touching.voxels.resize(13);  // x 7..9 of the first rows: all claimed, with 15 free voxels
   for (std::int64_t y = 0; y < 15; ++y) {
     touching.voxels.push_back(1 + 20 * (y + 20 * 2));
   }
   ASSERT_EQ(touching.voxels.size(), 28U);
-  EXPECT_EQ(dropClaimedCandidates({c[0], touching}, kGrid, CandidateOrder::Probability).size(), 2U);
+  EXPECT_EQ(dropClaimedCandidates({c[0], touching}, kGrid).size(), 2U);
 }
 
-TEST(CandidateOverlap, EqualProbabilitiesFallBackToTheResponseAndNothingIsLost) {
-  // No model: every probability 0, so the order is the response's; separate candidates all stay.
+TEST(CandidateOverlap, WithoutAModelTheStrongerBlobWinsAndNothingIsLost) {
+  // No model: every probability 0; separate candidates all stay, strongest blob first, and a
+  // larger region around a stronger blob's is dropped, not swapped in.
   std::vector<CandidateFeatures> c{cube(4, 4, 4, 1, 10.0, 0.0), cube(15, 15, 15, 1, 30.0, 0.0),
-                                   cube(4, 15, 4, 1, 20.0, 0.0)};
-  const auto kept = dropClaimedCandidates(c, kGrid, CandidateOrder::Probability);
+                                   cube(4, 15, 4, 1, 20.0, 0.0), cube(15, 15, 15, 3, 5.0, 0.0)};
+  const auto kept = dropClaimedCandidates(c, kGrid);
   ASSERT_EQ(kept.size(), 3U);
   EXPECT_DOUBLE_EQ(kept[0].blob.response, 30.0);
   EXPECT_DOUBLE_EQ(kept[1].blob.response, 20.0);
   EXPECT_DOUBLE_EQ(kept[2].blob.response, 10.0);
-  EXPECT_TRUE(dropClaimedCandidates({}, kGrid, CandidateOrder::Response).empty());
+  EXPECT_TRUE(dropClaimedCandidates({}, kGrid).empty());
 }
 
 }  // namespace

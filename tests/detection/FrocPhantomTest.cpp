@@ -2,9 +2,10 @@
 // sub-solid sets 1101-1106): the default phantoms of seeds 201-204 and the sub-solid phantoms of
 // seeds 1201-1204 (ThoraxSpec::subsolidNodules: ground-glass 6-30 mm, part-solid 8-25 mm), one
 // operating point per FP rate over all eight scans and the sensitivity per class. Asserted at
-// <= 2 FP/scan at the levels measured since overlapping candidates keep the more probable one
-// (solid >= 4 mm 42/44, part-solid 21/24, ground-glass 33/36; the targets of #16 are 0.95 /
-// 0.85 / 0.85), median diameter error under 1 mm, and no candidate outside the lungs.
+// <= 2 FP/scan at the levels measured since a whole part-solid nodule's candidate replaces its
+// solid core's (CandidateOverlap.h): solid >= 4 mm 42/44, part-solid 21/24, ground-glass 32/36
+// (the targets of #16 are 0.95 / 0.85 / 0.85), median diameter error under 1 mm, and no
+// candidate outside the lungs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -72,7 +73,7 @@ TEST(DetectionFroc, NoisyPhantomsOfTestSeedsPerClass) {
   EXPECT_EQ(at2[2].targets, 36);
   EXPECT_GE(at2[0].hits, 42);
   EXPECT_GE(at2[1].hits, 21);
-  EXPECT_GE(at2[2].hits, 33);
+  EXPECT_GE(at2[2].hits, 32);
   auto err = diameterErrors(scans, solid, at2[0].threshold);
   ASSERT_FALSE(err.empty());
   std::sort(err.begin(), err.end());

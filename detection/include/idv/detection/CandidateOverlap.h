@@ -1,11 +1,14 @@
 // One candidate per structure: a large nodule shows several maxima (at small scales near its
-// surface, and once on each path for a part-solid nodule: its solid core on the HU image, the
-// whole nodule in the ground-glass window), and each grows a region of its own. Candidates are
-// visited best first -- the more probable when a model scored them, else the stronger blob
-// response -- and one is dropped when its blob centre, or most of its region, lies in a region
-// already kept. Regions are offsets in the CT's grid.
+// surface; on both paths for a part-solid nodule: its solid core on the HU image, the whole
+// nodule in the ground-glass window), and each grows a region of its own. Candidates are
+// visited by blob response, strongest first; one is dropped when its blob centre, or most of its
+// region, lies in a region already kept -- unless every region it meets is a small part of it
+// (at most 1 / kTakeOverGrowth of its voxels, nine tenths inside it) and it is more probable than
+// each: then it replaces them (the whole part-solid nodule over its solid core). Two readings of
+// about the same region keep the stronger blob's. Regions are offsets in the CT's grid.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "idv/core/Geometry.h"
@@ -13,13 +16,12 @@
 
 namespace idv::detection {
 
-enum class CandidateOrder {
-  Probability,  ///< the model's probability first, the blob response between equals
-  Response,     ///< the blob response alone (no model: every probability is 0)
-};
+/// How much larger (in voxels) a region must be than a kept one to replace it.
+inline constexpr std::size_t kTakeOverGrowth = 2;
 
-/// Keeps the candidates no better one claims, in visiting order; `g` is the CT's grid.
+/// Keeps the candidates no other one claims, strongest blob response first; `g` is the CT's
+/// grid. Without a model (every probability 0) nothing replaces anything.
 std::vector<CandidateFeatures> dropClaimedCandidates(std::vector<CandidateFeatures> candidates,
-                                                     const Geometry& g, CandidateOrder order);
+                                                     const Geometry& g);
 
 }  // namespace idv::detection
