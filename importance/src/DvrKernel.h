@@ -329,7 +329,8 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
       v = vol.sample(px, py, pz);
     }
     const TfTable& tab = table != nullptr ? *table : P.tables[static_cast<std::size_t>(o)];
-    Rgba s = tab.at(v);
+    const std::size_t entry = tab.index(v);
+    Rgba s = tab.entry(entry);
     if (s.a <= 0.0f) {
       return false;
     }
@@ -363,8 +364,14 @@ void castDvrRay(const IndexRay& r, float step, float jitter, const VolumeView& v
     if constexpr (M != KernelMode::Plain && M != KernelMode::Cut) {
       if (S < 1.0f) {
         // S on the reference opacity (Sec. 4.1): the same image at any sampling distance.
-        const float sampleLen = std::abs(len - step) > 1e-3f * step ? len : step;
-        scaleReferenceOpacity(s, S, sampleLen / tab.referenceMm());
+        // A full-length sample has its table entry's opacity: its reference opacity is the
+        // table's (two powers per sample otherwise).
+        if (std::abs(len - step) <= 1e-3f * step && step == tab.stepMm()) {
+          scaleFromReferenceOpacity(s, S, tab.referenceOpacity(entry), tab.stepOverReference());
+        } else {
+          const float sampleLen = std::abs(len - step) > 1e-3f * step ? len : step;
+          scaleReferenceOpacity(s, S, sampleLen / tab.referenceMm());
+        }
       }
     }
     compositeBehind(acc_, s);

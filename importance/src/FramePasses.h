@@ -107,10 +107,17 @@ void cutoutPass(const FrameContext& f, const Footprint& fp, CutoutBuffer& cut,
                 std::vector<CutoutBuffer>& tierCuts, CutoutWorkspace& work,
                 std::vector<float>& smooth);
 
+/// The fast cut-out's smoothing of a blocky brick cut (Sec. 4.4): every finite depth becomes
+/// the mean of the finite depths in its 5 x 5 box (indices clamped to the image); infinite ones
+/// stay. `smooth` and the workspace's row sums are scratch.
+void smoothCut(CutoutBuffer& cut, std::vector<float>& smooth, CutoutWorkspace& work);
+
 /// Scratch of the importance pass, kept between frames.
 struct SparsenessWork {
   std::vector<float> weight;
   std::vector<float> half;
+  std::vector<bool> seed;
+  std::vector<int> nearest, row;  // the nearest-seed transform's output and scratch
 };
 
 /// Importance pass (Eq. 4.1): S_o per pixel and object (pixels x objects) from the coverage,

@@ -11,6 +11,25 @@
 
 namespace idv::importance::detail {
 
+/// The opacity per reference length of a sample of opacity a standing for `length_over_ref`
+/// reference lengths (0 for a transparent one).
+inline float referenceOpacity(float a, float length_over_ref) {
+  if (a <= 0.0f) {
+    return 0.0f;
+  }
+  return 1.0f - std::pow(1.0f - std::min(a, 0.999999f), 1.0f / length_over_ref);
+}
+
+/// S on a sample whose reference opacity is known (see scaleReferenceOpacity).
+inline void scaleFromReferenceOpacity(Rgba& s, float S, float reference, float length_over_ref) {
+  if (s.a <= 0.0f || S >= 1.0f) {
+    return;
+  }
+  const float a2 = 1.0f - std::pow(1.0f - std::max(S, 0.0f) * reference, length_over_ref);
+  const float k = a2 / s.a;
+  s = {s.r * k, s.g * k, s.b * k, a2};
+}
+
 /// S scales the sample's reference opacity (the transfer function's opacity per reference
 /// length of ray), not its opacity corrected for the sample's length: an object at level S
 /// looks the same whatever the sampling distance. `length_over_ref` is the length the sample
@@ -19,11 +38,7 @@ inline void scaleReferenceOpacity(Rgba& s, float S, float length_over_ref) {
   if (s.a <= 0.0f || S >= 1.0f) {
     return;
   }
-  const float a = std::min(s.a, 0.999999f);
-  const float reference = 1.0f - std::pow(1.0f - a, 1.0f / length_over_ref);
-  const float a2 = 1.0f - std::pow(1.0f - std::max(S, 0.0f) * reference, length_over_ref);
-  const float k = a2 / s.a;
-  s = {s.r * k, s.g * k, s.b * k, a2};
+  scaleFromReferenceOpacity(s, S, referenceOpacity(s.a, length_over_ref), length_over_ref);
 }
 
 /// Screen door (Fig. 4.9): the voxels kept form a 3D wire lattice, those on at least two of

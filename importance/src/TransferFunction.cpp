@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "Sparseness.h"
 #include "idv/core/Errors.h"
 
 namespace idv::importance {
@@ -68,6 +69,14 @@ TfTable::TfTable(const TransferFunction& tf, double lo, double hi, float step_mm
                                    static_cast<float>(tf.referenceMm()));
     entries_[static_cast<std::size_t>(i)] = {
         static_cast<float>(p.r) * a, static_cast<float>(p.g) * a, static_cast<float>(p.b) * a, a};
+  }
+  // The same expression the sparseness scaling evaluates (Sparseness.h), so a sample taking
+  // this entry's value gets the same bits.
+  step_mm_ = step_mm;
+  step_over_reference_ = step_mm / reference_mm_;
+  reference_opacity_.resize(entries_.size());
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    reference_opacity_[i] = detail::referenceOpacity(entries_[i].a, step_over_reference_);
   }
   // Sparse table: sparse_[l][i] = max opacity of entries [i, i + 2^l).
   sparse_.emplace_back(entries_.size());

@@ -43,6 +43,7 @@ struct CutoutWorkspace {
   std::vector<int> nearest, row, component, stack;
   std::vector<float> componentMax;
   std::vector<double> componentPixelMm;
+  std::vector<float> rowSum, rowCount;  ///< the brick cut's smoothing: per-row box sums
 };
 
 /// Exact Euclidean nearest-seed transform (separable, Felzenszwalb-Huttenlocher; rows and
