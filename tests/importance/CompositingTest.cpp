@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../../importance/src/Sparseness.h"
 #include "idv/core/Errors.h"
 #include "idv/importance/Compositing.h"
 #include "idv/importance/TransferFunction.h"
@@ -49,6 +50,33 @@ TEST(TransferFunction, InterpolatesClampsAndRejectsBadPoints) {
   EXPECT_NEAR(table.maxOpacity(60, 100), table.at(60).a, 1e-3f);
   EXPECT_EQ(table.maxOpacity(100, 100), 0.0f);
   EXPECT_TRUE(TransferFunction::constant(1, 1, 1, 0.0).transparentEverywhere());
+}
+
+TEST(TransferFunction, TheTablesReferenceOpacityIsTheOneTheSampleWouldCompute) {
+  // Each entry's opacity per reference length, from the table, gives the sparseness scaling
+  // the same bits as computing it from the sample (DvrKernel.h takes the table's): over a ramp
+  // with transparent and opaque ends, at a step shorter and one longer than the reference.
+  const TransferFunction tf({{-1000, 1, 0.5, 0.2, 0.0}, {0, 1, 1, 1, 0.3}, {500, 1, 1, 1, 1.0}});
+  for (const float step : {0.7f, 1.6f}) {
+    const TfTable table(tf, -1024, 3071, step);
+    EXPECT_EQ(table.stepMm(), step);
+    EXPECT_EQ(table.stepOverReference(), step / table.referenceMm());
+    for (std::size_t i = 0; i < 4096; i += 7) {
+      const Rgba e = table.entry(i);
+      for (const float S : {0.0f, 0.02f, 0.5f, 0.999f}) {
+        Rgba viaTable = e;
+        Rgba direct = e;
+        detail::scaleFromReferenceOpacity(viaTable, S, table.referenceOpacity(i),
+                                          table.stepOverReference());
+        detail::scaleReferenceOpacity(direct, S, step / table.referenceMm());
+        ASSERT_EQ(viaTable.a, direct.a) << "entry " << i << " S " << S;
+        ASSERT_EQ(viaTable.r, direct.r) << "entry " << i << " S " << S;
+      }
+    }
+    // The reference opacity undoes the step's correction: the transfer function's own.
+    EXPECT_NEAR(table.referenceOpacity(table.index(0.0f)), 0.3f, 1e-4f);
+    EXPECT_EQ(table.referenceOpacity(table.index(-1024.0f)), 0.0f);
+  }
 }
 
 }  // namespace
