@@ -44,12 +44,9 @@ int main(int argc, char** argv) {
     scans.push_back(phantoms::makeThorax(spec));
   }
   const std::vector<Config> configs = {
-      {"7 scales, native resolution (default)", 7, 0.0},
-      {"4 scales, native", 4, 0.0},
-      {"5 scales, native", 5, 0.0},
-      {"10 scales, native", 10, 0.0},
-      {"7 scales, fast path 1.5", 7, 1.5},
-      {"7 scales, fast path 1.0", 7, 1.0},
+      {"7 scales, subsampled 1.5 (default)", 7, 1.5}, {"4 scales, subsampled 1.5", 4, 1.5},
+      {"5 scales, subsampled 1.5", 5, 1.5},           {"10 scales, subsampled 1.5", 10, 1.5},
+      {"7 scales, subsampled 1.0", 7, 1.0},           {"7 scales, native resolution", 7, 0.0},
   };
   DetectionOptions base;
   base.model =

@@ -31,7 +31,7 @@ struct DetectArgs {
   std::string model;
   std::string scales;
   double search_slice_mm = detection::DetectionOptions{}.working_slice_mm;
-  bool fast = false;
+  bool native_scales = false;
   bool timings = false;
 };
 
@@ -50,8 +50,8 @@ void runDetect(const DetectArgs& a) {
   if (!a.scales.empty()) {
     o.scales.sigmas_mm = parseNumberList(a.scales, "--scales (sigmas in mm, e.g. 1,1.5,2.5,4)");
   }
-  if (a.fast) {
-    o.scales.min_level_sigma_vox = 1.5;
+  if (a.native_scales) {
+    o.scales.min_level_sigma_vox = 0.0;
   }
   if (!std::isfinite(a.search_slice_mm) || a.search_slice_mm < 0.0) {
     throw InputError("--search-slices must be 0 (the native slices) or a thickness in mm");
@@ -155,8 +155,9 @@ void addDetectCommand(CLI::App& app) {
   cmd->add_option("--search-slices", args->search_slice_mm,
                   "slice thickness (mm) of the candidate search; thinner slices are combined to "
                   "it (default 1.25; 0: the native slices)");
-  cmd->add_flag("--fast", args->fast,
-                "large scales on a subsampled grid (about 1.7x faster, slightly less sensitive)");
+  cmd->add_flag("--native-scales", args->native_scales,
+                "every scale on the native grid (about 1.6x slower; the shipped model was fitted "
+                "with the large scales subsampled)");
   cmd->add_flag("--timings", args->timings, "print the time of each detection stage");
   cmd->callback([args] { runDetect(*args); });
 }

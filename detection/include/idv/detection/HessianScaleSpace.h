@@ -4,10 +4,12 @@
 // along the slice axis), and the scale-normalised dot measure
 // R = sigma^2 * z_dot (HU; see BlobMeasure.h). A solid sphere of radius r peaks near
 // sigma = r / sqrt(3).
-// Speed: large scales need not run at native resolution. The fast path samples a scale on a
-// grid subsampled so that sigma still spans `min_level_sigma_vox` voxels (smoothing computes
-// only the kept samples); 0, the default, keeps every scale at native resolution (measured:
-// 95.5% against 93.9% sensitivity at 2 FP/scan on the test phantoms, 1.7x the time). Voxels outside
+// Speed: large scales need not run at native resolution. Each scale is sampled on a grid
+// subsampled so that sigma still spans `min_level_sigma_vox` voxels (smoothing computes only the
+// kept samples; default 1.5); 0 keeps every scale at native resolution. Measured with a model
+// fitted each way (test phantoms, noise, 2 FP/scan): the same sensitivity per class (solid 42/44,
+// part-solid 21/24, ground-glass 32/36), 2.1 instead of 2.8 s per scan; LIDC-IDRI-0002 3.7-4.2
+// instead of 6.2-6.6 s. Voxels outside
 // the mask, or whose Hessian is not negative definite (Sylvester's test), skip the eigen-solver: R
 // = 0.
 #pragma once
@@ -24,7 +26,7 @@ namespace idv::detection {
 
 struct ScaleSpaceOptions {
   std::vector<double> sigmas_mm;     ///< empty: defaultSigmas()
-  double min_level_sigma_vox = 0.0;  ///< 0: native resolution (default); 1.5: the fast path
+  double min_level_sigma_vox = 1.5;  ///< voxels per sigma of a level's grid; 0: native resolution
 };
 
 /// Smallest usable sigma on a grid: half the coarsest spacing (mm); below it a scale cannot
