@@ -13,6 +13,11 @@ namespace {
 
 const Geometry kGrid({20, 20, 20}, {0.7, 0.7, 1.25}, {0.0, 0.0, 0.0});
 
+/// The offset of voxel (i, j, k) in kGrid.
+std::int64_t at(std::int64_t i, std::int64_t j, std::int64_t k) {
+  return i + 20 * (j + 20 * k);
+}
+
 /// A candidate whose region is the cube of half-width `half` voxels around voxel (i, j, k).
 CandidateFeatures cube(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t half,
                        double response, double probability) {
@@ -23,7 +28,7 @@ CandidateFeatures cube(std::int64_t i, std::int64_t j, std::int64_t k, std::int6
   for (std::int64_t z = k - half; z <= k + half; ++z) {
     for (std::int64_t y = j - half; y <= j + half; ++y) {
       for (std::int64_t x = i - half; x <= i + half; ++x) {
-        c.voxels.push_back(x + 20 * (y + 20 * z));
+        c.voxels.push_back(at(x, y, z));
       }
     }
   }
@@ -51,7 +56,7 @@ TEST(CandidateOverlap, AWholePartSolidNoduleReplacesItsSolidCore) {
   std::vector<CandidateFeatures> leaking = both;
   for (std::int64_t x = 14; x < 18; ++x) {
     for (std::int64_t y = 9; y <= 11; ++y) {
-      leaking[0].voxels.push_back(x + 20 * (y + 20 * 10));
+      leaking[0].voxels.push_back(at(x, y, 10));
     }
   }
   const auto leak = dropClaimedCandidates(leaking, kGrid);
@@ -76,8 +81,8 @@ TEST(CandidateOverlap, TwoReadingsOfAboutTheSameRegionKeepTheStrongerBlob) {
   CandidateFeatures windowed = cube(10, 10, 10, 3, 21.9, 0.753);
   for (std::int64_t y = 7; y <= 13; ++y) {
     for (std::int64_t z = 7; z <= 13; ++z) {
-      windowed.voxels.push_back(14 + 20 * (y + 20 * z));
-      windowed.voxels.push_back(6 + 20 * (y + 20 * z));
+      windowed.voxels.push_back(at(14, y, z));
+      windowed.voxels.push_back(at(6, y, z));
     }
   }
   ASSERT_LT(windowed.voxels.size(), kTakeOverGrowth * plain.voxels.size());
@@ -101,12 +106,12 @@ TEST(CandidateOverlap, MostOfARegionClaimedDropsItATouchDoesNot) {
   // voxels claimed, dropped although its centre is free; with 13 of 28 it stays.
   CandidateFeatures mostly = cube(8, 10, 10, 1, 90.0, 0.8);
   mostly.blob.center_lps = kGrid.indexToLps(Index3{2, 10, 10});
-  mostly.voxels.push_back(2 + 20 * (10 + 20 * 10));
+  mostly.voxels.push_back(at(2, 10, 10));
   EXPECT_EQ(dropClaimedCandidates({c[0], mostly}, kGrid).size(), 1U);
   CandidateFeatures touching = mostly;
   touching.voxels.resize(13);  // x 7..9 of the first rows: all claimed, with 15 free voxels
   for (std::int64_t y = 0; y < 15; ++y) {
-    touching.voxels.push_back(1 + 20 * (y + 20 * 2));
+    touching.voxels.push_back(at(1, y, 2));
   }
   ASSERT_EQ(touching.voxels.size(), 28U);
   EXPECT_EQ(dropClaimedCandidates({c[0], touching}, kGrid).size(), 2U);
