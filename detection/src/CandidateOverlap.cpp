@@ -39,13 +39,15 @@ std::vector<CandidateFeatures> dropClaimedCandidates(std::vector<CandidateFeatur
     std::size_t replaced = candidates.size();
     if (centreOwner != candidates.size()) {
       const CandidateFeatures& part = candidates[centreOwner];
+      if (c.probability <= part.probability ||
+          c.voxels.size() < kTakeOverGrowth * part.voxels.size()) {
+        continue;  // most claimed candidates end here, before their region is looked at
+      }
       const std::unordered_set<std::int64_t> region(c.voxels.begin(), c.voxels.end());
       const auto inside = static_cast<std::size_t>(
           std::count_if(part.voxels.begin(), part.voxels.end(),
                         [&](std::int64_t o) { return region.count(o) != 0; }));
-      if (c.probability <= part.probability ||
-          c.voxels.size() < kTakeOverGrowth * part.voxels.size() ||
-          10 * inside < 9 * part.voxels.size()) {
+      if (10 * inside < 9 * part.voxels.size()) {
         continue;
       }
       replaced = centreOwner;

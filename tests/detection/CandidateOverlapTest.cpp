@@ -18,6 +18,17 @@ std::int64_t at(std::int64_t i, std::int64_t j, std::int64_t k) {
   return i + 20 * (j + 20 * k);
 }
 
+/// Adds the voxels of the box [lo, hi] (inclusive) to c's region.
+void addBox(CandidateFeatures& c, const Index3& lo, const Index3& hi) {
+  for (std::int64_t z = lo.k; z <= hi.k; ++z) {
+    for (std::int64_t y = lo.j; y <= hi.j; ++y) {
+      for (std::int64_t x = lo.i; x <= hi.i; ++x) {
+        c.voxels.push_back(at(x, y, z));
+      }
+    }
+  }
+}
+
 /// A candidate whose region is the cube of half-width `half` voxels around voxel (i, j, k).
 CandidateFeatures cube(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t half,
                        double response, double probability) {
@@ -25,13 +36,7 @@ CandidateFeatures cube(std::int64_t i, std::int64_t j, std::int64_t k, std::int6
   c.blob.center_lps = kGrid.indexToLps(Index3{i, j, k});
   c.blob.response = response;
   c.probability = probability;
-  for (std::int64_t z = k - half; z <= k + half; ++z) {
-    for (std::int64_t y = j - half; y <= j + half; ++y) {
-      for (std::int64_t x = i - half; x <= i + half; ++x) {
-        c.voxels.push_back(at(x, y, z));
-      }
-    }
-  }
+  addBox(c, {i - half, j - half, k - half}, {i + half, j + half, k + half});
   return c;
 }
 
@@ -54,11 +59,7 @@ TEST(CandidateOverlap, AWholePartSolidNoduleReplacesItsSolidCore) {
 
   // A core whose region runs out of the whole (a third of it outside) is not a part of it.
   std::vector<CandidateFeatures> leaking = both;
-  for (std::int64_t x = 14; x < 18; ++x) {
-    for (std::int64_t y = 9; y <= 11; ++y) {
-      leaking[0].voxels.push_back(at(x, y, 10));
-    }
-  }
+  addBox(leaking[0], {14, 9, 10}, {17, 11, 10});
   const auto leak = dropClaimedCandidates(leaking, kGrid);
   ASSERT_EQ(leak.size(), 1U);
   EXPECT_DOUBLE_EQ(leak[0].probability, 0.09);
@@ -79,12 +80,8 @@ TEST(CandidateOverlap, TwoReadingsOfAboutTheSameRegionKeepTheStrongerBlob) {
   // more probable -- the stronger blob's reading stays, as for LIDC-IDRI-0002's left hilum.
   CandidateFeatures plain = cube(10, 10, 10, 3, 38.1, 0.002);
   CandidateFeatures windowed = cube(10, 10, 10, 3, 21.9, 0.753);
-  for (std::int64_t y = 7; y <= 13; ++y) {
-    for (std::int64_t z = 7; z <= 13; ++z) {
-      windowed.voxels.push_back(at(14, y, z));
-      windowed.voxels.push_back(at(6, y, z));
-    }
-  }
+  addBox(windowed, {14, 7, 7}, {14, 13, 13});
+  addBox(windowed, {6, 7, 7}, {6, 13, 13});
   ASSERT_LT(windowed.voxels.size(), kTakeOverGrowth * plain.voxels.size());
   const auto kept = dropClaimedCandidates({plain, windowed}, kGrid);
   ASSERT_EQ(kept.size(), 1U);
@@ -110,9 +107,7 @@ TEST(CandidateOverlap, MostOfARegionClaimedDropsItATouchDoesNot) {
   EXPECT_EQ(dropClaimedCandidates({c[0], mostly}, kGrid).size(), 1U);
   CandidateFeatures touching = mostly;
   touching.voxels.resize(13);  // x 7..9 of the first rows: all claimed, with 15 free voxels
-  for (std::int64_t y = 0; y < 15; ++y) {
-    touching.voxels.push_back(at(1, y, 2));
-  }
+  addBox(touching, {1, 0, 2}, {1, 14, 2});
   ASSERT_EQ(touching.voxels.size(), 28U);
   EXPECT_EQ(dropClaimedCandidates({c[0], touching}, kGrid).size(), 2U);
 }

@@ -2,10 +2,11 @@
 // surface; on both paths for a part-solid nodule: its solid core on the HU image, the whole
 // nodule in the ground-glass window), and each grows a region of its own. Candidates are
 // visited by blob response, strongest first; one is dropped when its blob centre, or most of its
-// region, lies in a region already kept -- unless every region it meets is a small part of it
-// (at most 1 / kTakeOverGrowth of its voxels, nine tenths inside it) and it is more probable than
-// each: then it replaces them (the whole part-solid nodule over its solid core). Two readings of
-// about the same region keep the stronger blob's. Regions are offsets in the CT's grid.
+// region, lies in a region already kept -- unless the kept region holding its centre is a small
+// part of it (at most 1 / kTakeOverGrowth of its voxels, nine tenths inside it) and less
+// probable: then it replaces that one (the whole part-solid nodule over its solid core), and is
+// still dropped if the other kept regions hold most of it. Two readings of about the same region
+// keep the stronger blob's. Regions are offsets in the CT's grid.
 #pragma once
 
 #include <cstddef>
