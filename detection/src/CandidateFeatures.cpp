@@ -189,7 +189,8 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
   const auto count = static_cast<double>(f.voxels.size());
   f.volume_mm3 = count * g.voxelVolumeMm3();
   f.diameter_mm = std::cbrt(6.0 * f.volume_mm3 / 3.14159265358979323846);
-  f.center_lps = (1.0 / count) * sum;
+  const Vec3 centroid = (1.0 / count) * sum;
+  f.center_lps = centroid;
   f.mean_hu = sum_hu / count;
   f.solid_fraction = static_cast<double>(solid) / count;
   f.leak_fraction = static_cast<double>(at_cap) / count;
@@ -239,10 +240,12 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
   f.inscribed_radius_mm = inscribedRadiusMm(
       g.spacing(), regionLo, regionHi,
       [&](std::int64_t i, std::int64_t j, std::int64_t k) { return seen[local(i, j, k)] != 0; });
-  // Second moments of the region (mm^2) -> sphericity.
+  // Central second moments of the region (mm^2) -> sphericity: about its centroid whichever
+  // position is reported (about the blob's centre, a leaking region's offset would count as
+  // elongation, and a leak fraction crossing 0.05 would change the shape it reads).
   SymMat3 m;
   for (const Vec3& p : points) {
-    const Vec3 d = p - f.center_lps;
+    const Vec3 d = p - centroid;
     m.xx += d[0] * d[0];
     m.xy += d[0] * d[1];
     m.xz += d[0] * d[2];

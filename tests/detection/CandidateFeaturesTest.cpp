@@ -2,7 +2,8 @@
 // 0.7 x 0.7 x 2.5 mm grid: a solid ball gives its radius within one slice spacing, a vessel
 // alone at most its own radius, and a vessel running out of the ball leaves the ball's radius
 // unchanged while its sphericity drops (what tells a juxta-vascular nodule from a vessel);
-// the distance map itself on a known box; a one-voxel region gives a finite 0.
+// the distance map itself on a known box; a one-voxel region gives a finite 0; a region that
+// leaks (its reported centre is the blob's) reads its shape about its own centroid.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "idv/detection/CandidateFeatures.h"
 #include "idv/detection/DistanceMap.h"
+#include "idv/detection/SymmetricEigen.h"
 
 namespace idv::detection {
 namespace {
@@ -45,6 +47,13 @@ Scene makeScene(double ball_mm, double vessel_mm, double vessel_offset_mm = 0.0)
     }
   }
   return s;
+}
+
+/// LPS of a voxel given by its offset in the grid (x fastest).
+Vec3 lpsOf(const Geometry& g, std::int64_t offset) {
+  const std::int64_t nx = g.size().x;
+  const std::int64_t ny = g.size().y;
+  return g.indexToLps(Index3{offset % nx, (offset / nx) % ny, offset / (nx * ny)});
 }
 
 CandidateFeatures measureAt(const Scene& s, double sigma_mm) {
@@ -108,6 +117,56 @@ TEST(CandidateFeatures, AOneVoxelRegionHasAFiniteZeroInscribedRadius) {
   ASSERT_EQ(f.voxels.size(), 1U);
   EXPECT_TRUE(std::isfinite(f.inscribed_radius_mm));
   EXPECT_EQ(f.inscribed_radius_mm, 0.0);
+}
+
+TEST(CandidateFeatures, ALeakingRegionsSphericityIsAboutItsOwnCentroid) {
+  // A vessel runs out of the ball on one side only (+x): the region leaks through the cap, so
+  // its reported centre stays the blob's, while its centroid moves along the vessel.
+  const double ball = 3.0;
+  Scene s = makeScene(ball, 0.0);
+  const Geometry& g = s.ct.geometry();
+  for (std::int64_t k = 0; k < kSize.z; ++k) {
+    for (std::int64_t j = 0; j < kSize.y; ++j) {
+      for (std::int64_t i = 0; i < kSize.x; ++i) {
+        const Vec3 d = g.indexToLps(Index3{i, j, k}) - s.centre;
+        if (d[0] > 0.0 && std::sqrt(d[1] * d[1] + d[2] * d[2]) <= 2.5) {
+          s.ct.at(i, j, k) = 40;
+        }
+      }
+    }
+  }
+  const CandidateFeatures f = measureAt(s, ball / std::sqrt(3.0));
+  ASSERT_GT(f.leak_fraction, 0.05);
+  EXPECT_EQ(f.center_lps, s.centre);
+  // Central second moments of the region's voxels from its raw ones, E[p p^T] - E[p] E[p]^T,
+  // plus each voxel's own extent.
+  Vec3 mean{0.0, 0.0, 0.0};
+  std::array<double, 9> raw{};
+  for (const std::int64_t v : f.voxels) {
+    const Vec3 p = lpsOf(g, v);
+    mean = mean + p;
+    for (std::size_t a = 0; a < 3; ++a) {
+      for (std::size_t b = 0; b < 3; ++b) {
+        raw[3 * a + b] += p[a] * p[b];
+      }
+    }
+  }
+  const auto n = static_cast<double>(f.voxels.size());
+  mean = (1.0 / n) * mean;
+  ASSERT_GT(norm(mean - s.centre), 1.0);  // the vessel drags the centroid a millimetre or more
+  const auto central = [&](std::size_t a, std::size_t b) {
+    return raw[3 * a + b] / n - mean[a] * mean[b] +
+           (a == b ? kSpacing[a] * kSpacing[a] / 12.0 : 0.0);
+  };
+  SymMat3 m;
+  m.xx = central(0, 0);
+  m.xy = central(0, 1);
+  m.xz = central(0, 2);
+  m.yy = central(1, 1);
+  m.yz = central(1, 2);
+  m.zz = central(2, 2);
+  const std::array<double, 3> e = eigenvaluesAscending(m);
+  EXPECT_NEAR(f.sphericity, std::sqrt(e[0] / e[2]), 1e-6);
 }
 
 }  // namespace

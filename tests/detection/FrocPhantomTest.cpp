@@ -73,7 +73,7 @@ TEST(DetectionFroc, NoisyPhantomsOfTestSeedsPerClass) {
   EXPECT_EQ(at2[2].targets, 36);
   EXPECT_GE(at2[0].hits, 42);
   EXPECT_GE(at2[1].hits, 21);
-  EXPECT_GE(at2[2].hits, 32);
+  EXPECT_GE(at2[2].hits, 33);
   auto err = diameterErrors(scans, solid, at2[0].threshold);
   ASSERT_FALSE(err.empty());
   std::sort(err.begin(), err.end());
