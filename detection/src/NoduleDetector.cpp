@@ -87,6 +87,17 @@ WorkingSlices workingSlices(const Geometry& crop, double slice_mm) {
   return w;
 }
 
+/// Centroid (LPS mm) of voxels given by their offsets in grid g.
+Vec3 centroidOf(const std::vector<std::int64_t>& voxels, const Geometry& g) {
+  Vec3 sum{0.0, 0.0, 0.0};
+  const std::int64_t nx = g.size().x;
+  const std::int64_t ny = g.size().y;
+  for (const std::int64_t v : voxels) {
+    sum = sum + g.indexToLps(Index3{v % nx, (v / nx) % ny, v / (nx * ny)});
+  }
+  return voxels.empty() ? sum : (1.0 / static_cast<double>(voxels.size())) * sum;
+}
+
 }  // namespace
 
 DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
@@ -252,6 +263,21 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     // readers outlined 7168 and 8536). What grows to more than twice the candidate's region has
     // run into vessels or the wall (measured: 10x on false positives), and keeps the candidate's.
     CandidateFeatures grown = segmentNoduleAt(ct, out.lungs.labels, c.center_lps);
+    // A candidate region that reaches its cap reports its blob's centre, which a vessel cannot
+    // drag; but a large nodule's blob may itself sit off the nodule (on 0.625 mm slices a 30 mm
+    // nodule's, 7 mm off: segmented from it, 8476 of its 14137 mm^3 and typed part-solid). Then
+    // when the segmentation from it does not fit its cap, the region's centroid is tried as the
+    // seed, and kept if segmented from there the nodule fits (there 14134 mm^3; a vessel still
+    // leaks from its centroid).
+    Vec3 seed = c.center_lps;
+    if (const Vec3 centroid = centroidOf(c.voxels, g);
+        !(grown.leak_fraction < kSegmentationLeak) && norm(centroid - seed) > 1e-6) {
+      CandidateFeatures other = segmentNoduleAt(ct, out.lungs.labels, centroid);
+      if (!other.voxels.empty() && other.leak_fraction < kSegmentationLeak) {
+        grown = std::move(other);
+        seed = centroid;
+      }
+    }
     const bool plausible = !grown.voxels.empty() &&
                            grown.voxels.size() <= 2 * std::max<std::size_t>(c.voxels.size(), 1);
     const CandidateFeatures& region = plausible ? grown : c;
@@ -262,7 +288,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     Finding f;
     f.label = static_cast<std::uint16_t>(out.findings.size() + 1);
     f.id = findingId(f.label);
-    f.center_lps = c.center_lps;  // the seed: segmentNoduleAt from it gives this region again
+    f.center_lps = plausible ? seed : c.center_lps;  // segmentNoduleAt from it: this region
     f.diameter_mm = region.diameter_mm;
     f.volume_mm3 = region.volume_mm3;
     f.probability = c.probability;

@@ -15,8 +15,13 @@ namespace {
 
 constexpr double kSolidHu = -300.0;       // solid component (as CandidateFeatures)
 constexpr double kPleuralContact = 0.10;  // share of surface voxels at the mask border
-constexpr double kLeakForSegmentation = 0.05;
 constexpr double kSettled = 1.6;  // a larger cap that adds under 60% has found the nodule's size
+// Ground glass is some 250 HU above aerated lung (-600 against -850); a region without a tenth
+// of that between its core and its background shell is lung grown in noise.
+constexpr double kMinimumContrastHu = 100.0;
+// A growth cap's background shell must be aerated lung; one denser than this lies inside the
+// nodule (or a consolidation), and its half-contrast threshold says nothing about the nodule.
+constexpr double kLungBackgroundHu = -500.0;
 constexpr double kGroundGlassHu = -600.0;   // the ground-glass level a part-solid nodule's rim has
 constexpr double kPartSolidMarginMm = 3.0;  // rim at least this much wider than the solid core
 constexpr int kRimSteps = 3;                // rim caps up to 1.5^2 the core's growth radius
@@ -99,11 +104,11 @@ NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
     BlobCandidate wider = solidOrWhole.blob;
     for (int step = 0; step < kRimSteps; ++step, wider.sigma_mm *= 1.5) {
       rim = measureCandidate(ct, lungs, wider, threshold);
-      if (rim.voxels.empty() || rim.leak_fraction < kLeakForSegmentation) {
+      if (rim.voxels.empty() || rim.leak_fraction < kSegmentationLeak) {
         break;
       }
     }
-    if (!rim.voxels.empty() && rim.leak_fraction < kLeakForSegmentation &&
+    if (!rim.voxels.empty() && rim.leak_fraction < kSegmentationLeak &&
         rim.diameter_mm > solidOrWhole.diameter_mm + kPartSolidMarginMm &&
         rim.mean_hu >= kRimMeanHu) {
       chosen = &rim;
@@ -189,10 +194,15 @@ CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
     blob.center_lps = point_lps;
     blob.sigma_mm = radius / std::sqrt(3.0);
     CandidateFeatures c = measureCandidate(ct, lungs, blob);
-    if (c.voxels.empty()) {
+    // A cap smaller than the nodule puts its background shell inside the nodule: then the
+    // threshold sits at the nodule's own HU (a 20 mm solid nodule on 0.625 mm slices grew one
+    // voxel) or between a dense core and the rest (a calcified centre grew alone). Such a cap
+    // says nothing; a larger one follows. So is a cap without contrast, in plain lung.
+    if (c.voxels.empty() || !(c.background_hu <= kLungBackgroundHu) ||
+        !(c.core_hu - c.background_hu >= kMinimumContrastHu)) {
       continue;
     }
-    if (c.leak_fraction < kLeakForSegmentation) {
+    if (c.leak_fraction < kSegmentationLeak) {
       return c;
     }
     if (!previous.voxels.empty() && static_cast<double>(c.voxels.size()) <
@@ -212,14 +222,12 @@ MarkedNodule measureMarkedNodule(const CtVolume& ct, const LabelVolume& lungs,
     throw InputError("no nodule here: the point is outside the lungs");
   }
   const CandidateFeatures region = segmentNoduleAt(ct, lungs, point_lps);
-  // Ground glass is some 250 HU above aerated lung (-600 against -850); a point without a
-  // tenth of that over its surroundings is lung, and its region is noise grown wide.
-  constexpr double kMinimumContrastHu = 100.0;
-  const double contrast = region.core_hu - region.background_hu;
-  if (region.voxels.empty() || !(contrast >= kMinimumContrastHu)) {
-    throw InputError("no nodule here: the point is " + std::to_string(std::lround(contrast)) +
-                     " HU above the lung around it (a nodule is at least " +
-                     std::to_string(std::lround(kMinimumContrastHu)) + ")");
+  // segmentNoduleAt keeps only regions at least kMinimumContrastHu above the lung around them:
+  // none at a point of plain lung (there a region grows in noise, 31 mm wide on a phantom).
+  if (region.voxels.empty()) {
+    throw InputError("no nodule here: nothing at the point stands " +
+                     std::to_string(std::lround(kMinimumContrastHu)) +
+                     " HU above the lung around it at any size from 2 to 30 mm");
   }
   const NoduleMeasurements measured = measureNodule(ct, lungs, region);
   MarkedNodule out;

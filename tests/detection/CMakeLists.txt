@@ -1,6 +1,7 @@
 idv_add_gtest(detection_unit_tests LABELS unit
   SOURCES EigenAndBlobTest.cpp ScaleSpaceTest.cpp ModelAndFrocTest.cpp ScanSuitabilityTest.cpp
     BallMorphologyTest.cpp CandidateFeaturesTest.cpp CandidateOverlapTest.cpp
+    NoduleSegmentationTest.cpp
   DEPS idv_detection idv_core_itk)
 idv_add_gtest(detection_phantom_tests LABELS phantom
   SOURCES LungMaskTest.cpp WorkingGridTest.cpp
@@ -8,6 +9,10 @@ idv_add_gtest(detection_phantom_tests LABELS phantom
 # FROC on four thorax phantoms of test seeds (about 80 s in a release build): slow.
 idv_add_gtest(detection_froc_tests LABELS slow
   SOURCES FrocPhantomTest.cpp
+  DEPS idv_detection idv_phantoms)
+# Measurements on a 512-slice chest (about 11 s and 1.4 GB in a release build): slow.
+idv_add_gtest(detection_thin_slice_tests LABELS slow
+  SOURCES ThinSliceMeasurementTest.cpp
   DEPS idv_detection idv_phantoms)
 idv_add_gtest(detection_shared_data_tests LABELS realdata
   SOURCES SharedDataDetectionTest.cpp

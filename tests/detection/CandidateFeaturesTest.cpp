@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "SyntheticLung.h"
 #include "idv/detection/CandidateFeatures.h"
 #include "idv/detection/DistanceMap.h"
 #include "idv/detection/SymmetricEigen.h"
@@ -19,20 +20,14 @@ namespace {
 const Vec3 kSpacing{0.7, 0.7, 2.5};
 const Size3 kSize{64, 64, 24};
 
-struct Scene {
-  CtVolume ct;
-  LabelVolume lungs;
-  Vec3 centre;
-};
+using Scene = test::SyntheticLung;
 
 /// -850 HU lung everywhere (one lung label), a +40 HU ball of radius `ball_mm` (0: none) at
 /// the centre and, when `vessel_mm` > 0, a +40 HU cylinder of that radius along x through the
 /// centre, offset by `vessel_offset_mm` in y.
 Scene makeScene(double ball_mm, double vessel_mm, double vessel_offset_mm = 0.0) {
-  const Geometry g(kSize, kSpacing, {0.0, 0.0, 0.0});
-  Scene s{CtVolume(g, -850), LabelVolume(g), {}};
-  std::fill_n(s.lungs.voxels().data(), s.lungs.voxels().voxelCount(), std::uint16_t{1});
-  s.centre = g.indexToLps(Vec3{31.5, 31.5, 11.0});
+  Scene s = test::syntheticLung(kSize, kSpacing, {31.5, 31.5, 11.0});
+  const Geometry& g = s.ct.geometry();
   for (std::int64_t k = 0; k < kSize.z; ++k) {
     for (std::int64_t j = 0; j < kSize.y; ++j) {
       for (std::int64_t i = 0; i < kSize.x; ++i) {

@@ -9,9 +9,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "DetectionTestScenes.h"
 #include "idv/detection/LungMask.h"
-#include "idv/detection/NoduleDetector.h"
-#include "idv/phantoms/ThoraxPhantom.h"
 
 namespace idv::detection {
 namespace {
@@ -27,17 +26,9 @@ const Finding* findingOn(const DetectionResult& r, const phantoms::LesionTruth& 
 }
 
 TEST(DetectionWorkingGrid, ThinSlicesAreSearchedOnTheWorkingGridAndFindWhatTheNativeSearchFinds) {
-  phantoms::ThoraxSpec spec;
-  spec.size = {256, 256, 200};
-  spec.spacing_mm = {1.4, 1.4, 1.0};
-  spec.seed = 5;
-  spec.effects = phantoms::EffectSpec::parse("noise,pve");
-  const phantoms::ThoraxPhantom p = phantoms::makeThorax(spec);
+  const phantoms::ThoraxPhantom p = test::noisyThorax({256, 256, 200}, {1.4, 1.4, 1.0}, 5);
 
-  DetectionOptions o;
-  o.model =
-      NoduleModel::readFile(std::string(IDV_SOURCE_DIR) + "/resources/detection/nodule-model.json");
-  o.probability_volume = false;
+  DetectionOptions o = test::shippedModelOptions();
   o.working_slice_mm = 2.0;
   o.lung.working_slice_mm = 2.5;
   const DetectionResult working = detectNodules(p.hu, o);

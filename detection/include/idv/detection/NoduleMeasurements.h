@@ -45,12 +45,18 @@ NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
 /// equivalent-sphere diameter of the region measured), attachment and type.
 void applyMeasurements(const NoduleMeasurements& m, Finding& f);
 
+/// A segmentation fits its growth cap when fewer than this share of its voxels lie at the cap.
+inline constexpr double kSegmentationLeak = 0.05;
+
 /// A nodule segmented from a point inside it (a reader's click, a reference centre): the
 /// candidate region of measureCandidate for growth radii of 2 to 30 mm: the smallest whose region
 /// no longer reaches its cap (under 5% of its voxels there), or, for a nodule a vessel or wall
 /// runs out of, the last before a larger cap adds less than 60% (the nodule fits; what still
-/// grows is the vessel). The point must lie in the lung mask; no voxels otherwise. Caps beyond
-/// `max_radius_mm` are not tried (a known nodule's size bounds its segmentation).
+/// grows is the vessel). A cap is passed over when its background shell is not aerated lung
+/// (median above -500 HU: the shell lies inside the nodule) or its core is not 100 HU above the
+/// shell (plain lung). The point must lie in the lung mask; no voxels otherwise, nor when no cap
+/// qualifies. Caps beyond `max_radius_mm` are not tried (a known nodule's size bounds its
+/// segmentation).
 CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
                                   const Vec3& point_lps,
                                   double max_radius_mm = std::numeric_limits<double>::infinity());
