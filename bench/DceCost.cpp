@@ -17,9 +17,11 @@
 #include "RssSampler.h"
 #include "idv/breast/DceAnalysis.h"
 #include "idv/breast/KineticMap.h"
+#include "idv/core/MemoryPolicy.h"
 #include "idv/phantoms/BreastPhantom.h"
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   using namespace idv;
   const auto [quick, out] = bench::parseQuickOut(argc, argv, "results-dce.csv");
   std::ofstream csv(out);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "BenchSupport.h"
+#include "idv/core/MemoryPolicy.h"
 #include "idv/detection/Froc.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/phantoms/ThoraxPhantom.h"
@@ -29,6 +30,7 @@ struct Config {
 }  // namespace
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   const auto [quick, out] = bench::parseQuickOut(argc, argv, "results-detection-knobs.csv");
   std::vector<phantoms::ThoraxPhantom> scans;
   for (const std::uint64_t seed :

@@ -16,11 +16,13 @@
 
 #include "BenchSupport.h"
 #include "RssSampler.h"
+#include "idv/core/MemoryPolicy.h"
 #include "idv/detection/Froc.h"
 #include "idv/detection/NoduleDetector.h"
 #include "idv/phantoms/ThoraxPhantom.h"
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   using namespace idv;
   using namespace idv::detection;
   const auto [quick, out] = bench::parseQuickOut(argc, argv, "results-detection-slices.csv");

@@ -21,6 +21,7 @@
 #include "BenchSupport.h"
 #include "RssSampler.h"
 #include "idv/core/ItkView.h"
+#include "idv/core/MemoryPolicy.h"
 #include "idv/detection/BlobCandidates.h"
 #include "idv/detection/Froc.h"
 #include "idv/detection/NoduleDetector.h"
@@ -238,6 +239,7 @@ int summarise(const std::string& outFile, const std::vector<std::string>& files)
 }  // namespace
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   try {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.size() >= 9 && args[0] == "run") {

@@ -26,6 +26,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include "BenchSupport.h"
+#include "idv/core/MemoryPolicy.h"
 #include "idv/core/VtkView.h"
 #include "idv/dicom/SeriesLoader.h"
 #include "idv/importance/Renderer.h"
@@ -163,6 +164,7 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   bool quick = false;
   bool plainOnly = false;
   int framesArg = 0;

@@ -12,6 +12,7 @@
 
 #include "BenchScenes.h"
 #include "BenchSupport.h"
+#include "idv/core/MemoryPolicy.h"
 #include "idv/importance/Renderer.h"
 #include "idv/importance/SceneJson.h"
 #include "idv/importance/VisibilityBalance.h"
@@ -30,6 +31,7 @@ double frameMs(Renderer& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   const auto [quick, out] = bench::parseQuickOut(argc, argv, "results-vpimc.csv");
   const Scene base = bench::thoraxNodulesScene(quick, 512, IDV_RESOURCES_DIR);
   std::ofstream csv(out);

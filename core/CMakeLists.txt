@@ -3,7 +3,7 @@
 idv_add_module(core
   SOURCES src/Geometry.cpp src/LabelVolume.cpp src/Finding.cpp src/FindingsJson.cpp
           src/StagedPath.cpp src/Progress.cpp src/RegionAxes.cpp src/ResourceDir.cpp
-          src/VoxelBuffer.cpp
+          src/VoxelBuffer.cpp src/MemoryPolicy.cpp
   PUBLIC_DEPS TBB::tbb nlohmann_json::nlohmann_json)
 # The build tree's fallback for resourceDir(); an install finds <prefix>/share/idv instead.
 set_source_files_properties(src/ResourceDir.cpp PROPERTIES

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "idv/core/Errors.h"
+#include "idv/core/MemoryPolicy.h"
 #include "idv/core/StagedPath.h"
 #include "idv/detection/Froc.h"
 #include "idv/detection/NoduleDetector.h"
@@ -168,6 +169,7 @@ std::vector<std::pair<const char*, LesionFilter>> targetClasses() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   CLI::App app{"Fit the nodule probability model on thorax phantoms and report the FROC"};
   std::string train = "101-106";
   std::string test = "201-203";

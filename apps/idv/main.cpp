@@ -4,8 +4,10 @@
 
 #include "Commands.h"
 #include "idv/core/Errors.h"
+#include "idv/core/MemoryPolicy.h"
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   CLI::App app{"idv: importance-driven volume visualization for lung CT and breast DCE-MRI"};
   app.set_version_flag("--version", std::string("idv ") + IDV_VERSION);
   app.require_subcommand(1);

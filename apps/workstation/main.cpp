@@ -8,11 +8,13 @@
 #include <QTimer>
 #include <cstdio>
 
+#include "idv/core/MemoryPolicy.h"
 #include "idv/plugin/DatasetSources.h"
 #include "idv/plugin/HostWindow.h"
 #include "idv/plugin/PluginRegistry.h"
 
 int main(int argc, char** argv) {
+  idv::keepFreedMemoryForReuse();  // stages reuse freed volumes (core/MemoryPolicy.h)
   QApplication app(argc, argv);
   QApplication::setApplicationName("idv-workstation");
   QCommandLineParser cli;

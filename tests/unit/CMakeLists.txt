@@ -1,5 +1,5 @@
 idv_add_gtest(core_tests LABELS unit
-  SOURCES GeometryTest.cpp VolumeTest.cpp StagedPathTest.cpp RegionAxesTest.cpp
+  SOURCES GeometryTest.cpp VolumeTest.cpp StagedPathTest.cpp RegionAxesTest.cpp MemoryPolicyTest.cpp
   DEPS idv_core)
 idv_add_gtest(core_view_tests LABELS unit
   SOURCES ToolkitViewTest.cpp
