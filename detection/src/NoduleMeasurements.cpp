@@ -27,6 +27,7 @@ constexpr double kPartSolidMarginMm = 3.0;  // rim at least this much wider than
 constexpr int kRimSteps = 3;                // rim caps up to 1.5^2 the core's growth radius
 constexpr double kRimMeanHu = -750.0;       // a rim of ground glass, not of lung
 constexpr double kVesselRadiusMm = 1.5;     // opening radius: vessels up to about 3 mm are left out
+constexpr double kVesselCapGrowth = 1.5;    // a vessel still leaves a cap this much wider
 
 /// The region opened in each slice by a disc of `radius_mm` (erosion, then dilation): vessels
 /// and pleural tags thinner than the disc leave it, so they do not lengthen the axes, as a
@@ -158,8 +159,18 @@ NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
   }
   m.pleural_contact =
       surface > 0 ? static_cast<double>(atBorder) / static_cast<double>(surface) : 0.0;
+  // Juxta-vascular: a vessel runs out through the region's cap. A lobe or a tip of the nodule
+  // can reach its cap too (a fitting segmentation has up to 5% of its voxels there): grown at the
+  // same threshold in a cap half as wide again, a vessel still runs out, a lobe is inside. (On
+  // 0.625 mm slices a 20 mm lobulated isolated nodule read as juxta-vascular.)
+  bool vessel = candidate.exits > 0;
+  if (vessel && candidate.blob.sigma_mm > 0.0) {
+    BlobCandidate wider = candidate.blob;
+    wider.sigma_mm *= kVesselCapGrowth;
+    vessel = measureCandidate(ct, lungs, wider, candidate.threshold_hu).exits > 0;
+  }
   m.attachment = m.pleural_contact > kPleuralContact ? Attachment::JuxtaPleural
-                 : candidate.exits > 0               ? Attachment::JuxtaVascular
+                 : vessel                            ? Attachment::JuxtaVascular
                                                      : Attachment::Isolated;
   m.voxels = candidate.voxels;
   return m;

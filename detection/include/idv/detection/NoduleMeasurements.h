@@ -38,6 +38,9 @@ struct NoduleMeasurements {
 /// ground glass (-600 HU) to its lung background, in caps up to 2.25 times the core's: a region
 /// at least 3 mm wider in equivalent diameter that does not leak and whose mean is ground glass
 /// (-750 HU or denser) is a part-solid nodule, measured whole, its solid component apart.
+/// Attachment: juxta-pleural when over a tenth of its surface touches the lung mask's border;
+/// juxta-vascular when the region runs out through its cap and still does in a cap 1.5x wider
+/// (a vessel continues; a lobe that reached the cap does not); isolated otherwise.
 NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
                                  const CandidateFeatures& candidate);
 
