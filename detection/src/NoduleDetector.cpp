@@ -263,19 +263,24 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     // readers outlined 7168 and 8536). What grows to more than twice the candidate's region has
     // run into vessels or the wall (measured: 10x on false positives), and keeps the candidate's.
     CandidateFeatures grown = segmentNoduleAt(ct, out.lungs.labels, c.center_lps);
-    // A candidate region that reaches its cap reports its blob's centre, which a vessel cannot
-    // drag; but a large nodule's blob may itself sit off the nodule (on 0.625 mm slices a 30 mm
-    // nodule's, 7 mm off: segmented from it, 8476 of its 14137 mm^3 and typed part-solid). Then
-    // when the segmentation from it does not fit its cap, the region's centroid is tried as the
-    // seed, and kept if segmented from there the nodule fits (there 14134 mm^3; a vessel still
-    // leaks from its centroid).
+    // A candidate region that reaches its cap reports its blob's centre (a vessel cannot drag
+    // it), one that fits its centroid; the switch is a threshold on the leak fraction (0.05).
+    // Either point can be the wrong seed: a large nodule's blob may sit off the nodule (on
+    // 0.625 mm slices a 30 mm nodule's, 7 mm off: segmented from it, 8476 of its 14137 mm^3 and
+    // typed part-solid), and a centroid may sit where the nodule does not fit (LIDC-IDRI-0002's
+    // ground-glass nodule under a lung mask of 2.5 mm blocks, 3263 mm^3 from its centroid). So
+    // when the segmentation from the reported point does not fit its cap, the other point is
+    // tried and kept if the nodule fits from there (a vessel leaks from both).
     Vec3 seed = c.center_lps;
-    if (const Vec3 centroid = centroidOf(c.voxels, g);
-        !(grown.leak_fraction < kSegmentationLeak) && norm(centroid - seed) > 1e-6) {
-      CandidateFeatures other = segmentNoduleAt(ct, out.lungs.labels, centroid);
-      if (!other.voxels.empty() && other.leak_fraction < kSegmentationLeak) {
-        grown = std::move(other);
-        seed = centroid;
+    if (!(grown.leak_fraction < kSegmentationLeak)) {
+      const Vec3 centroid = centroidOf(c.voxels, g);
+      const Vec3 other = norm(centroid - seed) > 1e-6 ? centroid : c.blob.center_lps;
+      if (norm(other - seed) > 1e-6) {
+        CandidateFeatures alt = segmentNoduleAt(ct, out.lungs.labels, other);
+        if (!alt.voxels.empty() && alt.leak_fraction < kSegmentationLeak) {
+          grown = std::move(alt);
+          seed = other;
+        }
       }
     }
     const bool plausible = !grown.voxels.empty() &&

@@ -99,11 +99,10 @@ TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002MeasuresWithinItsReaders) {
 // Detection finds it: the ground-glass nodule of LIDC-IDRI-0002 is among the first three
 // findings, with its long axis and volume within its readers'. (The model was fitted on phantoms
 // only; no real scan trained it.)
-TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002IsAmongTheFirstThreeFindings) {
+/// Detection of LIDC-IDRI-0002 with `o`: its ground-glass nodule among the first three
+/// findings, not solid, its long axis and volume within its readers'.
+void expectGroundGlassNoduleFound(const DetectionOptions& o) {
   const fs::path data = IDV_SHARED_DATA_DIR;
-  if (!fs::exists(data / "lidc-idri-0002-readers.xml")) {
-    GTEST_SKIP() << "shared data not found at " << data << "; real-nodule detection skipped";
-  }
   const dicom::LoadedSeries s = dicom::loadPath(data / "lidc-idri-0002");
   const CtVolume& ct = s.int16_phases.front();
   const std::vector<ReaderMeasure> readers =
@@ -112,10 +111,6 @@ TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002IsAmongTheFirstThreeFindings)
   const Vec3 centre = 0.5 * (readers[0].centroid + readers[1].centroid);
   const double radius =
       0.25 * (readers[0].axes.long_axis.length_mm + readers[1].axes.long_axis.length_mm);
-  DetectionOptions o;
-  o.model =
-      NoduleModel::readFile(std::string(IDV_SOURCE_DIR) + "/resources/detection/nodule-model.json");
-  o.probability_volume = false;
   const DetectionResult r = detectNodules(ct, o);
   int rank = -1;
   for (std::size_t n = 0; n < r.findings.size(); ++n) {
@@ -139,6 +134,36 @@ TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002IsAmongTheFirstThreeFindings)
   EXPECT_TRUE(withinReaders(readers, f.volume_mm3, [](const ReaderMeasure& m) {
     return m.volume_mm3;
   })) << f.volume_mm3;
+}
+
+DetectionOptions withShippedModel() {
+  DetectionOptions o;
+  o.model =
+      NoduleModel::readFile(std::string(IDV_SOURCE_DIR) + "/resources/detection/nodule-model.json");
+  o.probability_volume = false;
+  return o;
+}
+
+TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002IsAmongTheFirstThreeFindings) {
+  if (!fs::exists(fs::path(IDV_SHARED_DATA_DIR) / "lidc-idri-0002-readers.xml")) {
+    GTEST_SKIP() << "shared data not found at " << IDV_SHARED_DATA_DIR
+                 << "; real-nodule detection skipped";
+  }
+  expectGroundGlassNoduleFound(withShippedModel());
+}
+
+// The finding's segmentation does not hang on which of its two centres the candidate reported:
+// under a lung mask of 2.5 mm blocks its candidate fits its cap, reports its centroid, and
+// segmented from there the nodule did not fit (3263 mm^3, 22.3 mm long); the blob's centre is
+// then tried.
+TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002MeasuresAlikeUnderACoarserLungMask) {
+  if (!fs::exists(fs::path(IDV_SHARED_DATA_DIR) / "lidc-idri-0002-readers.xml")) {
+    GTEST_SKIP() << "shared data not found at " << IDV_SHARED_DATA_DIR
+                 << "; real-nodule detection skipped";
+  }
+  DetectionOptions o = withShippedModel();
+  o.lung.working_slice_mm = 2.5;
+  expectGroundGlassNoduleFound(o);
 }
 
 }  // namespace
