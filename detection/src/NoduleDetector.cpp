@@ -224,8 +224,11 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   out.candidates.resize(blobs.size());
   parallelFor(std::size_t{0}, blobs.size(), [&](std::size_t n) {
     out.candidates[n] = measureCandidate(ct, out.lungs.labels, blobs[n]);
+    CandidateFeatures& c = out.candidates[n];
     if (o.model) {
-      out.candidates[n].probability = o.model->probability(out.candidates[n]);
+      const bool groundGlassOutOfLung =
+          c.blob.subsolid && !(c.background_hu <= o.subsolid.max_background_hu);
+      c.probability = groundGlassOutOfLung ? 0.0 : o.model->probability(c);
     }
   });
   // One candidate per structure (CandidateOverlap.h): the stronger blob's reading of a region,

@@ -152,17 +152,18 @@ TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002IsAmongTheFirstThreeFindings)
   expectGroundGlassNoduleFound(withShippedModel());
 }
 
-// The finding's segmentation does not hang on which of its two centres the candidate reported:
-// under a lung mask of 2.5 mm blocks its candidate fits its cap, reports its centroid, and
-// segmented from there the nodule did not fit (3263 mm^3, 22.3 mm long); the blob's centre is
-// then tried.
-TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002MeasuresAlikeUnderACoarserLungMask) {
+// The finding's segmentation does not hang on which of its two centres the candidate reported
+// or on the lung mask's blocks: under the default mask (2.5 mm blocks) its candidate fits its
+// cap and reports its centroid, from which the nodule did not fit (3263 mm^3, 22.3 mm long), so
+// the blob's centre is tried (6964 mm^3); under a mask of 1.25 mm blocks the candidate reports
+// the blob's centre (6823 mm^3).
+TEST(NoduleMeasurement, GroundGlassNoduleOfLidc0002MeasuresAlikeUnderAFinerLungMask) {
   if (!fs::exists(fs::path(IDV_SHARED_DATA_DIR) / "lidc-idri-0002-readers.xml")) {
     GTEST_SKIP() << "shared data not found at " << IDV_SHARED_DATA_DIR
                  << "; real-nodule detection skipped";
   }
   DetectionOptions o = withShippedModel();
-  o.lung.working_slice_mm = 2.5;
+  o.lung.working_slice_mm = 1.25;
   expectGroundGlassNoduleFound(o);
 }
 

@@ -1,9 +1,9 @@
 // Thin slices: a thorax phantom at 1 mm slices is searched on a 2 mm working grid (the grid the
 // model was fitted on; the default, 1.25 mm, would leave these slices nearly as they are) and on
-// its native slices, its lung mask from blocks of three slices (2.5 mm asked). The working grid is
-// what the detector reports it searched; it finds the nodules the native search finds (at most one
-// fewer of those >= 6 mm), measured on the CT's own grid as well; the lung mask, from blocks of
-// three slices, still holds every nodule.
+// its native slices, its lung mask from blocks of three slices (2.5 mm, the default). The working
+// grid is what the detector reports it searched; it finds the nodules the native search finds (at
+// most one fewer of those >= 6 mm), measured on the CT's own grid as well; the lung mask, from
+// blocks of three slices, still holds every nodule.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,7 +30,6 @@ TEST(DetectionWorkingGrid, ThinSlicesAreSearchedOnTheWorkingGridAndFindWhatTheNa
 
   DetectionOptions o = test::shippedModelOptions();
   o.working_slice_mm = 2.0;
-  o.lung.working_slice_mm = 2.5;
   const DetectionResult working = detectNodules(p.hu, o);
   o.working_slice_mm = 0.0;
   const DetectionResult native = detectNodules(p.hu, o);

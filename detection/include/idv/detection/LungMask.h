@@ -3,9 +3,10 @@
 // border), the trachea and main bronchi removed, per-slice filling of holes up to a size limit
 // (vessels, nodules; a size limit so the mediastinum never enters), and a closing with a
 // rolling ball along the pleura so juxta-pleural nodules stay inside. Runs on a working grid of
-// block means (about 1.4 mm in-plane; slices thinner than 1.25 mm averaged in blocks to about
-// that: measured, blocks to 2.5 mm cut LIDC-IDRI-0002's juxta-pleural ground-glass nodule from
-// 6823 to 3263 mm^3) and is upsampled to the CT's grid at the end.
+// block means (about 1.4 mm in-plane, slices thinner than 2.5 mm averaged in blocks to about
+// that, so its cost follows the chest's length in mm) and is upsampled to the CT's grid at the
+// end. Measured on LIDC-IDRI-0002 (1.25 mm slices): 1.4 -> 0.7 s against blocks of 1.25 mm, its
+// ground-glass nodule measured alike (29.3 x 16.4 mm, 6964 against 6823 mm^3).
 #pragma once
 
 #include <string>
@@ -26,7 +27,7 @@ struct LungMaskOptions {
   double closing_radius_mm = 10.0;      ///< rolling ball along the pleura
   double min_lung_ml = 20.0;            ///< smaller air components are not lungs
   double working_spacing_mm = 1.4;      ///< in-plane spacing of the working grid
-  double working_slice_mm = 1.25;       ///< thinner slices are averaged in blocks to about this
+  double working_slice_mm = 2.5;        ///< thinner slices are averaged in blocks to about this
 };
 
 struct LungMask {

@@ -32,6 +32,12 @@ struct SubsolidOptions {
   double window_high_hu = -300.0;
   double min_sigma_mm = 1.7;         ///< scales below are not searched (r = 3 mm)
   double min_level_sigma_vox = 1.5;  ///< subsampling of its levels; 0: native resolution
+  /// It seeks ground glass in aerated lung: a candidate of it whose background shell (the lung
+  /// voxels around it) has a median above this is no ground-glass nodule but lung mask reaching
+  /// into denser tissue, and gets probability 0. (On LIDC-IDRI-0002 under a lung mask of 2.5 mm
+  /// blocks such a candidate, background -367 HU, came first at p 0.78; the test phantoms'
+  /// FROC is the same with and without the rule.)
+  double max_background_hu = -500.0;
 };
 
 struct DetectionOptions {
