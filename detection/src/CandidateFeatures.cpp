@@ -61,6 +61,7 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
   CandidateFeatures f;
   f.blob = blob;
   f.center_lps = blob.center_lps;
+  f.centroid_lps = blob.center_lps;
   const double r = std::sqrt(3.0) * blob.sigma_mm;
   f.scale_diameter_mm = 2.0 * r;
   {
@@ -189,14 +190,14 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
   const auto count = static_cast<double>(f.voxels.size());
   f.volume_mm3 = count * g.voxelVolumeMm3();
   f.diameter_mm = std::cbrt(6.0 * f.volume_mm3 / 3.14159265358979323846);
-  const Vec3 centroid = (1.0 / count) * sum;
-  f.center_lps = centroid;
+  f.centroid_lps = (1.0 / count) * sum;
+  f.center_lps = f.centroid_lps;
   f.mean_hu = sum_hu / count;
   f.solid_fraction = static_cast<double>(solid) / count;
   f.leak_fraction = static_cast<double>(at_cap) / count;
   // A region that runs into a vessel or the wall drags its centroid along: the blob's own
   // centre is the better position then.
-  if (f.leak_fraction > 0.05) {
+  if (f.leak_fraction > kSegmentationLeak) {
     f.center_lps = blob.center_lps;
   }
   // Exits: 26-connected groups of the region's voxels at the cap, one per vessel end or
@@ -245,7 +246,7 @@ CandidateFeatures measureCandidate(const CtVolume& ct, const LabelVolume& lungs,
   // elongation, and a leak fraction crossing 0.05 would change the shape it reads).
   SymMat3 m;
   for (const Vec3& p : points) {
-    const Vec3 d = p - centroid;
+    const Vec3 d = p - f.centroid_lps;
     m.xx += d[0] * d[0];
     m.xy += d[0] * d[1];
     m.xz += d[0] * d[2];

@@ -87,17 +87,6 @@ WorkingSlices workingSlices(const Geometry& crop, double slice_mm) {
   return w;
 }
 
-/// Centroid (LPS mm) of voxels given by their offsets in grid g.
-Vec3 centroidOf(const std::vector<std::int64_t>& voxels, const Geometry& g) {
-  Vec3 sum{0.0, 0.0, 0.0};
-  const std::int64_t nx = g.size().x;
-  const std::int64_t ny = g.size().y;
-  for (const std::int64_t v : voxels) {
-    sum = sum + g.indexToLps(Index3{v % nx, (v / nx) % ny, v / (nx * ny)});
-  }
-  return voxels.empty() ? sum : (1.0 / static_cast<double>(voxels.size())) * sum;
-}
-
 }  // namespace
 
 DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
@@ -276,8 +265,7 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
     // tried and kept if the nodule fits from there (a vessel leaks from both).
     Vec3 seed = c.center_lps;
     if (!(grown.leak_fraction < kSegmentationLeak)) {
-      const Vec3 centroid = centroidOf(c.voxels, g);
-      const Vec3 other = norm(centroid - seed) > 1e-6 ? centroid : c.blob.center_lps;
+      const Vec3 other = norm(c.centroid_lps - seed) > 1e-6 ? c.centroid_lps : c.blob.center_lps;
       if (norm(other - seed) > 1e-6) {
         CandidateFeatures alt = segmentNoduleAt(ct, out.lungs.labels, other);
         if (!alt.voxels.empty() && alt.leak_fraction < kSegmentationLeak) {

@@ -19,9 +19,6 @@ constexpr double kSettled = 1.6;  // a larger cap that adds under 60% has found 
 // Ground glass is some 250 HU above aerated lung (-600 against -850); a region without a tenth
 // of that between its core and its background shell is lung grown in noise.
 constexpr double kMinimumContrastHu = 100.0;
-// A growth cap's background shell must be aerated lung; one denser than this lies inside the
-// nodule (or a consolidation), and its half-contrast threshold says nothing about the nodule.
-constexpr double kLungBackgroundHu = -500.0;
 constexpr double kGroundGlassHu = -600.0;   // the ground-glass level a part-solid nodule's rim has
 constexpr double kPartSolidMarginMm = 3.0;  // rim at least this much wider than the solid core
 constexpr int kRimSteps = 3;                // rim caps up to 1.5^2 the core's growth radius
@@ -209,7 +206,7 @@ CandidateFeatures segmentNoduleAt(const CtVolume& ct, const LabelVolume& lungs,
     // threshold sits at the nodule's own HU (a 20 mm solid nodule on 0.625 mm slices grew one
     // voxel) or between a dense core and the rest (a calcified centre grew alone). Such a cap
     // says nothing; a larger one follows. So is a cap without contrast, in plain lung.
-    if (c.voxels.empty() || !(c.background_hu <= kLungBackgroundHu) ||
+    if (c.voxels.empty() || !(c.background_hu <= kAeratedLungMaxHu) ||
         !(c.core_hu - c.background_hu >= kMinimumContrastHu)) {
       continue;
     }

@@ -20,9 +20,17 @@
 
 namespace idv::detection {
 
+/// A region fits its growth cap when fewer than this share of its voxels lie at the cap; one with
+/// more leaks (its reported centre is then the blob's).
+inline constexpr double kSegmentationLeak = 0.05;
+/// A background shell (median HU of the lung-mask voxels around a region) denser than this is
+/// not aerated lung.
+inline constexpr double kAeratedLungMaxHu = -500.0;
+
 struct CandidateFeatures {
   BlobCandidate blob;
   Vec3 center_lps{};  ///< centroid of the region; the blob centre when the region is empty or leaks
+  Vec3 centroid_lps{};  ///< centroid of the region whether it leaks or not (empty: the blob centre)
   double background_hu = 0.0;
   double core_hu = 0.0;
   double threshold_hu = 0.0;

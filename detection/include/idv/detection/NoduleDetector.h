@@ -37,7 +37,7 @@ struct SubsolidOptions {
   /// into denser tissue, and gets probability 0. (On LIDC-IDRI-0002 under a lung mask of 2.5 mm
   /// blocks such a candidate, background -367 HU, came first at p 0.78; the test phantoms'
   /// FROC is the same with and without the rule.)
-  double max_background_hu = -500.0;
+  double max_background_hu = kAeratedLungMaxHu;
 };
 
 struct DetectionOptions {

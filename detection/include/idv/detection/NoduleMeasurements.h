@@ -48,9 +48,6 @@ NoduleMeasurements measureNodule(const CtVolume& ct, const LabelVolume& lungs,
 /// equivalent-sphere diameter of the region measured), attachment and type.
 void applyMeasurements(const NoduleMeasurements& m, Finding& f);
 
-/// A segmentation fits its growth cap when fewer than this share of its voxels lie at the cap.
-inline constexpr double kSegmentationLeak = 0.05;
-
 /// A nodule segmented from a point inside it (a reader's click, a reference centre): the
 /// candidate region of measureCandidate for growth radii of 2 to 30 mm: the smallest whose region
 /// no longer reaches its cap (under 5% of its voxels there), or, for a nodule a vessel or wall
