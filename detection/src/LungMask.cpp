@@ -74,18 +74,43 @@ struct ComponentStats {
   std::int64_t top_count = 0;
 };
 
+/// LPS of voxel (i, j, k) as row(j, k) + i * step: indexToLps without a matrix product per
+/// voxel (the lung mask's loops visit every voxel of the working grid).
+class RowLps {
+ public:
+  explicit RowLps(const Geometry& g)
+      : origin_(g.indexToLps(Vec3{0.0, 0.0, 0.0})),
+        di_(g.indexToLps(Vec3{1.0, 0.0, 0.0}) - origin_),
+        dj_(g.indexToLps(Vec3{0.0, 1.0, 0.0}) - origin_),
+        dk_(g.indexToLps(Vec3{0.0, 0.0, 1.0}) - origin_) {}
+  /// The LPS of voxel (0, j, k).
+  [[nodiscard]] Vec3 row(std::int64_t j, std::int64_t k) const {
+    return origin_ + static_cast<double>(j) * dj_ + static_cast<double>(k) * dk_;
+  }
+  /// The LPS step from voxel i to i + 1.
+  [[nodiscard]] const Vec3& step() const { return di_; }
+
+ private:
+  Vec3 origin_;
+  Vec3 di_;
+  Vec3 dj_;
+  Vec3 dk_;
+};
+
 std::vector<ComponentStats> statistics(const Labels& labels, std::uint32_t count) {
   std::vector<ComponentStats> s(count + 1);
   const Geometry& g = labels.geometry();
+  const RowLps lps(g);
   for (std::int64_t k = 0; k < g.size().z; ++k) {
     for (std::int64_t j = 0; j < g.size().y; ++j) {
+      const Vec3 row = lps.row(j, k);
       for (std::int64_t i = 0; i < g.size().x; ++i) {
         const std::uint32_t l = labels.at(i, j, k);
         if (l == 0) {
           continue;
         }
         ComponentStats& c = s[l];
-        const Vec3 p = g.indexToLps(Index3{i, j, k});
+        const Vec3 p = row + static_cast<double>(i) * lps.step();
         ++c.voxels;
         c.sum_x += p[0];
         if (i == 0 || j == 0 || i == g.size().x - 1 || j == g.size().y - 1) {
@@ -294,12 +319,14 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
   {
     double sum = 0.0;
     std::int64_t n = 0;
+    const RowLps lps(cg);
     for (std::int64_t k = 0; k < cg.size().z; ++k) {
       for (std::int64_t j = 0; j < cg.size().y; ++j) {
+        const double x0 = lps.row(j, k)[0];
         for (std::int64_t i = 0; i < cg.size().x; ++i) {
           const std::uint32_t l = cc.at(i, j, k);
           if (l == 0 || !stats[l].touches_border) {
-            sum += cg.indexToLps(Index3{i, j, k})[0];
+            sum += x0 + static_cast<double>(i) * lps.step()[0];
             ++n;
           }
         }
@@ -380,39 +407,51 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
     scope.update(l == 1 ? 0.8 : 0.9);
   }
 
-  // Back to the CT's grid; volumes and the bounding box on the way.
+  // Back to the CT's grid: coarse voxel (ii, jj, kk) stands for the native block
+  // [ii f, (ii + 1) f) x [jj f, (jj + 1) f) x [kk fz, (kk + 1) fz), clipped to the grid.
   auto& dst = out.labels.voxels();
   parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
-    const std::int64_t kk = std::min(k / fz, cg.size().z - 1);
+    const std::int64_t kk = k / fz;
     for (std::int64_t j = 0; j < g.size().y; ++j) {
-      const std::int64_t jj = std::min(j / f, cg.size().y - 1);
-      for (std::int64_t i = 0; i < g.size().x; ++i) {
-        dst.at(i, j, k) = lung.at(std::min(i / f, cg.size().x - 1), jj, kk);
+      const std::uint8_t* src = &lung.at(0, j / f, kk);
+      std::uint16_t* row = &dst.at(0, j, k);
+      for (std::int64_t ii = 0; ii < cg.size().x; ++ii) {
+        const std::int64_t i0 = ii * f;
+        std::fill_n(row + i0, std::min(f, g.size().x - i0), static_cast<std::uint16_t>(src[ii]));
       }
     }
   });
-  // Per slice (in parallel), then merged: integer counts and bounds, the same as one pass.
+  // Volumes and the bounding box from the coarse voxels' blocks (the same integers as a scan of
+  // the CT's grid), per coarse slice in parallel, then merged.
   struct SliceExtent {
     IndexBox box;
     std::int64_t right = 0;
     std::int64_t left = 0;
   };
-  std::vector<SliceExtent> extents(static_cast<std::size_t>(g.size().z));
-  parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
-    SliceExtent& e = extents[static_cast<std::size_t>(k)];
-    e.box = IndexBox{{g.size().x, g.size().y, k}, {0, 0, k + 1}};  // empty until a voxel
-    for (std::int64_t j = 0; j < g.size().y; ++j) {
-      const std::uint16_t* row = &dst.at(0, j, k);
-      for (std::int64_t i = 0; i < g.size().x; ++i) {
-        const std::uint16_t l = row[i];
+  const auto blockEnd = [](std::int64_t b, std::int64_t size, std::int64_t n) {
+    return std::min((b + 1) * size, n);
+  };
+  std::vector<SliceExtent> extents(static_cast<std::size_t>(cg.size().z));
+  parallelFor(std::int64_t{0}, cg.size().z, [&](std::int64_t kk) {
+    SliceExtent& e = extents[static_cast<std::size_t>(kk)];
+    const std::int64_t k0 = kk * fz;
+    const std::int64_t k1 = blockEnd(kk, fz, g.size().z);
+    e.box = IndexBox{{g.size().x, g.size().y, k0}, {0, 0, k1}};  // empty until a voxel
+    for (std::int64_t jj = 0; jj < cg.size().y; ++jj) {
+      const std::int64_t j0 = jj * f;
+      const std::int64_t j1 = blockEnd(jj, f, g.size().y);
+      for (std::int64_t ii = 0; ii < cg.size().x; ++ii) {
+        const std::uint8_t l = lung.at(ii, jj, kk);
         if (l == 0) {
           continue;
         }
-        (l == 1 ? e.right : e.left) += 1;
-        e.box.lo.i = std::min(e.box.lo.i, i);
-        e.box.lo.j = std::min(e.box.lo.j, j);
-        e.box.hi.i = std::max(e.box.hi.i, i + 1);
-        e.box.hi.j = std::max(e.box.hi.j, j + 1);
+        const std::int64_t i0 = ii * f;
+        const std::int64_t i1 = blockEnd(ii, f, g.size().x);
+        (l == 1 ? e.right : e.left) += (i1 - i0) * (j1 - j0) * (k1 - k0);
+        e.box.lo.i = std::min(e.box.lo.i, i0);
+        e.box.lo.j = std::min(e.box.lo.j, j0);
+        e.box.hi.i = std::max(e.box.hi.i, i1);
+        e.box.hi.j = std::max(e.box.hi.j, j1);
       }
     }
   });
