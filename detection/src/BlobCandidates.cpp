@@ -1,65 +1,67 @@
 #include "idv/detection/BlobCandidates.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "idv/core/Parallel.h"
 
 namespace idv::detection {
 
-std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double threshold,
-                                     std::size_t max_count) {
-  const FloatVolume& r = level.response;
-  const Size3 m = r.size();
-  std::vector<std::vector<BlobMaximum>> found(
-      static_cast<std::size_t>(std::max<std::int64_t>(m.z, 0)));  // per slice
-  const auto t = static_cast<float>(threshold);
-  if (m.x < 3 || m.y < 3 || m.z < 3) {
-    return {};
-  }
-  parallelFor(std::int64_t{1}, m.z - 1, [&](std::int64_t k) {
-    auto& local = found[static_cast<std::size_t>(k)];
-    for (std::int64_t j = 1; j < m.y - 1; ++j) {
-      for (std::int64_t i = 1; i < m.x - 1; ++i) {
-        const float v = r.at(i, j, k);
-        if (v <= t) {
-          continue;
-        }
-        // Strict against earlier neighbours, non-strict against later ones: one voxel of a
-        // plateau is kept.
-        bool peak = true;
-        for (std::int64_t dk = -1; dk <= 1 && peak; ++dk) {
-          for (std::int64_t dj = -1; dj <= 1 && peak; ++dj) {
-            for (std::int64_t di = -1; di <= 1; ++di) {
-              if (di == 0 && dj == 0 && dk == 0) {
-                continue;
-              }
-              const float w = r.at(i + di, j + dj, k + dk);
-              const bool earlier = dk < 0 || (dk == 0 && (dj < 0 || (dj == 0 && di < 0)));
-              if (earlier ? w >= v : w > v) {
-                peak = false;
-                break;
-              }
+namespace {
+
+/// The maxima of level slice k above t (HU), from the responses of slices k - 1, k and k + 1
+/// (planes of the level grid's x * y): strict against earlier neighbours, non-strict against
+/// later ones, so one voxel of a plateau is kept.
+void slicePeaks(const ScaleLevel& level, int scale, float t, std::int64_t k,
+                const std::array<const float*, 3>& r, std::vector<BlobMaximum>& out) {
+  const Size3 m = level.grid.size();
+  const auto at = [&](std::int64_t i, std::int64_t j, std::int64_t dk) {
+    return r[static_cast<std::size_t>(dk + 1)][i + j * m.x];
+  };
+  for (std::int64_t j = 1; j < m.y - 1; ++j) {
+    for (std::int64_t i = 1; i < m.x - 1; ++i) {
+      const float v = at(i, j, 0);
+      if (v <= t) {
+        continue;
+      }
+      bool peak = true;
+      for (std::int64_t dk = -1; dk <= 1 && peak; ++dk) {
+        for (std::int64_t dj = -1; dj <= 1 && peak; ++dj) {
+          for (std::int64_t di = -1; di <= 1; ++di) {
+            if (di == 0 && dj == 0 && dk == 0) {
+              continue;
+            }
+            const float w = at(i + di, j + dj, dk);
+            const bool earlier = dk < 0 || (dk == 0 && (dj < 0 || (dj == 0 && di < 0)));
+            if (earlier ? w >= v : w > v) {
+              peak = false;
+              break;
             }
           }
         }
-        if (!peak) {
-          continue;
-        }
-        BlobMaximum b;
-        b.center_lps = r.geometry().indexToLps(Index3{i, j, k});
-        b.scale = scale;
-        b.response = static_cast<double>(v);
-        b.eigen = eigenvaluesByMagnitude(hessianAt(level, i, j, k));
-        local.push_back(b);
       }
+      if (!peak) {
+        continue;
+      }
+      BlobMaximum b;
+      b.center_lps = level.grid.indexToLps(Index3{i, j, k});
+      b.scale = scale;
+      b.response = static_cast<double>(v);
+      b.eigen = eigenvaluesByMagnitude(hessianAt(level, i, j, k));
+      out.push_back(b);
     }
-  });
+  }
+}
+
+/// The slices' maxima, strongest first (ties by position: the same whatever the thread
+/// schedule), at most max_count.
+std::vector<BlobMaximum> strongest(const std::vector<std::vector<BlobMaximum>>& found,
+                                   std::size_t max_count) {
   std::vector<BlobMaximum> all;
   for (const std::vector<BlobMaximum>& v : found) {
     all.insert(all.end(), v.begin(), v.end());
   }
-  // Deterministic whatever the thread schedule: by response, then position.
   std::sort(all.begin(), all.end(), [](const BlobMaximum& a, const BlobMaximum& b) {
     if (a.response != b.response) {
       return a.response > b.response;
@@ -70,6 +72,59 @@ std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double 
     all.resize(max_count);
   }
   return all;
+}
+
+}  // namespace
+
+std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double threshold,
+                                     std::size_t max_count) {
+  const FloatVolume& r = level.response;
+  const Size3 m = r.size();
+  if (m.x < 3 || m.y < 3 || m.z < 3) {
+    return {};
+  }
+  std::vector<std::vector<BlobMaximum>> found(static_cast<std::size_t>(m.z));  // per slice
+  const auto plane = static_cast<std::size_t>(m.x * m.y);
+  parallelFor(std::int64_t{1}, m.z - 1, [&](std::int64_t k) {
+    const float* at = r.data() + static_cast<std::size_t>(k) * plane;
+    slicePeaks(level, scale, static_cast<float>(threshold), k, {at - plane, at, at + plane},
+               found[static_cast<std::size_t>(k)]);
+  });
+  return strongest(found, max_count);
+}
+
+std::vector<BlobMaximum> levelMaxima(const ScaleLevel& level, const Volume<std::uint8_t>& mask,
+                                     int scale, double threshold, std::size_t max_count) {
+  const Size3 m = level.grid.size();
+  if (m.x < 3 || m.y < 3 || m.z < 3) {
+    return {};
+  }
+  // Runs of slices in parallel, each with its three response slices (the run's first maximum
+  // slice needs the one below it; every run computes one slice more on each side).
+  const auto plane = static_cast<std::size_t>(m.x * m.y);
+  const std::int64_t inner = m.z - 2;  // slices 1 .. m.z - 2 can hold maxima
+  const std::int64_t runs =
+      std::min<std::int64_t>(inner, std::int64_t{4} * std::max(1, parallelThreads()));
+  std::vector<std::vector<BlobMaximum>> found(static_cast<std::size_t>(runs));
+  parallelFor(std::int64_t{0}, runs, [&](std::int64_t n) {
+    const std::int64_t first = 1 + inner * n / runs;
+    const std::int64_t last = 1 + inner * (n + 1) / runs;
+    ResponseSlices slices(level, mask);
+    std::array<std::vector<float>, 3> ring;
+    for (std::vector<float>& p : ring) {
+      p.resize(plane);
+    }
+    slices.compute(first - 1, ring[0].data());
+    slices.compute(first, ring[1].data());
+    for (std::int64_t k = first; k != last; ++k) {
+      slices.compute(k + 1, ring[2].data());
+      slicePeaks(level, scale, static_cast<float>(threshold), k,
+                 {ring[0].data(), ring[1].data(), ring[2].data()},
+                 found[static_cast<std::size_t>(n)]);
+      std::rotate(ring.begin(), ring.begin() + 1, ring.end());
+    }
+  });
+  return strongest(found, max_count);
 }
 
 std::vector<BlobCandidate> mergeAcrossScales(std::vector<BlobMaximum> maxima,

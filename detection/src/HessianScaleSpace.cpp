@@ -298,7 +298,7 @@ SymMat3 hessianFromPlanes(const float* s, const float* sz, const float* szz, std
 }  // namespace
 
 SymMat3 hessianAt(const ScaleLevel& level, std::int64_t i, std::int64_t j, std::int64_t k) {
-  const Geometry& lg = level.response.geometry();
+  const Geometry& lg = level.grid;
   const std::int64_t mx = level.xy.size().x;
   // 3x3 patches of s, s_z, s_zz around (i, j) on level slice k, computed row by row.
   std::array<float, 9> s{};
@@ -321,76 +321,94 @@ SymMat3 hessianAt(const ScaleLevel& level, std::int64_t i, std::int64_t j, std::
   return hessianFromPlanes(s.data(), sz.data(), szz.data(), 4, 3, lg.spacing());
 }
 
-ScaleLevel blobResponse(const FloatVolume& hu, const Volume<std::uint8_t>& mask, double sigma_mm,
-                        double min_level_sigma_vox, ScaleSpaceBuffers* buffers) {
+ScaleLevel smoothedLevel(const FloatVolume& hu, double sigma_mm, double min_level_sigma_vox,
+                         ScaleSpaceBuffers* buffers) {
   ScaleLevel level;
   level.sigma_mm = sigma_mm;
   const Geometry& g = hu.geometry();
   level.factor = levelFactor(g, sigma_mm, min_level_sigma_vox);
-  const Index3 f = level.factor;
-  const Geometry lg = subsampledGeometry(g, f);
-  const Size3 m = lg.size();
+  level.grid = subsampledGeometry(g, level.factor);
+  const Size3 m = level.grid.size();
   const Geometry xyGrid({m.x, m.y, g.size().z}, g.spacing(), g.origin(), g.direction());
   level.xy = buffers != nullptr ? buffers->take(0, xyGrid) : FloatVolume(xyGrid);
-  level.response = buffers != nullptr ? buffers->take(1, lg) : FloatVolume(lg);
   level.z = sliceKernels(sigma_mm, g.spacing()[2]);
-  smoothInPlane(hu, sigma_mm, f, level.xy);
+  smoothInPlane(hu, sigma_mm, level.factor, level.xy);
+  return level;
+}
 
-  const double s2 = sigma_mm * sigma_mm;
+ResponseSlices::ResponseSlices(const ScaleLevel& level, const Volume<std::uint8_t>& mask)
+    : level_(level), mask_(mask) {
+  const auto plane = static_cast<std::size_t>(level.grid.size().x * level.grid.size().y);
+  s_.resize(plane);
+  sz_.resize(plane);
+  szz_.resize(plane);
+  if (!level.z.derivative) {
+    below_.resize(plane);
+    above_.resize(plane);
+  }
+}
+
+void ResponseSlices::compute(std::int64_t k, float* out) {
+  const Geometry& lg = level_.grid;
+  const Size3 m = lg.size();
+  const Index3& f = level_.factor;
   const auto plane = static_cast<std::size_t>(m.x * m.y);
   const bool interior = m.x >= 3 && m.y >= 3 && m.z >= 3;
-  parallelForChunks(std::int64_t{0}, m.z, [&](std::int64_t first, std::int64_t last) {
-    // s, s_z, s_zz of the current slice; without derivative kernels the smoothed slices
-    // below and above it too, rolled along the range.
-    std::vector<float> s(plane);
-    std::vector<float> sz(plane);
-    std::vector<float> szz(plane);
-    std::vector<float> below(plane);
-    std::vector<float> above(plane);
-    bool rolled = false;
-    for (std::int64_t k = first; k != last; ++k) {
-      float* out = level.response.data() + static_cast<std::size_t>(k) * plane;
-      if (!interior || k == 0 || k == m.z - 1) {
-        std::fill_n(out, plane, 0.0F);
-        rolled = false;
+  if (!interior || k == 0 || k == m.z - 1) {
+    std::fill_n(out, plane, 0.0F);
+    last_ = -2;
+    return;
+  }
+  // s, s_z, s_zz of slice k; without derivative kernels the smoothed slices below and above it
+  // too, rolled on from the previous slice when it was k - 1.
+  if (level_.z.derivative) {
+    slicePass(level_, k, 0, plane, s_.data(), sz_.data(), szz_.data());
+  } else {
+    if (last_ == k - 1) {
+      std::swap(below_, s_);
+      std::swap(s_, above_);
+    } else {
+      slicePass(level_, k - 1, 0, plane, below_.data(), nullptr, nullptr);
+      slicePass(level_, k, 0, plane, s_.data(), nullptr, nullptr);
+    }
+    slicePass(level_, std::min(k + 1, m.z - 1), 0, plane, above_.data(), nullptr, nullptr);
+    centralDifferences(below_.data(), s_.data(), above_.data(), plane, lg.spacing()[2], sz_.data(),
+                       szz_.data());
+  }
+  last_ = k;
+  const double s2 = level_.sigma_mm * level_.sigma_mm;
+  std::fill_n(out, m.x, 0.0F);
+  std::fill_n(out + (m.y - 1) * m.x, m.x, 0.0F);
+  for (std::int64_t j = 1; j < m.y - 1; ++j) {
+    const std::uint8_t* mrow = mask_.data() + mask_.offset(0, j * f.j, k * f.k);
+    float* row = out + j * m.x;
+    row[0] = 0.0F;
+    row[m.x - 1] = 0.0F;
+    for (std::int64_t i = 1; i < m.x - 1; ++i) {
+      row[i] = 0.0F;
+      if (mrow[i * f.i] == 0) {
         continue;
       }
-      if (level.z.derivative) {
-        slicePass(level, k, 0, plane, s.data(), sz.data(), szz.data());
-      } else {
-        if (rolled) {
-          std::swap(below, s);
-          std::swap(s, above);
-        } else {
-          slicePass(level, k - 1, 0, plane, below.data(), nullptr, nullptr);
-          slicePass(level, k, 0, plane, s.data(), nullptr, nullptr);
-        }
-        slicePass(level, std::min(k + 1, m.z - 1), 0, plane, above.data(), nullptr, nullptr);
-        centralDifferences(below.data(), s.data(), above.data(), plane, lg.spacing()[2], sz.data(),
-                           szz.data());
-        rolled = true;
+      const SymMat3 h = hessianFromPlanes(s_.data(), sz_.data(), szz_.data(),
+                                          static_cast<std::size_t>(i + j * m.x), m.x, lg.spacing());
+      if (!negativeDefinite(h)) {
+        continue;
       }
-      std::fill_n(out, m.x, 0.0F);
-      std::fill_n(out + (m.y - 1) * m.x, m.x, 0.0F);
-      for (std::int64_t j = 1; j < m.y - 1; ++j) {
-        const std::uint8_t* mrow = mask.data() + mask.offset(0, j * f.j, k * f.k);
-        float* row = out + j * m.x;
-        row[0] = 0.0F;
-        row[m.x - 1] = 0.0F;
-        for (std::int64_t i = 1; i < m.x - 1; ++i) {
-          row[i] = 0.0F;
-          if (mrow[i * f.i] == 0) {
-            continue;
-          }
-          const SymMat3 h =
-              hessianFromPlanes(s.data(), sz.data(), szz.data(),
-                                static_cast<std::size_t>(i + j * m.x), m.x, lg.spacing());
-          if (!negativeDefinite(h)) {
-            continue;
-          }
-          row[i] = static_cast<float>(s2 * dotMeasure(eigenvaluesByMagnitude(h)));
-        }
-      }
+      row[i] = static_cast<float>(s2 * dotMeasure(eigenvaluesByMagnitude(h)));
+    }
+  }
+}
+
+ScaleLevel blobResponse(const FloatVolume& hu, const Volume<std::uint8_t>& mask, double sigma_mm,
+                        double min_level_sigma_vox, ScaleSpaceBuffers* buffers) {
+  ScaleLevel level = smoothedLevel(hu, sigma_mm, min_level_sigma_vox, buffers);
+  level.response = buffers != nullptr ? buffers->take(1, level.grid) : FloatVolume(level.grid);
+  const Size3 m = level.grid.size();
+  const auto plane = static_cast<std::size_t>(m.x * m.y);
+  parallelForChunks(std::int64_t{0}, m.z, [&](std::int64_t first, std::int64_t last) {
+    ResponseSlices slices(level, mask);
+    for (std::int64_t k = first; k != last; ++k) {
+      slices.compute(k, level.response.data() + static_cast<std::size_t>(k) * plane);
     }
   });
   return level;

@@ -163,12 +163,12 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
   out.stages.push_back({"crop", clock.lap()});
 
   std::vector<BlobMaximum> maxima;
-  ScaleSpaceBuffers buffers;  // every level of both paths in the same two buffers
+  ScaleSpaceBuffers buffers;  // every level's smoothing, both paths, in the same buffer
   for (std::size_t s = 0; s < out.sigmas_mm.size(); ++s) {
     const ScaleLevel level =
-        blobResponse(hu, mask, out.sigmas_mm[s], o.scales.min_level_sigma_vox, &buffers);
+        smoothedLevel(hu, out.sigmas_mm[s], o.scales.min_level_sigma_vox, &buffers);
     std::vector<BlobMaximum> m =
-        localMaxima(level, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
+        levelMaxima(level, mask, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
     maxima.insert(maxima.end(), m.begin(), m.end());
     char name[48];
     std::snprintf(name, sizeof name, "hessian_sigma_%.2f", out.sigmas_mm[s]);
@@ -189,9 +189,9 @@ DetectionResult detectNodules(const CtVolume& ct, const DetectionOptions& o,
         continue;
       }
       const ScaleLevel level =
-          blobResponse(hu, mask, out.sigmas_mm[s], o.subsolid.min_level_sigma_vox, &buffers);
+          smoothedLevel(hu, out.sigmas_mm[s], o.subsolid.min_level_sigma_vox, &buffers);
       std::vector<BlobMaximum> m =
-          localMaxima(level, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
+          levelMaxima(level, mask, static_cast<int>(s), o.min_response_hu, o.max_maxima_per_scale);
       for (BlobMaximum& b : m) {
         b.subsolid = true;
       }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "idv/core/Errors.h"
+#include "idv/detection/BlobCandidates.h"
 #include "idv/detection/BlobMeasure.h"
 #include "idv/detection/HessianScaleSpace.h"
 #include "idv/detection/NoduleDetector.h"
@@ -131,6 +132,59 @@ TEST(ScaleSpace, PointHessianReproducesThePlaneResponseAndBuffersChangeNothing) 
     EXPECT_GT(positive, 10) << "sigma " << sigma;
     EXPECT_LT(worst, 1e-3) << "sigma " << sigma << ": point and plane Hessians differ";
   }
+}
+
+// The detector takes each level's maxima from three response slices at a time (levelMaxima);
+// they must be the maxima of the stored response, every field the same number, whatever the
+// level (derivative kernels, central differences, subsampled) and however the slices are split
+// between threads: blobs of several sizes in noisy lung, part of the crop outside the mask.
+TEST(ScaleSpace, MaximaFromRollingSlicesAreTheStoredResponsesMaxima) {
+  const Geometry g({56, 52, 40}, {0.7, 0.7, 1.25}, {0.0, 0.0, 0.0});
+  FloatVolume v(g, -850.0F);
+  Volume<std::uint8_t> mask(g, 1);
+  const std::vector<std::pair<Vec3, double>> blobs = {
+      {{10.0, 12.0, 14.0}, 2.0}, {{26.0, 20.0, 30.0}, 4.0}, {{20.0, 28.0, 22.0}, 3.0}};
+  std::uint32_t state = 12345U;
+  for (std::int64_t k = 0; k < g.size().z; ++k) {
+    for (std::int64_t j = 0; j < g.size().y; ++j) {
+      for (std::int64_t i = 0; i < g.size().x; ++i) {
+        state = state * 1664525U + 1013904223U;  // noise of +-20 HU
+        float hu = -850.0F + 40.0F * (static_cast<float>(state >> 8) / 16777216.0F - 0.5F);
+        const Vec3 p = g.indexToLps(Index3{i, j, k});
+        for (const auto& [c, r] : blobs) {
+          hu += 800.0F * static_cast<float>(std::exp(-0.5 * dot(p - c, p - c) / (r * r)));
+        }
+        v.at(i, j, k) = hu;
+        mask.at(i, j, k) = i < 50 ? 1 : 0;
+      }
+    }
+  }
+  for (const auto& [sigma, minLevel] : std::vector<std::pair<double, double>>{
+           {0.9, 1.5}, {1.7, 1.5}, {2.6, 1.5}, {4.0, 1.5}, {2.6, 0.0}}) {
+    const std::vector<BlobMaximum> stored =
+        localMaxima(blobResponse(v, mask, sigma, minLevel), 3, 1.0, 100000);
+    ScaleSpaceBuffers buffers;
+    const ScaleLevel level = smoothedLevel(v, sigma, minLevel, &buffers);
+    EXPECT_TRUE(level.response.empty());
+    const std::vector<BlobMaximum> rolled = levelMaxima(level, mask, 3, 1.0, 100000);
+    EXPECT_GE(stored.size(), 3U) << "sigma " << sigma;
+    ASSERT_EQ(rolled.size(), stored.size()) << "sigma " << sigma;
+    for (std::size_t n = 0; n < stored.size(); ++n) {
+      EXPECT_EQ(rolled[n].center_lps, stored[n].center_lps) << "sigma " << sigma << " #" << n;
+      EXPECT_EQ(rolled[n].response, stored[n].response) << "sigma " << sigma << " #" << n;
+      EXPECT_EQ(rolled[n].eigen.l1, stored[n].eigen.l1) << "sigma " << sigma << " #" << n;
+      EXPECT_EQ(rolled[n].eigen.l3, stored[n].eigen.l3) << "sigma " << sigma << " #" << n;
+      EXPECT_EQ(rolled[n].scale, 3);
+    }
+    // At most max_count, the strongest.
+    const std::vector<BlobMaximum> two = levelMaxima(level, mask, 3, 1.0, 2);
+    ASSERT_EQ(two.size(), 2U);
+    EXPECT_EQ(two[1].response, stored[1].response);
+  }
+  // A level too thin for a 26-neighbourhood has no maxima.
+  const FloatVolume flat(Geometry({20, 20, 2}, {0.7, 0.7, 1.25}, {0.0, 0.0, 0.0}), -850.0F);
+  const Volume<std::uint8_t> all(flat.geometry(), 1);
+  EXPECT_TRUE(levelMaxima(smoothedLevel(flat, 1.0, 1.5), all, 0, 1.0, 10).empty());
 }
 
 TEST(ScaleSpace, SigmaBelowTheVoxelSizeIsClampedWithAWarning) {

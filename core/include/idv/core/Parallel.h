@@ -28,6 +28,15 @@
 
 namespace idv {
 
+/// How many threads a parallel loop started here may use (the current arena's, in TBB).
+inline int parallelThreads() {
+#ifndef IDV_TSAN
+  return tbb::this_task_arena::max_concurrency();
+#else
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+#endif
+}
+
 template <typename Index, typename Fn>
 void parallelFor(Index begin, Index end, Fn fn, int threads = 0) {
   if (end <= begin) {

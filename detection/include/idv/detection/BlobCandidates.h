@@ -41,6 +41,12 @@ struct BlobCandidate {
 std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double threshold,
                                      std::size_t max_count);
 
+/// The same maxima from a smoothedLevel, its response computed three slices at a time
+/// (ResponseSlices) instead of stored: a level of a 512 x 512 x 261 chest holds a few planes
+/// instead of its 120 MB response volume.
+std::vector<BlobMaximum> levelMaxima(const ScaleLevel& level, const Volume<std::uint8_t>& mask,
+                                     int scale, double threshold, std::size_t max_count);
+
 /// Merges maxima of all scales (see above); strongest first, at most `max_count` of each path.
 std::vector<BlobCandidate> mergeAcrossScales(std::vector<BlobMaximum> maxima,
                                              const std::vector<double>& sigmas_mm,

@@ -63,9 +63,11 @@ struct SliceKernels {
 struct ScaleLevel {
   double sigma_mm = 0.0;
   Index3 factor{1, 1, 1};
+  Geometry grid;   ///< the level's grid (LPS)
   FloatVolume xy;  ///< HU, (level x, level y, crop slices)
   SliceKernels z;
-  FloatVolume response;  ///< HU, sigma^2 * z_dot; 0 outside the mask and on the border
+  FloatVolume response;  ///< HU, sigma^2 * z_dot; 0 outside the mask and on the border (empty
+                         ///< for a smoothedLevel: its slices come from ResponseSlices)
 };
 
 /// Reusable buffers for the levels of one scale space computed in turn: the first (largest)
@@ -93,5 +95,27 @@ SymMat3 hessianAt(const ScaleLevel& level, std::int64_t i, std::int64_t j, std::
 /// (non-zero: searched). With `buffers` the level views them; without, it owns its volumes.
 ScaleLevel blobResponse(const FloatVolume& hu, const Volume<std::uint8_t>& mask, double sigma_mm,
                         double min_level_sigma_vox, ScaleSpaceBuffers* buffers = nullptr);
+
+/// A level smoothed along x and y (its `xy`, in buffer 0 of `buffers` if given) without its
+/// response volume: the k-pass then runs a slice at a time (ResponseSlices), so a consumer that
+/// needs a few slices at once (levelMaxima) holds those instead of the level's volume.
+ScaleLevel smoothedLevel(const FloatVolume& hu, double sigma_mm, double min_level_sigma_vox,
+                         ScaleSpaceBuffers* buffers = nullptr);
+
+/// The response of a level's slices (the numbers blobResponse stores), one slice per call, with
+/// the scratch planes of one thread. Consecutive slices in increasing order share their
+/// smoothed planes; any order gives the same numbers.
+class ResponseSlices {
+ public:
+  ResponseSlices(const ScaleLevel& level, const Volume<std::uint8_t>& mask);
+  /// Level slice k's response (HU) into `out`, level.grid's x * y floats.
+  void compute(std::int64_t k, float* out);
+
+ private:
+  const ScaleLevel& level_;
+  const Volume<std::uint8_t>& mask_;
+  std::vector<float> s_, sz_, szz_, below_, above_;
+  std::int64_t last_ = -2;  ///< the slice computed last (below_/s_/above_ hold its neighbours)
+};
 
 }  // namespace idv::detection
