@@ -64,6 +64,7 @@ std::vector<ScoredCandidate> runItk(const CtVolume& ct, const LungMask& lungs, d
   // Candidates: local maxima of the objectness inside the lungs, the strongest first.
   ScaleLevel level;
   level.sigma_mm = 1.0;
+  level.grid = ct.geometry();
   level.response = FloatVolume(ct.geometry(), 0.0F);
   const float* out = multi->GetOutput()->GetBufferPointer();
   for (std::size_t v = 0; v < f.voxelCount(); ++v) {

@@ -82,19 +82,6 @@ void Geometry::updateMatrices() {
   physicalToIndex_ = inverse3(indexToPhysical_);
 }
 
-Vec3 Geometry::indexToLps(const Vec3& ijk) const {
-  return origin_ + indexToPhysical_ * ijk;
-}
-
-Vec3 Geometry::indexToLps(const Index3& v) const {
-  return indexToLps(
-      Vec3{static_cast<double>(v.i), static_cast<double>(v.j), static_cast<double>(v.k)});
-}
-
-Vec3 Geometry::lpsToIndex(const Vec3& p) const {
-  return physicalToIndex_ * (p - origin_);
-}
-
 bool Geometry::nearestVoxel(const Vec3& ijk, Index3& out) const {
   out = {static_cast<std::int64_t>(std::llround(ijk[0])),
          static_cast<std::int64_t>(std::llround(ijk[1])),

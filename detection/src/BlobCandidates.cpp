@@ -11,11 +11,11 @@ namespace idv::detection {
 namespace {
 
 /// The maxima of level slice k above t (HU), from the responses of slices k - 1, k and k + 1
-/// (planes of the level grid's x * y): strict against earlier neighbours, non-strict against
-/// later ones, so one voxel of a plateau is kept.
-void slicePeaks(const ScaleLevel& level, int scale, float t, std::int64_t k,
+/// (planes of grid's x * y; grid maps their indices to LPS): strict against earlier neighbours,
+/// non-strict against later ones, so one voxel of a plateau is kept.
+void slicePeaks(const ScaleLevel& level, const Geometry& grid, int scale, float t, std::int64_t k,
                 const std::array<const float*, 3>& r, std::vector<BlobMaximum>& out) {
-  const Size3 m = level.grid.size();
+  const Size3 m = grid.size();
   const auto at = [&](std::int64_t i, std::int64_t j, std::int64_t dk) {
     return r[static_cast<std::size_t>(dk + 1)][i + j * m.x];
   };
@@ -45,7 +45,7 @@ void slicePeaks(const ScaleLevel& level, int scale, float t, std::int64_t k,
         continue;
       }
       BlobMaximum b;
-      b.center_lps = level.grid.indexToLps(Index3{i, j, k});
+      b.center_lps = grid.indexToLps(Index3{i, j, k});
       b.scale = scale;
       b.response = static_cast<double>(v);
       b.eigen = eigenvaluesByMagnitude(hessianAt(level, i, j, k));
@@ -87,8 +87,8 @@ std::vector<BlobMaximum> localMaxima(const ScaleLevel& level, int scale, double 
   const auto plane = static_cast<std::size_t>(m.x * m.y);
   parallelFor(std::int64_t{1}, m.z - 1, [&](std::int64_t k) {
     const float* at = r.data() + static_cast<std::size_t>(k) * plane;
-    slicePeaks(level, scale, static_cast<float>(threshold), k, {at - plane, at, at + plane},
-               found[static_cast<std::size_t>(k)]);
+    slicePeaks(level, r.geometry(), scale, static_cast<float>(threshold), k,
+               {at - plane, at, at + plane}, found[static_cast<std::size_t>(k)]);
   });
   return strongest(found, max_count);
 }
@@ -118,7 +118,7 @@ std::vector<BlobMaximum> levelMaxima(const ScaleLevel& level, const Volume<std::
     slices.compute(first, ring[1].data());
     for (std::int64_t k = first; k != last; ++k) {
       slices.compute(k + 1, ring[2].data());
-      slicePeaks(level, scale, static_cast<float>(threshold), k,
+      slicePeaks(level, level.grid, scale, static_cast<float>(threshold), k,
                  {ring[0].data(), ring[1].data(), ring[2].data()},
                  found[static_cast<std::size_t>(n)]);
       std::rotate(ring.begin(), ring.begin() + 1, ring.end());

@@ -13,8 +13,9 @@
 // The separable passes (multiply-adds along rows of voxels) are also built for AVX2 on x86-64,
 // eight floats to a register, and the clone the CPU supports is chosen when the program loads.
 // AVX2 brings no fused multiply-add, so both clones round alike: the same numbers on every CPU.
-// Measured, LIDC-IDRI-0002 (512 x 512 x 261): its sigma 1.27 mm level 167 -> 135 ms.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Measured, LIDC-IDRI-0002 (512 x 512 x 261): its sigma 1.27 mm level 167 -> 135 ms. Not under
+// ThreadSanitizer: with GCC 12 a program with clones crashes at start in a TSan build.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define IDV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define IDV_VECTOR_CLONES

@@ -26,11 +26,14 @@ class Geometry {
   [[nodiscard]] std::int64_t voxelCount() const { return size_.count(); }
   [[nodiscard]] double voxelVolumeMm3() const { return spacing_[0] * spacing_[1] * spacing_[2]; }
 
-  /// Continuous index (i, j, k) -> LPS mm.
-  [[nodiscard]] Vec3 indexToLps(const Vec3& ijk) const;
-  [[nodiscard]] Vec3 indexToLps(const Index3& ijk) const;
+  /// Continuous index (i, j, k) -> LPS mm. Inline: loops over voxels call it per voxel.
+  [[nodiscard]] Vec3 indexToLps(const Vec3& ijk) const { return origin_ + indexToPhysical_ * ijk; }
+  [[nodiscard]] Vec3 indexToLps(const Index3& v) const {
+    return indexToLps(
+        Vec3{static_cast<double>(v.i), static_cast<double>(v.j), static_cast<double>(v.k)});
+  }
   /// LPS mm -> continuous index; exact inverse of indexToLps.
-  [[nodiscard]] Vec3 lpsToIndex(const Vec3& p) const;
+  [[nodiscard]] Vec3 lpsToIndex(const Vec3& p) const { return physicalToIndex_ * (p - origin_); }
   /// Nearest voxel of a continuous index, or false when it falls outside the grid.
   [[nodiscard]] bool nearestVoxel(const Vec3& ijk, Index3& out) const;
   [[nodiscard]] bool contains(const Index3& v) const {
