@@ -103,8 +103,9 @@ ScaleLevel smoothedLevel(const FloatVolume& hu, double sigma_mm, double min_leve
                          ScaleSpaceBuffers* buffers = nullptr);
 
 /// The response of a level's slices (the numbers blobResponse stores), one slice per call, with
-/// the scratch planes of one thread. Consecutive slices in increasing order share their
-/// smoothed planes; any order gives the same numbers.
+/// the scratch planes of one thread; it refers to `level` and `mask`, which must outlive it.
+/// Consecutive slices in increasing order share their smoothed planes; any order gives the same
+/// numbers.
 class ResponseSlices {
  public:
   ResponseSlices(const ScaleLevel& level, const Volume<std::uint8_t>& mask);
