@@ -322,7 +322,31 @@ ThoraxPhantom makeThorax(const ThoraxSpec& spec) {
     }
   });
 
+  // Each nodule's voxels inside the lungs (the lungs' labels above are the anatomy's, without
+  // the nodules), per slice in parallel, then summed.
+  std::size_t labels = 1;
+  for (const Placed& p : placed) {
+    labels = std::max<std::size_t>(labels, p.truth.label + 1U);
+  }
+  std::vector<std::vector<std::int64_t>> inLung(static_cast<std::size_t>(g.size().z),
+                                                std::vector<std::int64_t>(labels, 0));
+  parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
+    std::vector<std::int64_t>& count = inLung[static_cast<std::size_t>(k)];
+    for (std::int64_t j = 0; j < g.size().y; ++j) {
+      for (std::int64_t i = 0; i < g.size().x; ++i) {
+        const std::uint16_t l = out.nodules.voxels().at(i, j, k);
+        if (l != 0 && l < labels && out.lungs.voxels().at(i, j, k) != 0) {
+          ++count[l];
+        }
+      }
+    }
+  });
   for (Placed& p : placed) {
+    std::int64_t lungVoxels = 0;
+    for (const std::vector<std::int64_t>& count : inLung) {
+      lungVoxels += count[p.truth.label];
+    }
+    p.truth.lung_volume_mm3 = static_cast<double>(lungVoxels) * g.voxelVolumeMm3();
     p.truth.volume_mm3 = out.nodules.volumeMm3(p.truth.label);
     if (p.truth.analytic_volume_mm3 == 0.0) {
       p.truth.analytic_volume_mm3 = p.truth.volume_mm3;

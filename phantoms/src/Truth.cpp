@@ -39,6 +39,7 @@ json PhantomTruth::toJson() const {
     e["volume_mm3"] = l.volume_mm3;
     e["analytic_volume_mm3"] = l.analytic_volume_mm3;
     if (kind == "thorax") {
+      e["lung_volume_mm3"] = l.lung_volume_mm3;
       e["hu"] = l.value;
       if (l.type == FindingType::PartSolid) {
         e["core_hu"] = l.core_value;
@@ -96,6 +97,7 @@ PhantomTruth PhantomTruth::fromJson(const json& j) {
       l.diameter_mm = e.at("diameter_mm").get<double>();
       l.volume_mm3 = e.at("volume_mm3").get<double>();
       l.analytic_volume_mm3 = e.at("analytic_volume_mm3").get<double>();
+      l.lung_volume_mm3 = e.value("lung_volume_mm3", 0.0);
       l.value = e.value("hu", e.value("baseline", 0.0));
       l.core_value = e.value("core_hu", 0.0);
       l.core_diameter_mm = e.value("core_diameter_mm", 0.0);

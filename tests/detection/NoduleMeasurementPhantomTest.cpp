@@ -48,12 +48,12 @@ TEST_F(NoduleMeasurementPhantom, AxesVolumeAttachmentAndAReadersClickFollowTheTr
     const CandidateFeatures region = segmentNoduleAt(p.hu, lungs.labels, t.center_lps);
     const NoduleMeasurements m = measureNodule(p.hu, lungs.labels, region);
     std::printf(
-        "%s %-12s %-9s %-14s d %5.1f  long %5.1f short %5.1f  vol %7.0f / %7.0f  %-14s"
-        " solid long %4.1f (core %4.1f)\n",
+        "%s %-12s %-9s %-14s d %5.1f  long %5.1f short %5.1f  vol %7.0f / %7.0f (in lung %7.0f)"
+        "  %-14s solid long %4.1f (core %4.1f)\n",
         t.name.c_str(), std::string(toString(t.type)).c_str(), t.shape.c_str(), t.context.c_str(),
         t.diameter_mm, m.axes.long_axis.length_mm, m.axes.short_axis.length_mm, m.volume_mm3,
-        t.volume_mm3, std::string(toString(m.attachment)).c_str(), m.solid_axes.long_axis.length_mm,
-        t.core_diameter_mm);
+        t.volume_mm3, t.lung_volume_mm3, std::string(toString(m.attachment)).c_str(),
+        m.solid_axes.long_axis.length_mm, t.core_diameter_mm);
     ++measured;
     const double longMm = m.axes.long_axis.length_mm;
     EXPECT_LE(m.axes.short_axis.length_mm, longMm + 1e-9) << t.name;
@@ -77,9 +77,13 @@ TEST_F(NoduleMeasurementPhantom, AxesVolumeAttachmentAndAReadersClickFollowTheTr
       EXPECT_NEAR(longMm, t.diameter_mm, 0.2 * t.diameter_mm) << t.name;
       EXPECT_EQ(m.attachment, Attachment::JuxtaVascular) << t.name;
     } else if (t.context == "juxta-pleural") {
-      // The lung mask's border cuts off what lies against the wall.
+      // The lung mask's border cuts off what lies against the wall: of the part inside the
+      // lungs (what a reader outlines) 71% and 83% here (N13 120 of 170, N14 760 of 915 mm^3);
+      // and nothing of the chest wall is grown into.
       EXPECT_NEAR(longMm, t.diameter_mm, 0.25 * t.diameter_mm) << t.name;
       EXPECT_EQ(m.attachment, Attachment::JuxtaPleural) << t.name;
+      EXPECT_LE(m.volume_mm3, 1.1 * t.lung_volume_mm3) << t.name;
+      EXPECT_GE(m.volume_mm3, 0.6 * t.lung_volume_mm3) << t.name;
     }
   }
   EXPECT_EQ(measured, 11);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "idv/core/Errors.h"
 #include "idv/phantoms/ThoraxPhantom.h"
 
@@ -96,6 +98,39 @@ TEST(ThoraxPhantom, NoduleVolumesMatchTheirVoxelsAndTheAnalyticVolume) {
                 4.0 * std::numbers::pi * r * r * halfDiagonal)
           << l.name;
     }
+  }
+}
+
+// What a reader outlines is the part of a nodule inside the lungs: all of an isolated or a
+// juxta-vascular nodule, a juxta-pleural one less the cap of its sphere inside the chest wall
+// (its centre 0.8 r inside the lung, along a ray that may meet the wall obliquely: at most
+// about a fifth). Counted on the voxels against the anatomy's lungs, and kept in truth.json.
+TEST(ThoraxPhantom, LungSideVolumesLeaveOutOnlyWhatLiesInTheChestWall) {
+  const ThoraxPhantom& p = cleanPhantom();
+  const auto& nodules = p.nodules.voxels();
+  const auto& lungs = p.lungs.voxels();
+  int pleural = 0;
+  for (const LesionTruth& l : p.truth.lesions) {
+    std::int64_t inLung = 0;
+    for (std::size_t v = 0; v < nodules.voxelCount(); ++v) {
+      inLung += nodules.data()[v] == l.label && lungs.data()[v] != 0 ? 1 : 0;
+    }
+    EXPECT_DOUBLE_EQ(l.lung_volume_mm3,
+                     static_cast<double>(inLung) * p.hu.geometry().voxelVolumeMm3())
+        << l.name;
+    if (l.context == "juxta-pleural") {
+      ++pleural;
+      EXPECT_LT(l.lung_volume_mm3, l.volume_mm3) << l.name;
+      EXPECT_GT(l.lung_volume_mm3, 0.8 * l.volume_mm3) << l.name;
+    } else {
+      EXPECT_DOUBLE_EQ(l.lung_volume_mm3, l.volume_mm3) << l.name;
+    }
+  }
+  EXPECT_GE(pleural, 2);
+  const PhantomTruth back = PhantomTruth::fromJson(p.truth.toJson());
+  ASSERT_EQ(back.lesions.size(), p.truth.lesions.size());
+  for (std::size_t n = 0; n < back.lesions.size(); ++n) {
+    EXPECT_EQ(back.lesions[n].lung_volume_mm3, p.truth.lesions[n].lung_volume_mm3);
   }
 }
 

@@ -25,9 +25,12 @@ struct LesionTruth {
   double diameter_mm = 0.0;          ///< nominal diameter of the main sphere
   double volume_mm3 = 0.0;           ///< voxel count x voxel volume
   double analytic_volume_mm3 = 0.0;  ///< 4/3 pi r^3 for spheres; union estimate otherwise
-  double value = 0.0;                ///< HU (CT) or baseline MR units
-  double core_value = 0.0;           ///< part-solid: HU of the solid core
-  double core_diameter_mm = 0.0;     ///< part-solid: diameter of the solid core
+  /// Thorax: the part of volume_mm3 inside the lungs, what a reader outlines (a juxta-pleural
+  /// nodule's sphere reaches into the chest wall, at the wall's HU).
+  double lung_volume_mm3 = 0.0;
+  double value = 0.0;             ///< HU (CT) or baseline MR units
+  double core_value = 0.0;        ///< part-solid: HU of the solid core
+  double core_diameter_mm = 0.0;  ///< part-solid: diameter of the solid core
   // Breast DCE: kinetic curve.
   std::string kinetics;      ///< persistent | plateau | washout
   double enhancement = 0.0;  ///< peak relative enhancement A
