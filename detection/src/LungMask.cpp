@@ -74,43 +74,18 @@ struct ComponentStats {
   std::int64_t top_count = 0;
 };
 
-/// LPS of voxel (i, j, k) as row(j, k) + i * step: indexToLps without a matrix product per
-/// voxel (the lung mask's loops visit every voxel of the working grid).
-class RowLps {
- public:
-  explicit RowLps(const Geometry& g)
-      : origin_(g.indexToLps(Vec3{0.0, 0.0, 0.0})),
-        di_(g.indexToLps(Vec3{1.0, 0.0, 0.0}) - origin_),
-        dj_(g.indexToLps(Vec3{0.0, 1.0, 0.0}) - origin_),
-        dk_(g.indexToLps(Vec3{0.0, 0.0, 1.0}) - origin_) {}
-  /// The LPS of voxel (0, j, k).
-  [[nodiscard]] Vec3 row(std::int64_t j, std::int64_t k) const {
-    return origin_ + static_cast<double>(j) * dj_ + static_cast<double>(k) * dk_;
-  }
-  /// The LPS step from voxel i to i + 1.
-  [[nodiscard]] const Vec3& step() const { return di_; }
-
- private:
-  Vec3 origin_;
-  Vec3 di_;
-  Vec3 dj_;
-  Vec3 dk_;
-};
-
 std::vector<ComponentStats> statistics(const Labels& labels, std::uint32_t count) {
   std::vector<ComponentStats> s(count + 1);
   const Geometry& g = labels.geometry();
-  const RowLps lps(g);
   for (std::int64_t k = 0; k < g.size().z; ++k) {
     for (std::int64_t j = 0; j < g.size().y; ++j) {
-      const Vec3 row = lps.row(j, k);
       for (std::int64_t i = 0; i < g.size().x; ++i) {
         const std::uint32_t l = labels.at(i, j, k);
         if (l == 0) {
           continue;
         }
         ComponentStats& c = s[l];
-        const Vec3 p = row + static_cast<double>(i) * lps.step();
+        const Vec3 p = g.indexToLps(Index3{i, j, k});
         ++c.voxels;
         c.sum_x += p[0];
         if (i == 0 || j == 0 || i == g.size().x - 1 || j == g.size().y - 1) {
@@ -319,14 +294,12 @@ LungMask segmentLungs(const CtVolume& ct, const LungMaskOptions& o, ProgressDele
   {
     double sum = 0.0;
     std::int64_t n = 0;
-    const RowLps lps(cg);
     for (std::int64_t k = 0; k < cg.size().z; ++k) {
       for (std::int64_t j = 0; j < cg.size().y; ++j) {
-        const double x0 = lps.row(j, k)[0];
         for (std::int64_t i = 0; i < cg.size().x; ++i) {
           const std::uint32_t l = cc.at(i, j, k);
           if (l == 0 || !stats[l].touches_border) {
-            sum += x0 + static_cast<double>(i) * lps.step()[0];
+            sum += cg.indexToLps(Index3{i, j, k})[0];
             ++n;
           }
         }

@@ -322,32 +322,39 @@ ThoraxPhantom makeThorax(const ThoraxSpec& spec) {
     }
   });
 
-  // Each nodule's voxels inside the lungs (the lungs' labels above are the anatomy's, without
-  // the nodules), per slice in parallel, then summed.
+  // Each nodule's voxels, all and those inside the lungs (the anatomy's lung labels above: the
+  // parenchyma and what it holds, not the chest wall), in one pass: per slice in parallel, then
+  // summed.
   std::size_t labels = 1;
   for (const Placed& p : placed) {
     labels = std::max<std::size_t>(labels, p.truth.label + 1U);
   }
-  std::vector<std::vector<std::int64_t>> inLung(static_cast<std::size_t>(g.size().z),
-                                                std::vector<std::int64_t>(labels, 0));
+  struct Counts {
+    std::int64_t all = 0;
+    std::int64_t lung = 0;
+  };
+  std::vector<std::vector<Counts>> perSlice(static_cast<std::size_t>(g.size().z),
+                                            std::vector<Counts>(labels));
   parallelFor(std::int64_t{0}, g.size().z, [&](std::int64_t k) {
-    std::vector<std::int64_t>& count = inLung[static_cast<std::size_t>(k)];
+    std::vector<Counts>& count = perSlice[static_cast<std::size_t>(k)];
     for (std::int64_t j = 0; j < g.size().y; ++j) {
       for (std::int64_t i = 0; i < g.size().x; ++i) {
         const std::uint16_t l = out.nodules.voxels().at(i, j, k);
-        if (l != 0 && l < labels && out.lungs.voxels().at(i, j, k) != 0) {
-          ++count[l];
+        if (l != 0 && l < labels) {
+          ++count[l].all;
+          count[l].lung += out.lungs.voxels().at(i, j, k) != 0 ? 1 : 0;
         }
       }
     }
   });
   for (Placed& p : placed) {
-    std::int64_t lungVoxels = 0;
-    for (const std::vector<std::int64_t>& count : inLung) {
-      lungVoxels += count[p.truth.label];
+    Counts total;
+    for (const std::vector<Counts>& count : perSlice) {
+      total.all += count[p.truth.label].all;
+      total.lung += count[p.truth.label].lung;
     }
-    p.truth.lung_volume_mm3 = static_cast<double>(lungVoxels) * g.voxelVolumeMm3();
-    p.truth.volume_mm3 = out.nodules.volumeMm3(p.truth.label);
+    p.truth.volume_mm3 = static_cast<double>(total.all) * g.voxelVolumeMm3();
+    p.truth.lung_volume_mm3 = static_cast<double>(total.lung) * g.voxelVolumeMm3();
     if (p.truth.analytic_volume_mm3 == 0.0) {
       p.truth.analytic_volume_mm3 = p.truth.volume_mm3;
     }

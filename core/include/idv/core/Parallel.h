@@ -50,8 +50,7 @@ void parallelFor(Index begin, Index end, Fn fn, int threads = 0) {
     tbb::parallel_for(begin, end, fn);
   }
 #else
-  const int n =
-      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n = threads > 0 ? threads : parallelThreads();
   std::atomic<Index> next{begin};
   std::exception_ptr error;
   std::mutex errorMutex;
@@ -102,8 +101,7 @@ void parallelForChunks(Index begin, Index end, Fn fn, int threads = 0) {
     body();
   }
 #else
-  const int n =
-      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n = threads > 0 ? threads : parallelThreads();
   const Index count = end - begin;
   const Index chunk = std::max<Index>(Index{1}, count / static_cast<Index>(4 * n));
   const Index chunks = (count + chunk - 1) / chunk;
