@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 
 #include "FramePasses.h"
@@ -54,6 +56,47 @@ void forEachBrickRect(const PreparedScene& P, const Geometry& g, const Camera& c
       }
     }
   }
+}
+
+/// Whether the ray's segment [t0, t1] crosses `box` widened by a voxel (rounding in the brick
+/// walk cannot reach past that); tOut is where it leaves the widened box.
+bool rayCrossesBox(const IndexRay& r, const PreparedScene::ObjectBox& box, float& tOut) {
+  constexpr float kMargin = 1.0f;
+  const float o[3] = {r.ox, r.oy, r.oz};
+  const float d[3] = {r.dx, r.dy, r.dz};
+  float t0 = r.t0;
+  float t1 = r.t1;
+  for (int a = 0; a < 3; ++a) {
+    const float lo = box.lo[a] - kMargin;
+    const float hi = box.hi[a] + kMargin;
+    if (!(lo <= hi)) {
+      return false;  // visible nowhere
+    }
+    if (std::abs(d[a]) < 1e-12f) {
+      if (o[a] < lo || o[a] > hi) {
+        return false;
+      }
+      continue;
+    }
+    float ta = (lo - o[a]) / d[a];
+    float tb = (hi - o[a]) / d[a];
+    if (ta > tb) {
+      std::swap(ta, tb);
+    }
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  tOut = t1;
+  return t0 <= t1;
+}
+
+/// The largest exit of the objects in `objects` (-inf when there are none).
+float latestExit(std::uint64_t objects, const std::array<float, 64>& exitAt) {
+  float last = -kInf;
+  for (std::uint64_t v = objects; v != 0; v &= v - 1) {
+    last = std::max(last, exitAt[static_cast<std::size_t>(std::countr_zero(v))]);
+  }
+  return last;
 }
 
 /// ... for each brick holding a visible focus object.
@@ -288,15 +331,35 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
         // focus depth, nor one whose visible objects the ray has all met its coverage: passed
         // whole. A coverage ray (it records no depth) ends once it has met every object
         // visible anywhere.
+        // A coverage ray can only meet the objects whose boxes it crosses: it ends once it has
+        // met them all or has passed the last box of those it has not met.
+        std::uint64_t possible = P.allVisible;
+        std::array<float, 64> exitAt{};
+        float lastExit = r.t1;
+        if (coverage) {
+          possible = 0;
+          for (std::uint64_t v = P.allVisible; v != 0; v &= v - 1) {
+            const auto o = static_cast<std::size_t>(std::countr_zero(v));
+            float tOut = 0.0f;
+            if (o < P.objectBoxes.size() && rayCrossesBox(r, P.objectBoxes[o], tOut)) {
+              possible |= std::uint64_t{1} << o;
+              exitAt[o] = tOut;
+            }
+          }
+          lastExit = latestExit(possible, exitAt);
+        }
         detail::BrickWalk macro(r, P.mx, P.my, P.mz, kBrick * kMacro);
         const std::int64_t nb[3] = {P.bx, P.by, P.bz};
         float t = r.t0;
         while (t < r.t1) {
           const std::size_t mi = macro.index();
           const float tm = std::min(macro.exit(), r.t1);
-          if (coverage && cover == P.allVisible) {
-            break;
+          if (coverage) {
+            if ((cover & possible) == possible || t > lastExit) {
+              break;
+            }
           }
+          const std::uint64_t coverBefore = cover;
           if (coverage ? (cover | P.macroVisible[mi]) != cover : P.macroFocus[mi] != 0) {
             std::int64_t lo[3];
             std::int64_t hi[3];
@@ -306,6 +369,9 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
             }
             detail::BrickWalk walk(r, P.bx, P.by, P.bz, kBrick, t, lo, hi);
             walkBricks(walk, t, tm);
+          }
+          if (coverage && cover != coverBefore) {
+            lastExit = latestExit(possible & ~cover, exitAt);
           }
           t = tm;
           if (!macro.next()) {

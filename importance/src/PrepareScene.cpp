@@ -356,6 +356,7 @@ void macroGrid(PreparedScene& p) {
   p.mz = (p.bz + kMacro - 1) / kMacro;
   p.macroVisible.assign(static_cast<std::size_t>(p.mx * p.my * p.mz), 0);
   p.macroFocus.assign(p.macroVisible.size(), 0);
+  p.objectBoxes.assign(std::min<std::size_t>(p.importance.size(), 64), {});
   for (std::int64_t kb = 0; kb < p.bz; ++kb) {
     for (std::int64_t jb = 0; jb < p.by; ++jb) {
       for (std::int64_t ib = 0; ib < p.bx; ++ib) {
@@ -364,6 +365,16 @@ void macroGrid(PreparedScene& p) {
             static_cast<std::size_t>(ib / kMacro + p.mx * (jb / kMacro + p.my * (kb / kMacro)));
         p.macroVisible[m] |= p.brickVisible[b];
         p.allVisible |= p.brickVisible[b];
+        const std::int64_t brick[3] = {ib, jb, kb};
+        for (std::uint64_t v = p.brickVisible[b]; v != 0; v &= v - 1) {
+          PreparedScene::ObjectBox& box =
+              p.objectBoxes[static_cast<std::size_t>(std::countr_zero(v))];
+          for (int a = 0; a < 3; ++a) {
+            const auto lo = static_cast<float>(brick[a] * kBrick) - 0.5f;
+            box.lo[a] = std::min(box.lo[a], lo);
+            box.hi[a] = std::max(box.hi[a], lo + static_cast<float>(kBrick));
+          }
+        }
         if (!(p.brickFlags[b] & kBrickEmpty) && (p.brickFlags[b] & kBrickFocus)) {
           p.macroFocus[m] = 1;
         }

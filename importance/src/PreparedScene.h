@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -51,6 +52,15 @@ struct PreparedScene {
   std::vector<std::uint64_t> macroVisible;  // OR of their bricks' visible objects
   std::vector<std::uint8_t> macroFocus;     // 1 when one of their bricks holds a visible focus
   std::uint64_t allVisible = 0;             // objects visible in some brick
+  // Per object (first 64): the box of the bricks it is visible in, as continuous voxel
+  // indices (a brick b spans 8b - 0.5 .. 8b + 7.5); empty (lo > hi) when it is visible nowhere.
+  // A ray that misses an object's box cannot meet the object.
+  struct ObjectBox {
+    static constexpr float kNone = std::numeric_limits<float>::infinity();
+    float lo[3] = {kNone, kNone, kNone};
+    float hi[3] = {-kNone, -kNone, -kNone};
+  };
+  std::vector<ObjectBox> objectBoxes;
   std::vector<std::uint8_t> brickObject;  // object index + 1 when one object owns the whole brick,
                                           // 0 when none does, 255 when objects mix
   std::vector<float> brickTopImportance;  // the most important object visible in the brick

@@ -174,8 +174,9 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
       buffers->cut_depth = fr.cut.depth;
     }
   }
-  fr.sparse.clear();
-  if (plan_.has(Pass::Importance)) {
+  if (!plan_.has(Pass::Importance)) {
+    fr.sparse.clear();  // the main cast reads no levels of sparseness
+  } else {
     timed(st, Pass::Importance,
           [&] { detail::importancePass(f, fr.fp, fr.sparseWork, fr.sparse); });
     if (buffers != nullptr) {

@@ -1,5 +1,6 @@
 // Importance compositing (thesis Ch. 4): MImP cut-aways, the conical cut of Eq. 4.2, and
 // average importance compositing with the levels of sparseness of Eq. 4.1.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <tuple>
@@ -158,6 +159,102 @@ TEST(AImC, LevelsOfSparsenessPerPixelSumToOne) {
   // Inside the ball's full footprint S_slab = I_slab / (I_slab + I_ball) = 0.2 / 1.2.
   const std::size_t centre = static_cast<std::size_t>(24 + 48 * 24);
   EXPECT_NEAR(buf.sparseness[2 * centre], 0.2f / 1.2f, 1e-5f);
+}
+
+TEST(AImC, FallOffWeightsAreTheDistanceToEachFootprint) {
+  // Two balls off the image centre (one near a corner, the focus; one of lower importance)
+  // behind a slab that covers every pixel. From S_slab and S_ball the test recovers each
+  // ball's weight w per half-resolution pixel (w_slab = 1 everywhere) and checks it against
+  // clamp(1 - d / r), d the distance to the nearest pixel of weight 1, found by brute force:
+  // windows, cropping or culling that lose part of a footprint or of its fall-off fail here.
+  const Vec3 centreA{15, 0, 14};
+  const Vec3 centreB{-11, 0, -9};
+  Scene s;
+  s.volumes.emplace_back(
+      std::shared_ptr<const Volume<float>>(field(48, 48, 48, 1.0, [&](const Vec3& p) {
+        const float a = 1000.0f * sphereCoverage(p, 1.0, centreA, 5.0);
+        const float b = 1000.0f * sphereCoverage(p, 1.0, centreB, 4.0);
+        const float slab = (p[1] > -20 && p[1] < -12) ? 300.0f : 0.0f;
+        return std::max({a, b, slab});
+      })));
+  ObjectSource slab;
+  slab.kind = ObjectSource::Kind::IntensityRange;
+  slab.lo = 250;
+  slab.hi = 350;
+  const double iSlab = 0.2;
+  const double iA = 1.0;
+  const double iB = 0.5;
+  s.objects.push_back(
+      object("slab", slab, iSlab,
+             TransferFunction({{0, .7, .7, .7, 0}, {250, .7, .7, .7, .3}, {350, .7, .7, .7, .3}})));
+  s.objects.push_back(object("a", sphere(centreA, 6.5), iA, step(500, 1, 0, 0, 0.3)));
+  s.objects.push_back(object("b", sphere(centreB, 5.5), iB, step(500, 0, 1, 0, 0.3)));
+  s.compositing = Compositing::AImCImage;
+  s.camera = orthoFront(64, 24.0);
+  s.sample_distance_mm = 0.5;
+  s.effects.footprint_dilation_px = 10;  // r = 5 half-resolution pixels
+  const double r = 5.0;
+  Renderer ren(std::move(s));
+  RenderBuffers buf;
+  ren.render(nullptr, nullptr, {}, &buf);
+  ASSERT_EQ(buf.objects, 3);
+  const int W = 64;
+  const int cw = W / 2;
+  // w per half-resolution pixel, from the pixel (2x, 2y) of its block.
+  std::vector<double> wA(static_cast<std::size_t>(cw * cw), 0.0);
+  std::vector<double> wB(wA.size(), 0.0);
+  for (int y = 0; y < cw; ++y) {
+    for (int x = 0; x < cw; ++x) {
+      const std::size_t pix = static_cast<std::size_t>(2 * x + W * 2 * y) * 3;
+      const auto sSlab = static_cast<double>(buf.sparseness[pix]);
+      const auto sA = static_cast<double>(buf.sparseness[pix + 1]);
+      const auto sB = static_cast<double>(buf.sparseness[pix + 2]);
+      const std::size_t h = static_cast<std::size_t>(x + cw * y);
+      // S_o = I_o w_o / sum with w_slab = 1 (the slab covers every pixel): w_o = S_o I_slab /
+      // (S_slab I_o). Where no ball weighs in, S = 1 for all three.
+      if (sSlab == 1.0) {
+        ASSERT_EQ(sA, 1.0);
+        ASSERT_EQ(sB, 1.0);
+        continue;
+      }
+      wA[h] = sA < 1.0 ? sA * iSlab / (sSlab * iA) : 0.0;
+      wB[h] = sB < 1.0 ? sB * iSlab / (sSlab * iB) : 0.0;
+    }
+  }
+  const Camera& cam = ren.scene().camera;
+  for (const auto& [w, centre, radius] :
+       {std::tuple{&wA, centreA, 5.0}, std::tuple{&wB, centreB, 4.0}}) {
+    int seeds = 0;
+    int fallOff = 0;
+    for (int y = 0; y < cw; ++y) {
+      for (int x = 0; x < cw; ++x) {
+        const double wi = (*w)[static_cast<std::size_t>(x + cw * y)];
+        // The coverage ray of this block: inside the visible ball by a margin, it is a seed.
+        const Ray ray = cam.ray(2.0 * x + 0.5, 2.0 * y + 0.5);
+        const Vec3 rel = centre - ray.origin;
+        const double miss = norm(rel - dot(rel, ray.direction) * ray.direction);
+        if (miss < radius - 1.5) {
+          ASSERT_NEAR(wi, 1.0, 1e-5) << "(" << x << ", " << y << ") lies over the ball";
+        }
+        if (std::abs(wi - 1.0) < 1e-5) {
+          ++seeds;
+          continue;
+        }
+        double d = 1e9;
+        for (int v = 0; v < cw; ++v) {
+          for (int u = 0; u < cw; ++u) {
+            if (std::abs((*w)[static_cast<std::size_t>(u + cw * v)] - 1.0) < 1e-5) {
+              d = std::min(d, std::hypot(u - x, v - y));
+            }
+          }
+        }
+        ASSERT_NEAR(wi, std::clamp(1.0 - d / r, 0.0, 1.0), 1e-4) << "(" << x << ", " << y << ")";
+        fallOff += wi > 0.0 ? 1 : 0;
+      }
+    }
+    EXPECT_GT(seeds, 8);
+    EXPECT_GT(fallOff, 20);
+  }
 }
 
 TEST(AImC, ObjectSpaceLeavesContextBehindTheFocusIdenticalToDvr) {
