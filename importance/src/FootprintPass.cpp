@@ -58,17 +58,19 @@ void forEachBrickRect(const PreparedScene& P, const Geometry& g, const Camera& c
   }
 }
 
+/// How far (voxels) an object's box is widened for the rays that may meet it.
+constexpr float kBoxMargin = 1.0f;
+
 /// Whether the ray's segment [t0, t1] crosses `box` widened by a voxel (rounding in the brick
 /// walk cannot reach past that); tOut is where it leaves the widened box.
 bool rayCrossesBox(const IndexRay& r, const PreparedScene::ObjectBox& box, float& tOut) {
-  constexpr float kMargin = 1.0f;
   const float o[3] = {r.ox, r.oy, r.oz};
   const float d[3] = {r.dx, r.dy, r.dz};
   float t0 = r.t0;
   float t1 = r.t1;
   for (int a = 0; a < 3; ++a) {
-    const float lo = box.lo[a] - kMargin;
-    const float hi = box.hi[a] + kMargin;
+    const float lo = box.lo[a] - kBoxMargin;
+    const float hi = box.hi[a] + kBoxMargin;
     if (!(lo <= hi)) {
       return false;  // visible nowhere
     }
@@ -97,6 +99,63 @@ float latestExit(std::uint64_t objects, const std::array<float, 64>& exitAt) {
     last = std::max(last, exitAt[static_cast<std::size_t>(std::countr_zero(v))]);
   }
   return last;
+}
+
+/// The half-resolution pixels (cw x ch; pixel x's ray is full-resolution 2x + 0.5) whose
+/// coverage the importance pass can read. An object can be met only by rays crossing its box of
+/// visible bricks widened as rayCrossesBox widens it, so its footprint lies in that box's
+/// projection (the box is convex: the rectangle of its corners' projections bounds it). Levels
+/// of sparseness differ from 1 only in the overlap windows of these bounds, and their weights
+/// read coverage at most the fall-off reach from there: those pixels are wanted, the others
+/// keep coverage 0 (which changes no level: the overlap windows from the coverage lie inside
+/// these, and every seed within reach of them is wanted).
+std::vector<std::uint8_t> coverageWanted(const FrameContext& fc, int cw, int ch) {
+  const PreparedScene& P = fc.P;
+  const Scene& scene = fc.scene;
+  const Geometry& g = scene.geometry();
+  const std::size_t nObj = std::min<std::size_t>(scene.objects.size(), P.objectBoxes.size());
+  const PixelWindow all{0, 0, cw - 1, ch - 1};
+  std::vector<PixelWindow> bounds(scene.objects.size());
+  for (std::size_t o = 0; o < nObj; ++o) {
+    const PreparedScene::ObjectBox& box = P.objectBoxes[o];
+    if (!(box.lo[0] <= box.hi[0])) {
+      continue;  // visible nowhere: never met
+    }
+    PixelWindow w;
+    bool behind = false;
+    for (int corner = 0; corner < 8 && !behind; ++corner) {
+      const Vec3 ijk{(corner & 1) ? box.hi[0] + kBoxMargin : box.lo[0] - kBoxMargin,
+                     (corner & 2) ? box.hi[1] + kBoxMargin : box.lo[1] - kBoxMargin,
+                     (corner & 4) ? box.hi[2] + kBoxMargin : box.lo[2] - kBoxMargin};
+      const auto px = fc.camera.project(g.indexToLps(ijk));
+      if (!px) {
+        behind = true;  // a corner at or behind the eye: the box may cover the whole image
+        break;
+      }
+      // Full-resolution pixel p is half-resolution (p - 0.5) / 2; a pixel of margin for
+      // rounding.
+      const double hx = ((*px)[0] - 0.5) / 2.0;
+      const double hy = ((*px)[1] - 0.5) / 2.0;
+      w.add(static_cast<int>(std::clamp(std::floor(hx) - 1.0, -1.0, static_cast<double>(cw))),
+            static_cast<int>(std::clamp(std::floor(hy) - 1.0, -1.0, static_cast<double>(ch))));
+      w.add(static_cast<int>(std::clamp(std::ceil(hx) + 1.0, -1.0, static_cast<double>(cw))),
+            static_cast<int>(std::clamp(std::ceil(hy) + 1.0, -1.0, static_cast<double>(ch))));
+    }
+    bounds[o] = behind ? all : w.intersected(all);
+  }
+  const int reach = fallOffReach(scene);
+  std::vector<std::uint8_t> wanted(static_cast<std::size_t>(cw) * static_cast<std::size_t>(ch), 0);
+  for (const PixelWindow& need : overlapWindows(bounds, reach, cw, ch)) {
+    if (need.empty()) {
+      continue;
+    }
+    const PixelWindow w = need.grown(reach, cw, ch);
+    for (int y = w.y0; y <= w.y1; ++y) {
+      std::fill_n(wanted.begin() + static_cast<std::ptrdiff_t>(pixelIndex(w.x0, y, cw)),
+                  w.x1 - w.x0 + 1, std::uint8_t{1});
+    }
+  }
+  return wanted;
 }
 
 /// ... for each brick holding a visible focus object.
@@ -259,10 +318,13 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
         focusImportance, fp.depth);
   } else {
     const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    // Focus depth at full resolution only when a cut-out (or halo) will read it: AImC needs
+    // coverage alone.
+    const bool needDepth = plan.has(Pass::Cutout);
     fp.depth.width = W;
     fp.depth.height = H;
-    fp.depth.last_hit.assign(n, kInf);
-    fp.depth.importance.assign(n, 0.0f);
+    fp.depth.last_hit.assign(needDepth ? n : 0, kInf);
+    fp.depth.importance.assign(needDepth ? n : 0, 0.0f);
     const bool needCoverage = plan.footprint_all_objects;
     // One ray: the focus's last visible hit and (coverage rays) the objects it meets; outside
     // focus bricks coverage is taken per brick (the objects visible in it) and the ray jumps.
@@ -386,10 +448,8 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
         sampleAt(t);
       }
     };
-    // Focus depth at full resolution, only where a focus brick projects (one pixel margin),
-    // and only when a cut-out (or halo) will read it: image-space AImC needs coverage alone.
-    const bool needDepth = plan.has(Pass::Cutout);
-    focusCandidate.assign(n, skip || !needDepth ? 0 : 1);
+    // The focus depth where a focus brick projects (one pixel margin).
+    focusCandidate.assign(needDepth ? n : 0, skip ? 0 : 1);
     if (skip && needDepth) {
       forEachFocusBrickRect(P, g, camera, [&](int xa, int xb, int ya, int yb, float) {
         for (int y = std::max(0, ya - 1); y <= std::min(H - 1, yb + 1); ++y) {
@@ -399,23 +459,25 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
         }
       });
     }
-    forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
-      for (int y = y0; y < y1; ++y) {
-        for (int x = x0; x < x1; ++x) {
-          const std::size_t i = pixelIndex(x, y, W);
-          if (!focusCandidate[i]) {
-            continue;
+    if (needDepth) {
+      forEachTile(W, H, options.threads, options.cancel, [&](int x0, int y0, int x1, int y1) {
+        for (int y = y0; y < y1; ++y) {
+          for (int x = x0; x < x1; ++x) {
+            const std::size_t i = pixelIndex(x, y, W);
+            if (!focusCandidate[i]) {
+              continue;
+            }
+            float last = kInf;
+            float imp = 0.0f;
+            std::uint64_t cover = 0;
+            castFootprintRay(rays.at(x, y), firstSampleOffset(options, x, y), false, last, imp,
+                             cover);
+            fp.depth.last_hit[i] = last;
+            fp.depth.importance[i] = imp;
           }
-          float last = kInf;
-          float imp = 0.0f;
-          std::uint64_t cover = 0;
-          castFootprintRay(rays.at(x, y), firstSampleOffset(options, x, y), false, last, imp,
-                           cover);
-          fp.depth.last_hit[i] = last;
-          fp.depth.importance[i] = imp;
         }
-      }
-    });
+      });
+    }
     // Object coverage for AImC at half resolution: the footprints are dilated and averaged
     // into smooth weights anyway (Sec. 4.2), so one ray per 2 x 2 pixels is enough.
     if (needCoverage) {
@@ -424,10 +486,17 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
       fp.coverage.assign(static_cast<std::size_t>(fp.coverage_width) *
                              static_cast<std::size_t>(fp.coverage_height),
                          0);
+      // Only where the importance pass reads coverage: around the pixels where two objects'
+      // footprints (inside their boxes' projections) can overlap.
+      const std::vector<std::uint8_t> wanted =
+          coverageWanted(fc, fp.coverage_width, fp.coverage_height);
       forEachTile(fp.coverage_width, fp.coverage_height, options.threads, options.cancel,
                   [&](int x0, int y0, int x1, int y1) {
                     for (int y = y0; y < y1; ++y) {
                       for (int x = x0; x < x1; ++x) {
+                        if (!wanted[pixelIndex(x, y, fp.coverage_width)]) {
+                          continue;
+                        }
                         float last = kInf;
                         float imp = 0.0f;
                         std::uint64_t cover = 0;

@@ -4,8 +4,11 @@
 // Pixels are the frame's (downsampled) pixels; depths are mm along the ray.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "DvrKernel.h"
@@ -84,6 +87,75 @@ void forEachTile(int w, int h, int threads, const std::atomic<bool>* cancel, Fn 
   }
 }
 
+/// A rectangle of the half-resolution grid, [x0, x1] x [y0, y1] (empty when x0 > x1).
+struct PixelWindow {
+  int x0 = std::numeric_limits<int>::max();
+  int y0 = std::numeric_limits<int>::max();
+  int x1 = -1;
+  int y1 = -1;
+
+  [[nodiscard]] bool empty() const { return x0 > x1 || y0 > y1; }
+  void add(int x, int y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  }
+  void add(const PixelWindow& w) {
+    if (!w.empty()) {
+      add(w.x0, w.y0);
+      add(w.x1, w.y1);
+    }
+  }
+  /// Grown by d on every side, clipped to a w x h grid.
+  [[nodiscard]] PixelWindow grown(int d, int w, int h) const {
+    if (empty()) {
+      return *this;
+    }
+    return {std::max(0, x0 - d), std::max(0, y0 - d), std::min(w - 1, x1 + d),
+            std::min(h - 1, y1 + d)};
+  }
+  [[nodiscard]] PixelWindow intersected(const PixelWindow& o) const {
+    return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
+  }
+};
+
+/// Image-space AImC's fall-off radius in half-resolution pixels (weights fall linearly from 1
+/// to 0 over it), and how far a footprint's weights reach: that radius rounded up (0 for the
+/// other modes, whose weights are the footprint alone).
+inline double fallOffRadius(const Scene& scene) {
+  return std::max(0.5, 0.5 * scene.effects.footprint_dilation_px);
+}
+inline int fallOffReach(const Scene& scene) {
+  return scene.compositing == Compositing::AImCImage
+             ? static_cast<int>(std::ceil(fallOffRadius(scene)))
+             : 0;
+}
+
+/// Where objects' weights can overlap on the half-resolution grid (cw x ch) when each object's
+/// footprint lies in footprints[o] (empty: none): per object the part of its footprint, grown by
+/// `reach`, that another's grown footprint's box meets. Outside these windows a pixel has at
+/// most one object of weight above 0, and its levels of sparseness are all 1.
+inline std::vector<PixelWindow> overlapWindows(const std::vector<PixelWindow>& footprints,
+                                               int reach, int cw, int ch) {
+  const std::size_t n = footprints.size();
+  std::vector<PixelWindow> reaches(n);
+  for (std::size_t o = 0; o < n; ++o) {
+    reaches[o] = footprints[o].grown(reach, cw, ch);
+  }
+  std::vector<PixelWindow> needed(n);
+  for (std::size_t o = 0; o < n; ++o) {
+    PixelWindow others;
+    for (std::size_t q = 0; q < n; ++q) {
+      if (q != o) {
+        others.add(reaches[q]);
+      }
+    }
+    needed[o] = reaches[o].intersected(others);
+  }
+  return needed;
+}
+
 /// Footprint of the focus (depth of its last visible hit, its importance) and, for AImC, the
 /// set of objects each ray meets with non-zero opacity.
 struct Footprint {
@@ -118,6 +190,12 @@ struct SparsenessWork {
   std::vector<float> half;
   std::vector<bool> seed;
   std::vector<int> nearest, row;  // the nearest-seed transform's output and scratch
+  // The full-resolution levels' layout and the half-resolution window last written there
+  // (every level outside it is 1).
+  int written_width = 0;
+  int written_height = 0;
+  std::size_t written_objects = 0;
+  PixelWindow written;
 };
 
 /// Importance pass (Eq. 4.1): S_o per pixel and object (pixels x objects) from the coverage,

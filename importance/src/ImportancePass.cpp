@@ -9,43 +9,6 @@
 
 namespace idv::importance::detail {
 
-namespace {
-
-/// A rectangle of the half-resolution grid, [x0, x1] x [y0, y1] (empty when x0 > x1).
-struct Window {
-  int x0 = std::numeric_limits<int>::max();
-  int y0 = std::numeric_limits<int>::max();
-  int x1 = -1;
-  int y1 = -1;
-
-  [[nodiscard]] bool empty() const { return x0 > x1 || y0 > y1; }
-  void add(int x, int y) {
-    x0 = std::min(x0, x);
-    x1 = std::max(x1, x);
-    y0 = std::min(y0, y);
-    y1 = std::max(y1, y);
-  }
-  void add(const Window& w) {
-    if (!w.empty()) {
-      add(w.x0, w.y0);
-      add(w.x1, w.y1);
-    }
-  }
-  /// Grown by d on every side, clipped to a w x h grid.
-  [[nodiscard]] Window grown(int d, int w, int h) const {
-    if (empty()) {
-      return *this;
-    }
-    return {std::max(0, x0 - d), std::max(0, y0 - d), std::min(w - 1, x1 + d),
-            std::min(h - 1, y1 + d)};
-  }
-  [[nodiscard]] Window intersected(const Window& o) const {
-    return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
-  }
-};
-
-}  // namespace
-
 void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& work,
                     std::vector<float>& sparse) {
   const Scene& scene = f.scene;
@@ -60,10 +23,10 @@ void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& 
   std::vector<float>& weight = work.weight;
   weight.assign(nc * nObj, 0.0f);
   const bool image = scene.compositing == Compositing::AImCImage;
-  const double r = std::max(0.5, 0.5 * scene.effects.footprint_dilation_px);  // half-res pixels
+  const double r = fallOffRadius(scene);
   // Where each object's weight can be above 0: its coverage's box, grown by the fall-off.
-  const int reach = image ? static_cast<int>(std::ceil(r)) : 0;
-  std::vector<Window> covered(nObj);
+  const int reach = fallOffReach(scene);
+  std::vector<PixelWindow> covered(nObj);
   for (int y = 0; y < ch; ++y) {
     for (int x = 0; x < cw; ++x) {
       for (std::uint64_t v = fp.coverage[pixelIndex(x, y, cw)]; v != 0; v &= v - 1) {
@@ -74,27 +37,16 @@ void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& 
       }
     }
   }
-  std::vector<Window> reaches(nObj);
-  for (std::size_t o = 0; o < nObj; ++o) {
-    reaches[o] = covered[o].grown(reach, cw, ch);
-  }
   // S differs from 1 only where two objects weigh in: an object's weight is needed only where
   // another one's can be above 0 (elsewhere the pixel keeps S = 1 whatever it is).
-  std::vector<Window> needed(nObj);
-  Window anyNeeded;
-  for (std::size_t o = 0; o < nObj; ++o) {
-    Window others;
-    for (std::size_t q = 0; q < nObj; ++q) {
-      if (q != o) {
-        others.add(reaches[q]);
-      }
-    }
-    needed[o] = reaches[o].intersected(others);
-    anyNeeded.add(needed[o]);
+  const std::vector<PixelWindow> needed = overlapWindows(covered, reach, cw, ch);
+  PixelWindow anyNeeded;
+  for (const PixelWindow& w : needed) {
+    anyNeeded.add(w);
   }
   std::vector<bool>& seed = work.seed;
   for (std::size_t o = 0; o < nObj; ++o) {
-    const Window& need = needed[o];
+    const PixelWindow& need = needed[o];
     if (need.empty()) {
       continue;
     }
@@ -110,7 +62,7 @@ void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& 
     // Dilated footprint with a linear fall-off: weights fall smoothly from 1 to 0. The nearest
     // seed within r of a needed pixel lies within r of the needed window: the transform runs on
     // that window grown by r (farther seeds give weight 0 anyway).
-    const Window win = need.grown(reach, cw, ch);
+    const PixelWindow win = need.grown(reach, cw, ch);
     const int ww = win.x1 - win.x0 + 1;
     const int wh = win.y1 - win.y0 + 1;
     seed.assign(static_cast<std::size_t>(ww) * static_cast<std::size_t>(wh), false);
@@ -163,20 +115,39 @@ void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& 
     });
   }
   // Every pixel of a 2 x 2 block takes its half-resolution entry: even rows entry by entry,
-  // odd rows as a copy of the row above.
+  // odd rows as a copy of the row above. Outside the overlap windows every level is 1: the
+  // buffer keeps 1 there from frame to frame, and only this frame's windows and the last
+  // frame's are written.
   const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
-  sparse.resize(n * nObj);  // the frame before's buffer when the size is the same: no fill
+  PixelWindow region = anyNeeded;
+  if (sparse.size() != n * nObj || work.written_width != W || work.written_height != H ||
+      work.written_objects != nObj) {
+    sparse.assign(n * nObj, 1.0f);
+    work.written_width = W;
+    work.written_height = H;
+    work.written_objects = nObj;
+  } else {
+    region.add(work.written);
+  }
+  work.written = anyNeeded;
+  if (region.empty()) {
+    return;
+  }
   const std::size_t rowLength = static_cast<std::size_t>(W) * nObj;
-  parallelFor(0, (H + 1) / 2, [&](int hy) {
+  const int x0 = 2 * region.x0;
+  const int x1 = std::min(W - 1, 2 * region.x1 + 1);
+  const std::size_t span = static_cast<std::size_t>(x1 - x0 + 1) * nObj;
+  parallelFor(region.y0, region.y1 + 1, [&](int hy) {
     float* row = sparse.data() + static_cast<std::size_t>(2 * hy) * rowLength;
     const float* src =
         half.data() + static_cast<std::size_t>(hy) * static_cast<std::size_t>(cw) * nObj;
-    for (int x = 0; x < W; ++x) {
+    for (int x = x0; x <= x1; ++x) {
       std::copy_n(src + static_cast<std::size_t>(x / 2) * nObj, nObj,
                   row + static_cast<std::size_t>(x) * nObj);
     }
     if (2 * hy + 1 < H) {
-      std::copy_n(row, rowLength, row + rowLength);
+      const std::size_t first = static_cast<std::size_t>(x0) * nObj;
+      std::copy_n(row + first, span, row + rowLength + first);
     }
   });
 }

@@ -121,8 +121,13 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut,
               kp.wall_dot_half = static_cast<float>(dot(wall, halfDir));
             }
           }
+          // A pixel whose levels are all 1 composites as plain DVR does (and takes its loop).
+          bool allDense = true;
           if (!sparse.empty()) {
             kp.sparse = &sparse[pix * nObj];
+            for (std::size_t o = 0; o < nObj; ++o) {
+              allDense = allDense && kp.sparse[o] >= 1.0f;
+            }
           }
           auto run = [&](auto tag, auto shadedTag, auto modeTag) {
             using T = decltype(tag);
@@ -143,11 +148,15 @@ void mainCastPass(const FrameContext& f, const CutoutBuffer& cut,
                 run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Cut>{});
                 break;
               case Compositing::AImCImage:
-                run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Sparse>{});
-                break;
               case Compositing::AImCObject:
-                run(tag, shadedTag,
-                    std::integral_constant<KernelMode, KernelMode::SparseInFront>{});
+                if (allDense) {
+                  run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Plain>{});
+                } else if (mode == Compositing::AImCImage) {
+                  run(tag, shadedTag, std::integral_constant<KernelMode, KernelMode::Sparse>{});
+                } else {
+                  run(tag, shadedTag,
+                      std::integral_constant<KernelMode, KernelMode::SparseInFront>{});
+                }
                 break;
               case Compositing::None:
               case Compositing::VPImCLocal:   // never here: local VPImC takes the general loop

@@ -257,6 +257,42 @@ TEST(AImC, FallOffWeightsAreTheDistanceToEachFootprint) {
   }
 }
 
+TEST(AImC, LevelsOfANewViewDoNotDependOnTheViewBefore) {
+  // The renderer keeps its levels buffer between frames and rewrites only where levels can
+  // differ from 1, this frame's windows and the last frame's: after a view whose footprint
+  // lies elsewhere, a view's levels and image are those of a fresh renderer.
+  for (Compositing mode : {Compositing::AImCImage, Compositing::AImCObject}) {
+    Renderer orbiting(focusBehindSlab(mode));
+    Renderer fresh(focusBehindSlab(mode));
+    const Camera first = orbiting.scene().camera;
+    Camera moved = first;
+    moved.focal_point = first.focal_point + Vec3{9.0, 0.0, 7.0};  // the ball off centre
+    moved.position = first.position + Vec3{9.0, 0.0, 7.0};
+    RenderBuffers a;
+    RenderBuffers b;
+    RenderBuffers c;
+    orbiting.render(&first, nullptr, {}, &a);
+    const RgbaImage seen = orbiting.render(&moved, nullptr, {}, &b);
+    const RgbaImage alone = fresh.render(&moved, nullptr, {}, &c);
+    ASSERT_EQ(b.sparseness.size(), c.sparseness.size());
+    int thinned = 0;
+    for (std::size_t i = 0; i < b.sparseness.size(); ++i) {
+      ASSERT_EQ(b.sparseness[i], c.sparseness[i]) << i;
+      thinned += b.sparseness[i] < 1.0f ? 1 : 0;
+    }
+    EXPECT_GT(thinned, 100);
+    // The first view thinned pixels the moved one does not.
+    int onlyFirst = 0;
+    for (std::size_t i = 0; i < a.sparseness.size(); ++i) {
+      onlyFirst += a.sparseness[i] < 1.0f && b.sparseness[i] == 1.0f ? 1 : 0;
+    }
+    EXPECT_GT(onlyFirst, 20);
+    for (std::size_t i = 0; i < seen.pixels.size(); ++i) {
+      ASSERT_EQ(seen.pixels[i].a, alone.pixels[i].a) << i;
+    }
+  }
+}
+
 TEST(AImC, ObjectSpaceLeavesContextBehindTheFocusIdenticalToDvr) {
   // Context behind the ball only (the slab moved behind it).
   auto behind = [](Compositing mode) {
