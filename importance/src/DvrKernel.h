@@ -196,7 +196,7 @@ inline KernelLight kernelLight(const Mat3& gradientToLps, const Vec3& light, con
 /// The renderer's one Phong model (the kernel and the general loop both shade through it):
 /// ambient 0.3, diffuse 0.7 for N.L = nl, specular 0.2 (power 20, by squaring) for N.H = nh;
 /// the premultiplied colour stays <= alpha so composited pixels stay within [0, 1].
-inline void shadeWithNl(Rgba& s, float nl, float nh) {
+[[gnu::always_inline]] inline void shadeWithNl(Rgba& s, float nl, float nh) {
   const float shade = 0.3f + 0.7f * nl;
   const float n2 = nh * nh;
   const float n4 = n2 * n2;
@@ -208,7 +208,8 @@ inline void shadeWithNl(Rgba& s, float nl, float nh) {
 }
 
 /// Shades a premultiplied sample by its index-space gradient under the light.
-inline void shadeSample(Rgba& s, float gx, float gy, float gz, const KernelLight& l) {
+[[gnu::always_inline]] inline void shadeSample(Rgba& s, float gx, float gy, float gz,
+                                               const KernelLight& l) {
   const float gm2 = l.wx * gx * gx + l.wy * gy * gy + l.wz * gz * gz;
   const float gl = gx * l.lx + gy * l.ly + gz * l.lz;
   const float gh = gx * l.hx + gy * l.hy + gz * l.hz;
