@@ -99,11 +99,12 @@ void buildCutout(const FootprintDepth& fp, const Camera& camera, bool conical, d
   c.height = fp.height;
   const std::size_t n = static_cast<std::size_t>(fp.width) * static_cast<std::size_t>(fp.height);
   const float inf = std::numeric_limits<float>::infinity();
-  c.depth.assign(n, -inf);
-  c.importance.assign(n, 0.0f);
-  c.distance_px.assign(n, inf);
-  c.dir_x.assign(n, 0.0f);
-  c.dir_y.assign(n, 0.0f);
+  // Every entry is written below (sized only: no fill first).
+  c.depth.resize(n);
+  c.importance.resize(n);
+  c.distance_px.resize(n);
+  c.dir_x.resize(n);
+  c.dir_y.resize(n);
   std::vector<bool>& seed = work.seed;
   seed.assign(n, false);
   for (std::size_t i = 0; i < n; ++i) {
@@ -156,6 +157,11 @@ void buildCutout(const FootprintDepth& fp, const Camera& camera, bool conical, d
     for (int x = 0; x < fp.width; ++x) {
       const std::size_t i = c.index(x, y);
       const int s = nearest[i];
+      c.depth[i] = -inf;
+      c.importance[i] = 0.0f;
+      c.distance_px[i] = inf;
+      c.dir_x[i] = 0.0f;
+      c.dir_y[i] = 0.0f;
       if (s < 0) {
         continue;
       }
