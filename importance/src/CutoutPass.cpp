@@ -53,23 +53,29 @@ void smoothCut(CutoutBuffer& cut, std::vector<float>& smooth, CutoutWorkspace& w
 }
 
 void cutoutPass(const FrameContext& f, const Footprint& fp, CutoutBuffer& cut,
-                std::vector<CutoutBuffer>& tierCuts, CutoutWorkspace& work,
-                std::vector<float>& smooth) {
+                std::vector<CutoutBuffer>& tierCuts, std::vector<CutoutScratch>& scratch) {
   const Scene& scene = f.scene;
   const bool conical = scene.compositing != Compositing::MImPCylindrical &&
                        scene.compositing != Compositing::VPImCLocal;
-  buildCutout(fp.depth, f.camera, conical, scene.effects.cutout_slope, cut, work);
-  if (scene.effects.fast_cutout) {
-    smoothCut(cut, smooth, work);
-  }
-  // MImP's lower importance tiers: a cut-out of their own each.
+  // The focus's cut-out and, for MImP's lower importance tiers, one of their own each: side by
+  // side, each with its own scratch (a cut-out's labelling and seed passes run on one thread).
   tierCuts.resize(fp.tiers.size());
-  for (std::size_t k = 0; k < fp.tiers.size(); ++k) {
-    buildCutout(fp.tiers[k], f.camera, conical, scene.effects.cutout_slope, tierCuts[k], work);
-    if (!scene.effects.exact_tier_footprints) {  // the tier's footprint is made of brick boxes
-      smoothCut(tierCuts[k], smooth, work);
+  scratch.resize(fp.tiers.size() + 1);
+  parallelFor(std::size_t{0}, fp.tiers.size() + 1, [&](std::size_t k) {
+    CutoutScratch& s = scratch[k];
+    if (k == 0) {
+      buildCutout(fp.depth, f.camera, conical, scene.effects.cutout_slope, cut, s.work);
+      if (scene.effects.fast_cutout) {
+        smoothCut(cut, s.smooth, s.work);
+      }
+      return;
     }
-  }
+    CutoutBuffer& tier = tierCuts[k - 1];
+    buildCutout(fp.tiers[k - 1], f.camera, conical, scene.effects.cutout_slope, tier, s.work);
+    if (!scene.effects.exact_tier_footprints) {  // the tier's footprint is made of brick boxes
+      smoothCut(tier, s.smooth, s.work);
+    }
+  });
 }
 
 }  // namespace idv::importance::detail

@@ -173,11 +173,17 @@ struct Footprint {
 /// `candidates` is scratch (pixels a focus brick projects to).
 void footprintPass(const FrameContext& f, Footprint& fp, std::vector<std::uint8_t>& candidates);
 
+/// One cut-out buffer's scratch: buildCutout's temporaries and the smoothing's output.
+struct CutoutScratch {
+  CutoutWorkspace work;
+  std::vector<float> smooth;
+};
+
 /// Cut-out pass (Eq. 4.2): the cut depth, importance, wall direction and distance per pixel;
-/// a 5 x 5 smoothing of the blocky brick cut with the fast cut-out. `smooth` is scratch.
+/// a 5 x 5 smoothing of the blocky brick cut with the fast cut-out. The focus's buffer and
+/// each importance tier's are built in parallel, one scratch each.
 void cutoutPass(const FrameContext& f, const Footprint& fp, CutoutBuffer& cut,
-                std::vector<CutoutBuffer>& tierCuts, CutoutWorkspace& work,
-                std::vector<float>& smooth);
+                std::vector<CutoutBuffer>& tierCuts, std::vector<CutoutScratch>& scratch);
 
 /// The fast cut-out's smoothing of a blocky brick cut (Sec. 4.4): every finite depth becomes
 /// the mean of the finite depths in its 5 x 5 box (indices clamped to the image); infinite ones

@@ -41,9 +41,8 @@ struct Renderer::Frame {
   detail::Footprint fp;
   std::vector<std::uint8_t> focusCandidate;
   CutoutBuffer cut;
-  std::vector<CutoutBuffer> tierCuts;  // MImP's lower importance tiers
-  CutoutWorkspace cutWork;
-  std::vector<float> smooth;
+  std::vector<CutoutBuffer> tierCuts;             // MImP's lower importance tiers
+  std::vector<detail::CutoutScratch> cutScratch;  // per cut-out buffer (focus, then tiers)
   detail::SparsenessWork sparseWork;
   std::vector<float> sparse;
   detail::CastTargets cast;
@@ -161,7 +160,7 @@ RgbaImage Renderer::render(const Camera* cameraIn, RenderStats* stats, const Ren
   }
   if (plan_.has(Pass::Cutout)) {
     timed(st, Pass::Cutout,
-          [&] { detail::cutoutPass(f, fr.fp, fr.cut, fr.tierCuts, fr.cutWork, fr.smooth); });
+          [&] { detail::cutoutPass(f, fr.fp, fr.cut, fr.tierCuts, fr.cutScratch); });
     // MImP's importance tiers: each tier's importance and footprint.
     for (std::size_t k = 0; k < plan_.cut_tiers.size(); ++k) {
       const FootprintDepth& d = k == 0 ? fr.fp.depth : fr.fp.tiers[k - 1];
