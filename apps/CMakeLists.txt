@@ -4,13 +4,22 @@ target_include_directories(idv_bench_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_link_libraries(idv_bench_scenes PUBLIC idv_importance PRIVATE idv_phantoms)
 idv_target_defaults(idv_bench_scenes)
 
+# Scene files resolved to voxels (phantoms, DICOM, volume files, detected findings), the
+# phantom grid options and the real-CT orbit of every compositing mode: shared by idv and
+# bench/RenderVsVtk.cpp.
+add_library(idv_app_scenes STATIC common/SceneResolver.cpp common/PhantomOptions.cpp
+  common/BenchRealCt.cpp)
+target_include_directories(idv_app_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(idv_app_scenes PUBLIC idv_importance PRIVATE idv_detection idv_phantoms
+  idv_dicom idv_core_itk idv_core)
+idv_target_defaults(idv_app_scenes)
+
 # apps: the idv command-line tool (and, later, the workstation host).
 add_executable(idv
   idv/main.cpp
   idv/BatchCommand.cpp
   idv/BatchManifest.cpp
   idv/BenchCommand.cpp
-  idv/BenchRealCt.cpp
   idv/ConvertCommand.cpp
   idv/CtInput.cpp
   idv/DceCommand.cpp
@@ -23,10 +32,9 @@ add_executable(idv
   idv/RenderCommand.cpp
   idv/ReportCommand.cpp
   idv/SliceCommand.cpp
-  idv/SceneResolver.cpp
   idv/Summary.cpp
   idv/TerminalProgress.cpp)
-target_link_libraries(idv PRIVATE idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_breast idv_phantoms idv_dicom_net idv_dicom idv_core_itk idv_core CLI11::CLI11)
+target_link_libraries(idv PRIVATE idv_app_scenes idv_bench_scenes idv_report idv_reading idv_views_logic idv_importance idv_detection idv_breast idv_phantoms idv_dicom_net idv_dicom idv_core_itk idv_core CLI11::CLI11)
 target_compile_definitions(idv PRIVATE IDV_VERSION="${PROJECT_VERSION}")
 idv_target_defaults(idv)
 # CLI11 and nlohmann-json are header-only and heavy; every command file includes both.

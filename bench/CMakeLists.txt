@@ -5,7 +5,7 @@ if(X11_FOUND AND GLEW_FOUND)
 endif()
 if(X11_FOUND AND GLEW_FOUND AND VTK_FOUND)
   add_executable(idv_bench_render RenderVsVtk.cpp)
-  target_link_libraries(idv_bench_render PRIVATE idv_bench_scenes idv_importance idv_phantoms idv_dicom idv_core_vtk
+  target_link_libraries(idv_bench_render PRIVATE idv_app_scenes idv_bench_scenes idv_importance idv_phantoms idv_dicom idv_core_vtk
     VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
   target_compile_definitions(idv_bench_render PRIVATE IDV_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
     IDV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

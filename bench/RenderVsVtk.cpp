@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include <vtkVolumeProperty.h>
 #include <vtkWindowToImageFilter.h>
 
+#include "BenchRealCt.h"
 #include "BenchSupport.h"
 #include "idv/core/MemoryPolicy.h"
 #include "idv/core/VtkView.h"
@@ -361,6 +363,20 @@ int main(int argc, char** argv) {
       small.width = small.height = 256;
       rows.push_back({c.name + ": 256x256 preview, MImP conical", "(target 60 ms)",
                       renderOurs(preview, small, frames, &img), 60.0, 0.0});
+    }
+  }
+  // The LIDC scene as the workstation shows it -- detected findings as focus in two context
+  // bands, lung transfer function, shaded -- every mode a fresh renderer over an 8-view orbit
+  // (BenchRealCt.h, as `idv bench --real-ct`): steady frames against plain DVR's, and
+  // real-ct.csv beside the csv with the first frames and sample counts.
+  if (!quick && !plainOnly && fs::exists(lidc)) {
+    std::ostringstream md;
+    const std::vector<idv::cli::RealCtRow> orbit =
+        idv::cli::benchRealCt(lidc, 8, fs::path(csv).parent_path(), md);
+    for (const idv::cli::RealCtRow& r : orbit) {
+      rows.push_back({"LIDC-IDRI-0001, detected findings in context bands, 8-view orbit: " + r.name,
+                      "idv plain DVR (same orbit, steady)", r.steady_ms, orbit.front().steady_ms,
+                      0.0});
     }
   }
   std::ofstream out(csv);

@@ -28,17 +28,10 @@ struct Mode {
   std::function<void(Scene&)> set;
 };
 
-struct Row {
-  std::string name;
-  double first_ms = 0.0;
-  double steady_ms = 0.0;
-  double samples = 0.0;  // per steady frame (median)
-  double samples_cut = 0.0;
-};
-
 }  // namespace
 
-void benchRealCt(const fs::path& ct, int views, const fs::path& dir, std::ostream& md) {
+std::vector<RealCtRow> benchRealCt(const fs::path& ct, int views, const fs::path& dir,
+                                   std::ostream& md) {
   // The workstation's scene for a detected chest CT, with this series as its volume.
   std::ifstream in(resourceDir() / "scenes" / "thorax-detected.json");
   nlohmann::json j = nlohmann::json::parse(in);
@@ -62,12 +55,12 @@ void benchRealCt(const fs::path& ct, int views, const fs::path& dir, std::ostrea
          s.effects.halo = true;
        }},
   };
-  std::vector<Row> rows;
+  std::vector<RealCtRow> rows;
   for (const Mode& m : modes) {
     Scene s = base;
     m.set(s);
     importance::Renderer r(std::move(s));
-    Row row;
+    RealCtRow row;
     row.name = m.name;
     std::vector<double> steady;
     std::vector<double> samples;
@@ -95,7 +88,7 @@ void benchRealCt(const fs::path& ct, int views, const fs::path& dir, std::ostrea
                 m.name.c_str(), row.first_ms, row.steady_ms, row.samples / 1e6,
                 row.samples_cut / 1e6);
   }
-  const Row& plain = rows.front();
+  const RealCtRow& plain = rows.front();
   std::ofstream csv(dir / "real-ct.csv");
   csv << "mode,first_ms,steady_ms,steady_over_plain,first_over_steady,samples,samples_cut,"
          "samples_over_plain\n";
@@ -108,7 +101,7 @@ void benchRealCt(const fs::path& ct, int views, const fs::path& dir, std::ostrea
      << "detection took " << std::lround(loadS) << " s (not in the frames).\n\n"
      << "| mode | first ms | steady ms | x plain (steady) | first / steady | samples (M) | cut "
         "(M) | samples x plain |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const Row& r : rows) {
+  for (const RealCtRow& r : rows) {
     csv << '"' << r.name << "\"," << r.first_ms << ',' << r.steady_ms << ','
         << r.steady_ms / plain.steady_ms << ',' << r.first_ms / r.steady_ms << ',' << r.samples
         << ',' << r.samples_cut << ',' << r.samples / plain.samples << '\n';
@@ -119,6 +112,7 @@ void benchRealCt(const fs::path& ct, int views, const fs::path& dir, std::ostrea
                   r.samples / plain.samples);
     md << line;
   }
+  return rows;
 }
 
 }  // namespace idv::cli
