@@ -327,7 +327,7 @@ void ImportancePlugin::rebalanceIfMoved() {
   const auto& scene = workspace_->scene();
   if (balancing_ || !balancedCamera_ || !scene ||
       scene->compositing != importance::Compositing::VPImCGlobal ||
-      !workspace_->view3d().showsFinalFrame() ||
+      !workspace_->view3d().showsFinalImage() ||
       sameView(*balancedCamera_, workspace_->view3d().camera())) {
     return;
   }

@@ -51,10 +51,14 @@ class View3D : public QWidget {
   [[nodiscard]] int framesCancelled() const { return cancelled_.load(); }
   /// True while a frame or a pick is pending or running.
   [[nodiscard]] bool busy() const;
-  /// True when nothing is pending and the full-quality frame of the current camera is shown.
-  [[nodiscard]] bool showsFinalFrame() const {
-    return !busy() && imageDownsample_ == 1 && imageSerial_ == cameraSerial();
+  /// True when the image shown is the full-quality frame of the current camera. Its worker may
+  /// still be finishing that frame when frameShown() arrives (it hands the image over first):
+  /// a frameShown() handler asks this, not showsFinalFrame().
+  [[nodiscard]] bool showsFinalImage() const {
+    return imageDownsample_ == 1 && imageSerial_ == cameraSerial();
   }
+  /// True when nothing is pending and the full-quality frame of the current camera is shown.
+  [[nodiscard]] bool showsFinalFrame() const { return !busy() && showsFinalImage(); }
   /// Picks at a widget position (answer: picked(), after the running frame); `mark`: then
   /// markRequested() too, when the pick hits.
   void requestPick(const QPointF& widgetPos, bool mark = false);
