@@ -124,9 +124,11 @@ std::vector<std::uint8_t> coverageWanted(const FrameContext& fc, int cw, int ch)
     PixelWindow w;
     bool behind = false;
     for (int corner = 0; corner < 8 && !behind; ++corner) {
-      const Vec3 ijk{(corner & 1) ? box.hi[0] + kBoxMargin : box.lo[0] - kBoxMargin,
-                     (corner & 2) ? box.hi[1] + kBoxMargin : box.lo[1] - kBoxMargin,
-                     (corner & 4) ? box.hi[2] + kBoxMargin : box.lo[2] - kBoxMargin};
+      const auto side = [&](int a, bool high) {
+        return static_cast<double>(high ? box.hi[a] + kBoxMargin : box.lo[a] - kBoxMargin);
+      };
+      const Vec3 ijk{side(0, (corner & 1) != 0), side(1, (corner & 2) != 0),
+                     side(2, (corner & 4) != 0)};
       const auto px = fc.camera.project(g.indexToLps(ijk));
       if (!px) {
         behind = true;  // a corner at or behind the eye: the box may cover the whole image
