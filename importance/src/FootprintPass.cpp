@@ -123,7 +123,7 @@ std::vector<std::uint8_t> coverageWanted(const FrameContext& fc, int cw, int ch)
     }
     PixelWindow w;
     bool behind = false;
-    for (int corner = 0; corner < 8 && !behind; ++corner) {
+    for (int corner = 0; corner < 8; ++corner) {
       const auto side = [&](int a, bool high) {
         return static_cast<double>(high ? box.hi[a] + kBoxMargin : box.lo[a] - kBoxMargin);
       };
@@ -393,10 +393,9 @@ void footprintPass(const FrameContext& fc, Footprint& fp,
         };
         // Macro cells (4^3 bricks) first: a cell without a visible focus cannot change the
         // focus depth, nor one whose visible objects the ray has all met its coverage: passed
-        // whole. A coverage ray (it records no depth) ends once it has met every object
-        // visible anywhere.
-        // A coverage ray can only meet the objects whose boxes it crosses: it ends once it has
-        // met them all or has passed the last box of those it has not met.
+        // whole. A coverage ray (it records no depth) can only meet the objects whose boxes it
+        // crosses: it ends once it has met them all or has passed the last box of those it has
+        // not met.
         std::uint64_t possible = P.allVisible;
         std::array<float, 64> exitAt{};
         float lastExit = r.t1;

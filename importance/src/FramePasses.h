@@ -196,11 +196,10 @@ struct SparsenessWork {
   std::vector<float> half;
   std::vector<bool> seed;
   std::vector<int> nearest, row;  // the nearest-seed transform's output and scratch
-  // The full-resolution levels' layout and the half-resolution window last written there
-  // (every level outside it is 1).
+  // The full-resolution levels' grid and the half-resolution window last written there (every
+  // level outside it is 1).
   int written_width = 0;
   int written_height = 0;
-  std::size_t written_objects = 0;
   PixelWindow written;
 };
 

@@ -120,12 +120,10 @@ void importancePass(const FrameContext& f, const Footprint& fp, SparsenessWork& 
   // frame's are written.
   const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
   PixelWindow region = anyNeeded;
-  if (sparse.size() != n * nObj || work.written_width != W || work.written_height != H ||
-      work.written_objects != nObj) {
-    sparse.assign(n * nObj, 1.0f);
+  if (sparse.size() != n * nObj || work.written_width != W || work.written_height != H) {
+    sparse.assign(n * nObj, 1.0f);  // (the same size and grid: the same object count)
     work.written_width = W;
     work.written_height = H;
-    work.written_objects = nObj;
   } else {
     region.add(work.written);
   }
