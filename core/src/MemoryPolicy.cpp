@@ -1,5 +1,7 @@
 #include "idv/core/MemoryPolicy.h"
 
+#include "idv/core/VoxelBuffer.h"
+
 #include <cstdlib>  // any C library header defines __GLIBC__ on glibc
 
 #if defined(__GLIBC__)
@@ -16,6 +18,7 @@ void keepFreedMemoryForReuse() {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, -1);
 #endif
+  keepFreedVoxels(true);  // and the volumes' own mappings (core/VoxelBuffer.h)
 }
 
 }  // namespace idv

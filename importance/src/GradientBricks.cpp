@@ -14,11 +14,13 @@ GradientBricks<T>::GradientBricks(const VolumeView& vol, std::int64_t bx, std::i
     : vol_(vol), bx_(bx), by_(by), bz_(bz) {
   const auto bricks = static_cast<std::size_t>(bx * by * bz);
   state_ = std::make_unique<std::atomic<std::uint8_t>[]>(bricks);  // value-initialised: 0
-  slot_ = std::make_unique<std::uint32_t[]>(bricks);
-  // Not filled (a brick's block is written whole when it is built): a large pool is an
-  // anonymous mapping on huge pages where the kernel offers them, so it costs nothing until a
-  // brick is built in it (measured: 4 KB pages 1.17 s, 2 MB pages 0.91 s for 415 MB).
-  pool_ = VoxelBuffer<T>(bricks * kBlock);
+  where_ = std::make_unique<const T*[]>(bricks);
+  // Chunks are not filled (a brick's block is written whole when it is built); fresh ones are
+  // anonymous mappings on huge pages where the kernel offers them (measured: 4 KB pages 1.17 s,
+  // 2 MB pages 0.91 s for 415 MB).
+  const std::size_t chunks = (bricks + kChunkBlocks - 1) / kChunkBlocks;
+  chunks_ = std::make_unique<VoxelBuffer<T>[]>(chunks);
+  chunk_ = std::make_unique<std::atomic<T*>[]>(chunks);
   // Whole differences of int16 voxels fit in int16 when the values span at most 32767 (CT
   // does): stored exactly. A wider span is quantised to it; float lanes are exact.
   const float range = vol.hi - vol.lo;
@@ -36,10 +38,9 @@ const T* GradientBricks<T>::block(std::int64_t ib, std::int64_t jb, std::int64_t
   if (s.load(std::memory_order_acquire) != 2) {
     std::uint8_t expected = 0;
     if (s.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
-      const std::uint32_t slot = next_slot_.fetch_add(1, std::memory_order_relaxed);
-      T* out = pool_.get() + static_cast<std::size_t>(slot) * kBlock;
+      T* out = slotBlock(next_slot_.fetch_add(1, std::memory_order_relaxed));
       build(ib, jb, kb, out);
-      slot_[b] = slot;  // published by the release below
+      where_[b] = out;  // published by the release below
       s.store(2, std::memory_order_release);
       built_.fetch_add(1, std::memory_order_relaxed);
       return out;
@@ -48,7 +49,25 @@ const T* GradientBricks<T>::block(std::int64_t ib, std::int64_t jb, std::int64_t
       std::this_thread::yield();  // another thread builds this brick (microseconds)
     }
   }
-  return pool_.get() + static_cast<std::size_t>(slot_[b]) * kBlock;
+  return where_[b];
+}
+
+template <typename T>
+T* GradientBricks<T>::slotBlock(std::uint32_t slot) const {
+  const std::size_t c = slot / kChunkBlocks;
+  T* base = chunk_[c].load(std::memory_order_acquire);
+  if (base == nullptr) {
+    const std::lock_guard<std::mutex> lock(chunk_mutex_);
+    base = chunk_[c].load(std::memory_order_relaxed);
+    if (base == nullptr) {
+      const auto bricks = static_cast<std::size_t>(bx_ * by_ * bz_);
+      const std::size_t blocks = std::min(kChunkBlocks, bricks - c * kChunkBlocks);
+      chunks_[c] = VoxelBuffer<T>(blocks * kBlock);
+      base = chunks_[c].get();
+      chunk_[c].store(base, std::memory_order_release);
+    }
+  }
+  return base + (slot % kChunkBlocks) * kBlock;
 }
 
 template <typename T>

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <type_traits>
 
 #include "VolumeView.h"
@@ -29,6 +30,10 @@ class GradientBricks {
  public:
   static constexpr int kEdge = kBrick + 2;  ///< voxels 8b-1 .. 8b+8: every cell of brick b
   static constexpr std::size_t kBlock = static_cast<std::size_t>(kEdge * kEdge * kEdge) * 4;
+  /// Blocks per chunk of 16 MiB: each chunk is allocated when its first brick is built, the
+  /// size of memory a freed volume leaves kept for reuse (core/VoxelBuffer.h), where one pool
+  /// for every brick (550 MB on LIDC-IDRI-0001) took fresh pages only.
+  static constexpr std::size_t kChunkBlocks = (std::size_t{16} << 20) / (kBlock * sizeof(T));
 
   /// For the volume `vol` and its grid of bricks. Nothing is built, nor any page of the pool
   /// touched, until block() asks for a brick.
@@ -56,18 +61,23 @@ class GradientBricks {
  private:
   void build(std::int64_t ib, std::int64_t jb, std::int64_t kb, T* out) const;
 
+  /// The block of slot `slot`, its chunk allocated when the slot is its first.
+  T* slotBlock(std::uint32_t slot) const;
+
   VolumeView vol_;
   std::int64_t bx_, by_, bz_;
   float scale_ = 0.5f;
   float quantise_ = 1.0f;  // difference -> stored lane (int16 volumes spanning > 32767 only)
   std::unique_ptr<std::atomic<std::uint8_t>[]> state_;  // 0 none, 1 building, 2 ready
-  // Where each built brick's block sits in the pool: blocks are laid out in the order they are
-  // built, so the pages a frame touches are the pages of the bricks it builds (laid out by
-  // brick index, one brick in a fresh 2 MB page cleared the whole page: 17% of an orbit's
-  // time on LIDC-IDRI-0001).
-  std::unique_ptr<std::uint32_t[]> slot_;
+  // Where each built brick's block sits: blocks are laid out in the order they are built, so
+  // the pages a frame touches are the pages of the bricks it builds (laid out by brick index,
+  // one brick in a fresh 2 MB page cleared the whole page: 17% of an orbit's time on
+  // LIDC-IDRI-0001).
+  std::unique_ptr<const T*[]> where_;
   mutable std::atomic<std::uint32_t> next_slot_{0};
-  VoxelBuffer<T> pool_;  // not filled: pages fault in brick by brick, 2 MiB at a time
+  std::unique_ptr<VoxelBuffer<T>[]> chunks_;  // kChunkBlocks blocks each, as needed
+  std::unique_ptr<std::atomic<T*>[]> chunk_;
+  mutable std::mutex chunk_mutex_;
   mutable std::atomic<std::uint64_t> built_{0};
 };
 

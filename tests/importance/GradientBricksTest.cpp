@@ -4,6 +4,7 @@
 // renderer (built once, reused while only the camera changes, never for unshaded scenes).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -172,6 +173,64 @@ TEST(GradientBricks, TwoThreadsBuildEachBrickOnceWithTheSameContents) {
     for (std::size_t q = 0; q < GradientBricks<std::int16_t>::kBlock; ++q) {
       ASSERT_EQ(a[q], b[q]) << "brick " << c << " lane " << q;
     }
+  }
+}
+
+// Blocks live in chunks allocated as bricks are built: over more bricks than a chunk holds,
+// built from both ends by two threads, every block is its own memory and holds its brick.
+TEST(GradientBricks, BlocksOverSeveralChunksEachHoldTheirOwnBrick) {
+  using Bricks = GradientBricks<std::int16_t>;
+  const std::int64_t bx = 8, by = 8;
+  const auto bz = static_cast<std::int64_t>(Bricks::kChunkBlocks / (bx * by) + 3);  // 2 chunks
+  std::vector<std::int16_t> v(static_cast<std::size_t>(bx * by * bz) * 512);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> d(-1024, 2000);
+  for (auto& x : v) {
+    x = static_cast<std::int16_t>(d(rng));
+  }
+  VolumeView view;
+  view.i16 = v.data();
+  view.nx = 8 * bx;
+  view.ny = 8 * by;
+  view.nz = 8 * bz;
+  view.lo = -1024.0f;
+  view.hi = 2000.0f;
+  const Bricks cache(view, bx, by, bz);
+  const std::int64_t n = bx * by * bz;
+  ASSERT_GT(static_cast<std::size_t>(n), Bricks::kChunkBlocks);
+  std::vector<const std::int16_t*> block(static_cast<std::size_t>(n));
+  auto visit = [&](bool reverse) {
+    for (std::int64_t b = 0; b < n; ++b) {
+      const std::int64_t c = reverse ? n - 1 - b : b;
+      block[static_cast<std::size_t>(c)] = cache.block(c % bx, (c / bx) % by, c / (bx * by));
+    }
+  };
+  std::thread t1(visit, false);
+  std::thread t2(visit, true);
+  t1.join();
+  t2.join();
+  EXPECT_EQ(cache.built(), static_cast<std::uint64_t>(n));
+  std::vector<const std::int16_t*> sorted = block;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 1; k < sorted.size(); ++k) {
+    ASSERT_GE(sorted[k] - sorted[k - 1], static_cast<std::ptrdiff_t>(Bricks::kBlock));
+  }
+  // Each block's voxel (1, 1, 1) is its brick's first voxel, with its central differences.
+  const std::int64_t nx = view.nx, ny = view.ny, nz = view.nz;
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    i = std::clamp<std::int64_t>(i, 0, nx - 1);
+    j = std::clamp<std::int64_t>(j, 0, ny - 1);
+    k = std::clamp<std::int64_t>(k, 0, nz - 1);
+    return static_cast<int>(v[static_cast<std::size_t>(i + nx * (j + ny * k))]);
+  };
+  for (std::int64_t c = 0; c < n; ++c) {
+    const std::int64_t i = 8 * (c % bx), j = 8 * ((c / bx) % by), k = 8 * (c / (bx * by));
+    const std::int16_t* q =
+        block[static_cast<std::size_t>(c)] + 4 * (1 + Bricks::kEdge * (1 + Bricks::kEdge));
+    ASSERT_EQ(q[0], at(i, j, k)) << "brick " << c;
+    ASSERT_EQ(q[1], at(i + 1, j, k) - at(i - 1, j, k)) << "brick " << c;
+    ASSERT_EQ(q[2], at(i, j + 1, k) - at(i, j - 1, k)) << "brick " << c;
+    ASSERT_EQ(q[3], at(i, j, k + 1) - at(i, j, k - 1)) << "brick " << c;
   }
 }
 

@@ -1,5 +1,6 @@
 idv_add_gtest(core_tests LABELS unit
-  SOURCES GeometryTest.cpp VolumeTest.cpp StagedPathTest.cpp RegionAxesTest.cpp MemoryPolicyTest.cpp
+  SOURCES GeometryTest.cpp VolumeTest.cpp VoxelBufferTest.cpp StagedPathTest.cpp RegionAxesTest.cpp
+    MemoryPolicyTest.cpp
   DEPS idv_core)
 idv_add_gtest(core_view_tests LABELS unit
   SOURCES ToolkitViewTest.cpp

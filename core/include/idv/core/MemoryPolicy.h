@@ -10,7 +10,8 @@ namespace idv {
 
 /// Call first in main(), before any thread or large allocation. glibc: no mmap for large blocks
 /// and no trimming of the heap's top (mallopt); other C libraries and sanitizer builds (their
-/// own allocators): nothing changes. The resident size then stays at the process's peak.
+/// own allocators): the heap as it is. Volumes' own mappings (core/VoxelBuffer.h) are kept
+/// for reuse when freed, up to 1 GiB. The resident size then stays at the process's peak.
 void keepFreedMemoryForReuse();
 
 }  // namespace idv

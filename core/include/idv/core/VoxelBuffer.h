@@ -16,6 +16,12 @@ namespace idv {
 void* allocateVoxels(std::size_t bytes, bool& zeroed);
 /// Frees what allocateVoxels(bytes, ...) returned.
 void freeVoxels(void* p, std::size_t bytes) noexcept;
+/// Whether freed large buffers stay mapped (up to 1 GiB) for the next large allocations that
+/// fit, which then report zeroed = false; off by default, on under the programs' memory policy
+/// (core/MemoryPolicy.h). Turning it off unmaps what is kept.
+void keepFreedVoxels(bool keep);
+/// Bytes of freed large buffers kept for reuse.
+[[nodiscard]] std::size_t keptVoxelBytes();
 
 /// An owned, uninitialised (or kernel-zeroed) array of n trivially copyable voxels.
 template <typename T>
