@@ -1,5 +1,6 @@
 #include "idv/importance/CutoutBuffer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,65 +23,79 @@ void nearestSeed(int w, int h, const std::vector<bool>& seed, std::vector<int>& 
   };
   // Exact Euclidean transform in two separable passes (Felzenszwalb & Huttenlocher), carrying
   // the nearest seed instead of only its distance. Pass 1, per column: the nearest seed row.
-  row.assign(n, -1);
-  parallelFor(0, w, [&](int x) {
-    int last = -1;
-    for (int y = 0; y < h; ++y) {
-      if (seed[at(x, y)]) {
-        last = y;
+  // Columns go in bands of kBand, each band walked row by row (contiguous memory; column by
+  // column every step was a new cache line).
+  constexpr int kBand = 64;
+  row.resize(n);
+  parallelFor(0, (w + kBand - 1) / kBand, [&](int band) {
+    const int x0 = band * kBand;
+    const int x1 = std::min(w, x0 + kBand);
+    int mark[kBand];
+    std::fill_n(mark, kBand, -1);
+    for (int y = 0; y < h; ++y) {  // downwards: the last seed row at or above
+      for (int x = x0; x < x1; ++x) {
+        if (seed[at(x, y)]) {
+          mark[x - x0] = y;
+        }
+        row[at(x, y)] = mark[x - x0];
       }
-      row[at(x, y)] = last;
     }
-    int next = -1;
-    for (int y = h - 1; y >= 0; --y) {
-      if (seed[at(x, y)]) {
-        next = y;
-      }
-      const int above = row[at(x, y)];
-      if (next >= 0 && (above < 0 || next - y < y - above)) {
-        row[at(x, y)] = next;
+    std::fill_n(mark, kBand, -1);
+    for (int y = h - 1; y >= 0; --y) {  // upwards: the next seed row below, where nearer
+      for (int x = x0; x < x1; ++x) {
+        if (seed[at(x, y)]) {
+          mark[x - x0] = y;
+        }
+        const int next = mark[x - x0];
+        const int above = row[at(x, y)];
+        if (next >= 0 && (above < 0 || next - y < y - above)) {
+          row[at(x, y)] = next;
+        }
       }
     }
   });
   // Pass 2, per row: the lower envelope of the parabolas (x - q)^2 + (y - row(q, y))^2 over the
   // columns q that have a seed; each pixel takes the parabola that is lowest at its x.
-  nearest.assign(n, -1);
-  parallelFor(0, h, [&](int y) {
+  nearest.resize(n);
+  parallelForChunks(0, h, [&](int y0, int y1) {
     std::vector<int> v(static_cast<std::size_t>(w));
     std::vector<double> z(static_cast<std::size_t>(w) + 1);
-    const auto f = [&](int q) {
-      const double dy = y - row[at(q, y)];
-      return dy * dy + static_cast<double>(q) * q;
-    };
-    int k = -1;
-    for (int q = 0; q < w; ++q) {
-      if (row[at(q, y)] < 0) {
-        continue;
-      }
-      double s = 0.0;
-      while (k >= 0) {
-        const int p = v[static_cast<std::size_t>(k)];
-        s = (f(q) - f(p)) / (2.0 * (q - p));
-        if (s > z[static_cast<std::size_t>(k)]) {
-          break;
+    for (int y = y0; y < y1; ++y) {
+      const auto f = [&](int q) {
+        const double dy = y - row[at(q, y)];
+        return dy * dy + static_cast<double>(q) * q;
+      };
+      int k = -1;
+      for (int q = 0; q < w; ++q) {
+        if (row[at(q, y)] < 0) {
+          continue;
         }
-        --k;
+        double s = 0.0;
+        while (k >= 0) {
+          const int p = v[static_cast<std::size_t>(k)];
+          s = (f(q) - f(p)) / (2.0 * (q - p));
+          if (s > z[static_cast<std::size_t>(k)]) {
+            break;
+          }
+          --k;
+        }
+        ++k;
+        v[static_cast<std::size_t>(k)] = q;
+        z[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<double>::infinity() : s;
+        z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
       }
-      ++k;
-      v[static_cast<std::size_t>(k)] = q;
-      z[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<double>::infinity() : s;
-      z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
-    }
-    if (k < 0) {
-      return;  // no seed in any column reaches this row: no seed at all
-    }
-    int j = 0;
-    for (int x = 0; x < w; ++x) {
-      while (z[static_cast<std::size_t>(j) + 1] < x) {
-        ++j;
+      if (k < 0) {
+        std::fill_n(nearest.begin() + static_cast<std::ptrdiff_t>(at(0, y)), w, -1);
+        continue;  // no seed in any column reaches this row: no seed at all
       }
-      const int q = v[static_cast<std::size_t>(j)];
-      nearest[at(x, y)] = q + w * row[at(q, y)];
+      int j = 0;
+      for (int x = 0; x < w; ++x) {
+        while (z[static_cast<std::size_t>(j) + 1] < x) {
+          ++j;
+        }
+        const int q = v[static_cast<std::size_t>(j)];
+        nearest[at(x, y)] = q + w * row[at(q, y)];
+      }
     }
   });
 }
