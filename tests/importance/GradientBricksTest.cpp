@@ -225,8 +225,9 @@ TEST(GradientBricks, BlocksOverSeveralChunksEachHoldTheirOwnBrick) {
   };
   for (std::int64_t c = 0; c < n; ++c) {
     const std::int64_t i = 8 * (c % bx), j = 8 * ((c / bx) % by), k = 8 * (c / (bx * by));
-    const std::int16_t* q =
-        block[static_cast<std::size_t>(c)] + 4 * (1 + Bricks::kEdge * (1 + Bricks::kEdge));
+    constexpr std::ptrdiff_t kEdge = Bricks::kEdge;
+    constexpr std::ptrdiff_t kFirst = 4 * (1 + kEdge * (1 + kEdge));  // voxel (1, 1, 1)
+    const std::int16_t* q = block[static_cast<std::size_t>(c)] + kFirst;
     ASSERT_EQ(q[0], at(i, j, k)) << "brick " << c;
     ASSERT_EQ(q[1], at(i + 1, j, k) - at(i - 1, j, k)) << "brick " << c;
     ASSERT_EQ(q[2], at(i, j + 1, k) - at(i, j - 1, k)) << "brick " << c;
