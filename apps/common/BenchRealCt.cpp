@@ -26,6 +26,9 @@ namespace {
 struct Mode {
   std::string name;
   std::function<void(Scene&)> set;
+  /// Set: a change of the scene in the workstation -- a renderer of this setting draws the
+  /// first view, and the mode's renderer takes over its gradient bricks (reuseGradients).
+  std::function<void(Scene&)> switched_from;
 };
 
 }  // namespace
@@ -43,13 +46,19 @@ std::vector<RealCtRow> benchRealCt(const fs::path& ct, int views, const fs::path
   const double loadS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const std::vector<Mode> modes = {
-      {"plain DVR", [](Scene& s) { s.compositing = Compositing::None; }},
-      {"MImP cylindrical", [](Scene& s) { s.compositing = Compositing::MImPCylindrical; }},
-      {"MImP conical", [](Scene& s) { s.compositing = Compositing::MImPConical; }},
-      {"AImC image-space", [](Scene& s) { s.compositing = Compositing::AImCImage; }},
-      {"AImC object-space", [](Scene& s) { s.compositing = Compositing::AImCObject; }},
-      {"local VPImC", [](Scene& s) { s.compositing = Compositing::VPImCLocal; }},
+      {"plain DVR", [](Scene& s) { s.compositing = Compositing::None; }, {}},
+      {"MImP cylindrical", [](Scene& s) { s.compositing = Compositing::MImPCylindrical; }, {}},
+      {"MImP conical", [](Scene& s) { s.compositing = Compositing::MImPConical; }, {}},
+      {"AImC image-space", [](Scene& s) { s.compositing = Compositing::AImCImage; }, {}},
+      {"AImC object-space", [](Scene& s) { s.compositing = Compositing::AImCObject; }, {}},
+      {"local VPImC", [](Scene& s) { s.compositing = Compositing::VPImCLocal; }, {}},
       {"MImP conical + halo",
+       [](Scene& s) {
+         s.compositing = Compositing::MImPConical;
+         s.effects.halo = true;
+       },
+       {}},
+      {"MImP conical, halo turned off", [](Scene& s) { s.compositing = Compositing::MImPConical; },
        [](Scene& s) {
          s.compositing = Compositing::MImPConical;
          s.effects.halo = true;
@@ -60,6 +69,13 @@ std::vector<RealCtRow> benchRealCt(const fs::path& ct, int views, const fs::path
     Scene s = base;
     m.set(s);
     importance::Renderer r(std::move(s));
+    if (m.switched_from) {
+      Scene before = base;
+      m.switched_from(before);
+      importance::Renderer previous(std::move(before));
+      (void)previous.render();  // the first view, in the setting the reader changes
+      r.reuseGradients(previous);
+    }
     RealCtRow row;
     row.name = m.name;
     std::vector<double> steady;
@@ -97,7 +113,9 @@ std::vector<RealCtRow> benchRealCt(const fs::path& ct, int views, const fs::path
      << "bands, lung transfer function, shaded), " << base.camera.width << "x" << base.camera.height
      << ", " << base.sample_distance_mm << " mm steps; each mode a fresh "
      << "renderer over " << views << " orbit views: first = prepare + the first view, steady = "
-     << "median of the other " << views - 1 << " (new views, not a repeated one). Loading and "
+     << "median of the other " << views - 1 << " (new views, not a repeated one); in the last "
+     << "row the first view was drawn with the halo before it was turned off, and the new "
+     << "scene's renderer took over the gradient bricks (as the workstation does). Loading and "
      << "detection took " << std::lround(loadS) << " s (not in the frames).\n\n"
      << "| mode | first ms | steady ms | x plain (steady) | first / steady | samples (M) | cut "
         "(M) | samples x plain |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";

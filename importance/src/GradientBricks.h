@@ -57,6 +57,14 @@ class GradientBricks {
   [[nodiscard]] float scale() const { return scale_; }
   /// Bricks built so far.
   [[nodiscard]] std::uint64_t built() const { return built_.load(std::memory_order_relaxed); }
+  /// Whether these are the bricks of `vol` on a grid of bx x by x bz bricks: the same voxels
+  /// (the same buffer, size and value range).
+  [[nodiscard]] bool holds(const VolumeView& vol, std::int64_t bx, std::int64_t by,
+                           std::int64_t bz) const {
+    return vol.i16 == vol_.i16 && vol.f32 == vol_.f32 && vol.nx == vol_.nx && vol.ny == vol_.ny &&
+           vol.nz == vol_.nz && vol.lo == vol_.lo && vol.hi == vol_.hi && bx == bx_ && by == by_ &&
+           bz == bz_;
+  }
 
  private:
   void build(std::int64_t ib, std::int64_t jb, std::int64_t kb, T* out) const;
@@ -161,10 +169,14 @@ extern template class GradientBricks<std::int16_t>;
 extern template class GradientBricks<float>;
 
 /// The cached gradients of one volume, for whichever voxel type it has (both null unless the
-/// scene shades with central differences).
+/// scene shades with central differences). Copies share the bricks: they depend on the voxels
+/// alone, so a renderer for another scene of the same volume takes them over (reuseGradients);
+/// `owner` keeps that volume alive, and its identity tells it apart from a volume later
+/// allocated at the same address.
 struct VolumeGradients {
-  std::unique_ptr<GradientBricks<std::int16_t>> i16;
-  std::unique_ptr<GradientBricks<float>> f32;
+  std::shared_ptr<const GradientBricks<std::int16_t>> i16;
+  std::shared_ptr<const GradientBricks<float>> f32;
+  std::shared_ptr<const void> owner;
 
   /// Value and gradient at a continuous index (see GradientBricks::at).
   void at(float x, float y, float z, float out[4]) const {

@@ -416,20 +416,34 @@ void cellGrid(const Scene& scene, PreparedScene& p) {
   });
 }
 
-/// Per volume the central differences cached brick by brick, when the plan shades with them;
-/// and the index-to-LPS gradient map.
-void gradientCaches(const Scene& scene, const RenderPlan& plan, PreparedScene& p) {
+/// Per volume the central differences cached brick by brick, when the plan shades with them
+/// (those of `reuse` where they hold the same volume's voxels); and the index-to-LPS gradient
+/// map.
+void gradientCaches(const Scene& scene, const RenderPlan& plan,
+                    const std::vector<VolumeGradients>& reuse, PreparedScene& p) {
   const Geometry& g = scene.geometry();
   p.gradients.resize(p.views.size());
   if (plan.gradients && !scene.effects.fast_gradients) {
     for (std::size_t v = 0; v < p.views.size(); ++v) {
-      if (p.views[v].i16 != nullptr) {
+      const VolumeView& view = p.views[v];
+      std::shared_ptr<const void> owner = std::visit(
+          [](const auto& vol) { return std::shared_ptr<const void>(vol); }, scene.volumes[v]);
+      const auto same = std::find_if(reuse.begin(), reuse.end(), [&](const VolumeGradients& r) {
+        return r.owner == owner && (r.i16 ? r.i16->holds(view, p.bx, p.by, p.bz)
+                                          : r.f32 && r.f32->holds(view, p.bx, p.by, p.bz));
+      });
+      if (same != reuse.end()) {
+        p.gradients[v] = *same;
+        continue;
+      }
+      if (view.i16 != nullptr) {
         p.gradients[v].i16 =
-            std::make_unique<detail::GradientBricks<std::int16_t>>(p.views[v], p.bx, p.by, p.bz);
+            std::make_shared<detail::GradientBricks<std::int16_t>>(view, p.bx, p.by, p.bz);
       } else {
         p.gradients[v].f32 =
-            std::make_unique<detail::GradientBricks<float>>(p.views[v], p.bx, p.by, p.bz);
+            std::make_shared<detail::GradientBricks<float>>(view, p.bx, p.by, p.bz);
       }
+      p.gradients[v].owner = std::move(owner);
     }
   }
   for (std::size_t r = 0; r < 3; ++r) {
@@ -489,7 +503,8 @@ void thinningRanks(const Scene& scene, PreparedScene& p) {
 
 }  // namespace
 
-std::unique_ptr<PreparedScene> prepareScene(const Scene& scene, const RenderPlan& plan) {
+std::unique_ptr<PreparedScene> prepareScene(const Scene& scene, const RenderPlan& plan,
+                                            const std::vector<VolumeGradients>& reuse) {
   auto prepared = std::make_unique<PreparedScene>();
   PreparedScene& p = *prepared;
   const Geometry& g = scene.geometry();
@@ -502,7 +517,7 @@ std::unique_ptr<PreparedScene> prepareScene(const Scene& scene, const RenderPlan
   brickGrid(scene, p);
   macroGrid(p);
   cellGrid(scene, p);
-  gradientCaches(scene, plan, p);
+  gradientCaches(scene, plan, reuse, p);
   thinningRanks(scene, p);
   float range = 1.0f;
   for (const auto& v : p.views) {

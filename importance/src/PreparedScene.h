@@ -102,7 +102,9 @@ struct PreparedScene {
 TransferFunction scaledOpacity(const TransferFunction& tf, double scale);
 
 /// Prepares `scene` for `plan`: value views, tables, object map, grids, gradient caches (when
-/// the plan needs gradients) and thinning ranks.
-std::unique_ptr<PreparedScene> prepareScene(const Scene& scene, const RenderPlan& plan);
+/// the plan needs gradients: those of `reuse` that hold a volume of the scene, else new ones)
+/// and thinning ranks.
+std::unique_ptr<PreparedScene> prepareScene(const Scene& scene, const RenderPlan& plan,
+                                            const std::vector<VolumeGradients>& reuse = {});
 
 }  // namespace idv::importance::detail

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <variant>
 
 #include "FramePasses.h"
 #include "IndexRay.h"
@@ -61,7 +62,9 @@ Renderer::~Renderer() = default;
 
 void Renderer::prepare(RenderStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
-  prepared_ = detail::prepareScene(scene_, plan_);
+  prepared_ =
+      reuse_ ? detail::prepareScene(scene_, plan_, *reuse_) : detail::prepareScene(scene_, plan_);
+  reuse_.reset();
   if (stats != nullptr) {
     stats->plan.push_back({Pass::Prepare, msSince(t0)});
   }
@@ -85,6 +88,8 @@ void Renderer::setOpacityScales(const std::vector<double>& scales) {
     return;
   }
   if (crossesZero) {
+    // The empty-space grids change; the gradients (of the same voxels) do not.
+    reuse_ = std::make_unique<std::vector<detail::VolumeGradients>>(prepared_->gradients);
     prepared_.reset();
     return;
   }
@@ -94,6 +99,27 @@ void Renderer::setOpacityScales(const std::vector<double>& scales) {
     prepared_->tables[o] =
         TfTable(detail::scaledOpacity(obj.tf, obj.opacity_scale), static_cast<double>(v.lo),
                 static_cast<double>(v.hi), prepared_->step);
+  }
+}
+
+void Renderer::reuseGradients(const Renderer& previous) {
+  const std::vector<detail::VolumeGradients>* from =
+      previous.prepared_ ? &previous.prepared_->gradients : previous.reuse_.get();
+  if (from == nullptr || prepared_) {
+    return;
+  }
+  // Only the caches of this scene's volumes: another study's would keep its voxels alive.
+  auto kept = std::make_unique<std::vector<detail::VolumeGradients>>();
+  for (const detail::VolumeGradients& g : *from) {
+    const bool ours = std::any_of(scene_.volumes.begin(), scene_.volumes.end(), [&](const auto& v) {
+      return std::visit([&](const auto& vol) { return g.owner.get() == vol.get(); }, v);
+    });
+    if (ours && (g.i16 || g.f32)) {
+      kept->push_back(g);
+    }
+  }
+  if (!kept->empty()) {
+    reuse_ = std::move(kept);
   }
 }
 

@@ -285,3 +285,56 @@ TEST(GradientBricks, TheRendererBuildsThemOnceAndOnlyForCentralDifferenceShading
     EXPECT_EQ(st.gradient_bricks_built, 0u);
   }
 }
+
+// A renderer for another scene of the same volume (the workstation's next mode or transfer
+// function) takes over the bricks its predecessor built and makes the same image a fresh one
+// makes; a scene of another volume, even with the same voxels, builds its own.
+TEST(GradientBricks, ARendererOfTheSameVolumeReusesThePreviousRenderersBricks) {
+  const auto volume =
+      std::shared_ptr<const Volume<float>>(field(48, 48, 48, 1.0, [](const Vec3& p) {
+        return 1000.0f * sphereCoverage(p, 1.0, {3, 0, -2}, 11);
+      }));
+  auto sceneOf = [](std::shared_ptr<const Volume<float>> v, double opacity) {
+    Scene s;
+    s.volumes.emplace_back(std::move(v));
+    s.objects.push_back(object("sphere", everything(), 1.0, step(500, 1, opacity, 0.2, 0.3)));
+    s.objects.back().shaded = true;
+    s.camera = orthoFront(40, 26.0);
+    return s;
+  };
+  Renderer before(sceneOf(volume, 0.5));
+  RenderStats beforeStats;
+  (void)before.render(nullptr, &beforeStats);
+  ASSERT_GT(beforeStats.gradient_bricks_built, 0u);
+
+  // A more opaque sphere (rays stop sooner, in bricks already shaded): none is built again.
+  Renderer after(sceneOf(volume, 0.9));
+  after.reuseGradients(before);
+  Renderer fresh(sceneOf(volume, 0.9));
+  RenderStats afterStats;
+  RenderStats freshStats;
+  const RgbaImage a = after.render(nullptr, &afterStats);
+  const RgbaImage f = fresh.render(nullptr, &freshStats);
+  EXPECT_EQ(afterStats.gradient_bricks_built, 0u);
+  EXPECT_GT(freshStats.gradient_bricks_built, 0u);
+  ASSERT_EQ(a.pixels.size(), f.pixels.size());
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    ASSERT_EQ(a.pixels[i].r, f.pixels[i].r) << "pixel " << i;
+    ASSERT_EQ(a.pixels[i].a, f.pixels[i].a) << "pixel " << i;
+  }
+
+  // The same voxels in another volume object: not the same study's volume, its own bricks.
+  Renderer copy(sceneOf(
+      std::shared_ptr<const Volume<float>>(std::make_shared<Volume<float>>(volume->clone())), 0.5));
+  copy.reuseGradients(before);
+  RenderStats copyStats;
+  (void)copy.render(nullptr, &copyStats);
+  EXPECT_EQ(copyStats.gradient_bricks_built, beforeStats.gradient_bricks_built);
+
+  // Handed on again by the renderer that took them over.
+  Renderer third(sceneOf(volume, 0.5));
+  third.reuseGradients(after);
+  RenderStats thirdStats;
+  (void)third.render(nullptr, &thirdStats);
+  EXPECT_EQ(thirdStats.gradient_bricks_built, 0u);
+}

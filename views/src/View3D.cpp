@@ -68,7 +68,11 @@ void View3D::setScene(importance::Scene scene) {
     hasPending_ = false;
     wake_.wait(lock, [this] { return !rendering_; });
     camera_ = scene.camera;
-    renderer_ = std::make_unique<importance::Renderer>(std::move(scene));
+    auto next = std::make_unique<importance::Renderer>(std::move(scene));
+    if (renderer_) {
+      next->reuseGradients(*renderer_);  // the same study's bricks are not built again
+    }
+    renderer_ = std::move(next);
   }
   post(false);
 }

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "idv/importance/Image.h"
 #include "idv/importance/RenderPlan.h"
@@ -17,7 +18,8 @@ namespace idv::importance {
 
 namespace detail {
 struct PreparedScene;
-}
+struct VolumeGradients;
+}  // namespace detail
 
 struct RenderOptions {
   int downsample = 1;  ///< > 1: a coarse preview (progressive refinement)
@@ -61,6 +63,12 @@ class Renderer {
   /// rebuilt, unless a scale turns 0 or leaves 0 (then the empty-space bricks change too).
   void setOpacityScales(const std::vector<double>& scales);
 
+  /// Takes over `previous`'s cached central differences for the volumes both scenes render
+  /// (the same volume objects): they depend on the voxels alone, so a new scene of the same
+  /// study (another mode, transfer function or importance) does not build them again. Call
+  /// before the first frame; the images are the same either way.
+  void reuseGradients(const Renderer& previous);
+
   /// Walks the ray through pixel (x, y) of `camera` (pixel centres at integers) and returns
   /// the first sample, with corrected opacity >= `min_alpha`, of the most important object the
   /// ray meets; nullopt when the ray meets nothing visible.
@@ -79,6 +87,8 @@ class Renderer {
   RenderPlan plan_;
   std::unique_ptr<detail::PreparedScene> prepared_;
   std::unique_ptr<Frame> frame_;  // per-frame buffers, reused by the next frame
+  // Gradient caches handed over (reuseGradients, or kept across a re-prepare) for prepare.
+  std::unique_ptr<std::vector<detail::VolumeGradients>> reuse_;
 };
 
 }  // namespace idv::importance
