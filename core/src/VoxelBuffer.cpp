@@ -144,8 +144,6 @@ void* allocateVoxels(std::size_t bytes, bool& zeroed) {
     zeroed = false;
     return ::operator new(bytes == 0 ? 1 : bytes, kAlign);
   }
-  // Over-map by one huge page and trim, so the buffer starts on a 2 MiB boundary and every
-  // whole 2 MiB of it can be a huge page.
   const std::size_t length = roundUp(bytes, kHugePage);
   if (gKeep.load(std::memory_order_relaxed)) {
     if (void* p = kept().take(length)) {
@@ -154,6 +152,8 @@ void* allocateVoxels(std::size_t bytes, bool& zeroed) {
     }
     kept().release(length);
   }
+  // Over-map by one huge page and trim, so the buffer starts on a 2 MiB boundary and every
+  // whole 2 MiB of it can be a huge page.
   const std::size_t span = length + kHugePage;
   void* p = ::mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) {
