@@ -45,6 +45,10 @@ std::vector<RealCtRow> benchRealCt(const fs::path& ct, int views, const fs::path
                                   fs::absolute(ct).parent_path());
   const double loadS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  const auto conicalWithHalo = [](Scene& s) {
+    s.compositing = Compositing::MImPConical;
+    s.effects.halo = true;
+  };
   const std::vector<Mode> modes = {
       {"plain DVR", [](Scene& s) { s.compositing = Compositing::None; }, {}},
       {"MImP cylindrical", [](Scene& s) { s.compositing = Compositing::MImPCylindrical; }, {}},
@@ -52,17 +56,9 @@ std::vector<RealCtRow> benchRealCt(const fs::path& ct, int views, const fs::path
       {"AImC image-space", [](Scene& s) { s.compositing = Compositing::AImCImage; }, {}},
       {"AImC object-space", [](Scene& s) { s.compositing = Compositing::AImCObject; }, {}},
       {"local VPImC", [](Scene& s) { s.compositing = Compositing::VPImCLocal; }, {}},
-      {"MImP conical + halo",
-       [](Scene& s) {
-         s.compositing = Compositing::MImPConical;
-         s.effects.halo = true;
-       },
-       {}},
+      {"MImP conical + halo", conicalWithHalo, {}},
       {"MImP conical, halo turned off", [](Scene& s) { s.compositing = Compositing::MImPConical; },
-       [](Scene& s) {
-         s.compositing = Compositing::MImPConical;
-         s.effects.halo = true;
-       }},
+       conicalWithHalo},
   };
   std::vector<RealCtRow> rows;
   for (const Mode& m : modes) {
